@@ -1,0 +1,401 @@
+//! Studies: design variables (`vary`), constraints (`subject to`), the
+//! objective (`minimize`), the aircraft with `with` overrides, the landing
+//! case, the method and the simulation settings.
+
+use super::fields::Fields;
+use super::{Checker, Ctx, Scope};
+use crate::ast;
+use crate::diag::{did_you_mean, Diagnostic};
+use crate::model::*;
+use crate::units::Dim;
+
+impl Checker<'_> {
+    /// Checks a study item.
+    pub fn study(&mut self, b: &ast::BlockItem, module: ModuleId) -> Option<StudyDef> {
+        let mut f = Fields::new(&b.body, format!("study `{}`", b.name.name), b.name.span);
+        let statements = f.statements();
+        let mut ok = true;
+        let mut vars: Vec<DesignVar> = Vec::new();
+        for e in &statements {
+            if let ast::EntryKind::Vary(v) = &e.kind {
+                ok &= self.vary(v, module, &mut vars).is_some();
+            }
+        }
+        let vscope = Scope { module, ctx: Ctx::Study { vars: &vars, metrics: false } };
+        let mscope = Scope { module, ctx: Ctx::Study { vars: &vars, metrics: true } };
+        let mut constraints = Vec::new();
+        let mut objective = None;
+        for e in &statements {
+            match &e.kind {
+                ast::EntryKind::SubjectTo(x) => match self.constraint(x, &mscope) {
+                    Some(c) => constraints.push(c),
+                    None => ok = false,
+                },
+                ast::EntryKind::Minimize(x) => {
+                    if objective.is_some() {
+                        self.report(Diagnostic::error("E0102", "duplicate definition", x.span, "a study has one objective"));
+                        ok = false;
+                        continue;
+                    }
+                    match self.expr(x, &mscope) {
+                        Some(c) if c.dim.is_none_or(|d| d.is_one()) => objective = Some(c),
+                        Some(c) => {
+                            self.report(
+                                Diagnostic::error("E0200", "dimension mismatch", c.span, format!("the cost is {}", super::error::dim_text(c.dim)))
+                                    .with_note("a cost must be dimensionless")
+                                    .with_hint("divide each term by a reference value, e.g. `peak_force / 58740 N` as in Eq. 3.36"),
+                            );
+                            ok = false;
+                        }
+                        None => ok = false,
+                    }
+                }
+                _ => {}
+            }
+        }
+        let aircraft = f.require(self, "aircraft", "a220_300").and_then(|x| self.aircraft_ref(&x.value, &vscope));
+        let case = f.require(self, "case", "case4").and_then(|x| {
+            let w = self.word(&x.value, "`case`")?;
+            self.item_ref(w, ItemKindName::Landing, module)
+        });
+        let method_field = f.take(self, "method");
+        let method = match method_field {
+            Some(x) => self.method(&x.value, module),
+            None => Some(if vars.is_empty() {
+                Method::Simulate
+            } else if objective.is_none() && vars.iter().all(|v| v.points.is_some()) {
+                Method::Grid
+            } else {
+                Method::PatternSearch(SearchOptions::default())
+            }),
+        };
+        let flexibility = match f.take(self, "flexibility") {
+            Some(x) => self.flexibility(&x.value),
+            None => Some(Flexibility::Full),
+        };
+        let opt = |c: &mut Self, f: &mut Fields<'_>, key: &'static str, dim: Dim| match f.take(c, key) {
+            Some(x) => c.bounded(&x.value, dim, &format!("`{key}`"), module, 0.0, None).map(Some),
+            None => Some(None),
+        };
+        let cutoff = opt(self, &mut f, "cutoff", Dim::RATE);
+        let tolerance = opt(self, &mut f, "tolerance", Dim::ONE);
+        let duration = opt(self, &mut f, "duration", Dim::TIME);
+        f.finish(self);
+        let method = method?;
+        if let Some(m) = &method_field {
+            ok &= self.method_fits(&method, &vars, m.value.span, b.name.span).is_some();
+        }
+        if !ok {
+            return None;
+        }
+        Some(StudyDef {
+            aircraft: aircraft?,
+            case: case?,
+            vars,
+            constraints,
+            objective,
+            method,
+            flexibility: flexibility?,
+            // Frequencies are stored in Hz for the airframe stage.
+            cutoff_hz: cutoff?,
+            tolerance: tolerance?,
+            duration_s: duration?,
+        })
+    }
+
+    fn vary(&mut self, v: &ast::Vary, module: ModuleId, vars: &mut Vec<DesignVar>) -> Option<()> {
+        let scope = Scope { module, ctx: Ctx::Const };
+        let lo = self.expr(&v.lo, &scope);
+        let hi = self.expr(&v.hi, &scope);
+        let (lo, hi) = (lo?, hi?);
+        let dim = self.unify("..", &lo, &hi)?;
+        let (lov, hiv) = (self.constant(&lo)?, self.constant(&hi)?);
+        if lov >= hiv {
+            self.report(
+                Diagnostic::error("E0203", "value out of range", v.hi.span, "the upper bound is not above the lower bound")
+                    .with_secondary(v.lo.span, "lower bound")
+                    .with_note(format!("{lov} .. {hiv} (SI)")),
+            );
+            return None;
+        }
+        if let (Some(span), true) = (v.log, lov <= 0.0) {
+            self.report(
+                Diagnostic::error("E0203", "value out of range", span, "a log-scaled variable needs a positive lower bound")
+                    .with_secondary(v.lo.span, format!("this is {lov}")),
+            );
+            return None;
+        }
+        let start = match &v.start {
+            Some(s) => {
+                let e = self.expr(s, &scope)?;
+                if let Some(d) = dim {
+                    self.expect_dim(&e, d, "the start value", v.lo.span)?;
+                }
+                let x = self.constant(&e)?;
+                if x < lov || x > hiv {
+                    self.report(Diagnostic::error("E0203", "value out of range", s.span, "the start lies outside the bounds").with_note(format!("{x} is not in {lov} .. {hiv}")));
+                    return None;
+                }
+                Some(x)
+            }
+            None => None,
+        };
+        let points = match &v.points {
+            Some(p) => {
+                let e = self.expr(p, &scope)?;
+                let n = self.constant(&e)?;
+                if n.fract() != 0.0 || !(2.0..=100_000.0).contains(&n) || e.dim.is_some_and(|d| !d.is_one()) {
+                    self.report(Diagnostic::error("E0003", "invalid number", p.span, "`points` must be a whole number from 2 to 100000"));
+                    return None;
+                }
+                Some(n as usize)
+            }
+            None => None,
+        };
+        for n in &v.names {
+            if let Some(prev) = vars.iter().find(|x| x.name == n.name) {
+                self.report(super::error::duplicate(&n.name, n.span, prev.span));
+                return None;
+            }
+            vars.push(DesignVar {
+                name: n.name.clone(),
+                span: n.span,
+                dim,
+                lo: lov,
+                hi: hiv,
+                start,
+                points,
+                log: v.log.is_some(),
+            });
+        }
+        Some(())
+    }
+
+    fn constraint(&mut self, e: &ast::Expr, scope: &Scope<'_>) -> Option<Constraint> {
+        let ast::ExprKind::Compare(operands, ops) = &e.kind else {
+            self.report(
+                Diagnostic::error("E0122", "invalid value", e.span, "expected a comparison")
+                    .with_hint("write e.g. `subject to 598410 N/m <= 1 / (1/k1 + 1/k2) <= 673211 N/m;`"),
+            );
+            return None;
+        };
+        let mut checked = Vec::new();
+        for o in operands {
+            checked.push(self.expr(o, scope)?);
+        }
+        for (i, op) in ops.iter().enumerate() {
+            let sym = match op {
+                ast::CmpOp::Le => "<=",
+                ast::CmpOp::Lt => "<",
+                ast::CmpOp::Ge => ">=",
+                ast::CmpOp::Gt => ">",
+            };
+            self.unify(sym, &checked[i], &checked[i + 1])?;
+        }
+        if !checked.iter().any(|c| c.constant().is_none()) {
+            self.report(Diagnostic::error("E0122", "invalid value", e.span, "this constraint uses no design variable or metric"));
+            return None;
+        }
+        let ops = ops
+            .iter()
+            .map(|o| match o {
+                ast::CmpOp::Le => CmpOp::Le,
+                ast::CmpOp::Lt => CmpOp::Lt,
+                ast::CmpOp::Ge => CmpOp::Ge,
+                ast::CmpOp::Gt => CmpOp::Gt,
+            })
+            .collect();
+        Some(Constraint { operands: checked, ops, span: e.span })
+    }
+
+    /// `a220_300 with mlg.strut = L2(c1, b1), nlg.strut = ...`
+    fn aircraft_ref(&mut self, v: &ast::Value, scope: &Scope<'_>) -> Option<AircraftRef> {
+        if let Some((k, _)) = &v.at {
+            self.report(Diagnostic::error("E0122", "invalid value", k.span, "`at` has no meaning here"));
+            return None;
+        }
+        let ast::ExprKind::Path(segs) = &v.expr.kind else {
+            self.report(Diagnostic::error("E0122", "invalid value", v.expr.span, "expected an aircraft name"));
+            return None;
+        };
+        let ident = segs.first()?;
+        let id = self.item_ref(ident, ItemKindName::Aircraft, scope.module)?;
+        let ItemDef::Aircraft(def) = &self.model.item(id).def else { return None };
+        let gears = def.gears.clone();
+        let mut overrides = Vec::new();
+        let mut ok = true;
+        for o in &v.with {
+            let names: Vec<&str> = gears.iter().map(|g| self.model.item(*g).name.as_str()).collect();
+            let gear = o.path.first().and_then(|g| gears.iter().copied().find(|id| self.model.item(*id).name == g.name));
+            let Some(gear) = gear else {
+                let g = o.path.first().map(|g| g.name.as_str()).unwrap_or("");
+                let mut d = Diagnostic::error("E0123", "invalid override", o.path.first().map(|g| g.span).unwrap_or(o.span), format!("`{}` has no gear `{g}`", ident.name));
+                d = match did_you_mean(g, names.iter().copied()) {
+                    Some(s) => d.with_hint(format!("did you mean `{s}`?")),
+                    None => d.with_note(format!("its gears are: {}", names.join(", "))),
+                };
+                self.report(d);
+                ok = false;
+                continue;
+            };
+            match o.path.get(1).map(|f| f.name.as_str()) {
+                Some("strut") if o.path.len() == 2 => {}
+                _ => {
+                    let at = o.path.get(1).map(|f| f.span).unwrap_or(o.span);
+                    self.report(
+                        Diagnostic::error("E0123", "invalid override", at, "only a gear's `strut` can be overridden")
+                            .with_hint(format!("write `with {}.strut = ...`", self.model.item(gear).name)),
+                    );
+                    ok = false;
+                    continue;
+                }
+            }
+            match self.net(&o.value, scope) {
+                Some(strut) => overrides.push(GearOverride { gear, strut, span: o.span }),
+                None => ok = false,
+            }
+        }
+        ok.then_some(AircraftRef { aircraft: id, overrides, span: v.span })
+    }
+
+    fn method(&mut self, v: &ast::Value, module: ModuleId) -> Option<Method> {
+        self.no_clauses(v)?;
+        self.method_expr(&v.expr, module)
+    }
+
+    fn method_expr(&mut self, e: &ast::Expr, module: ModuleId) -> Option<Method> {
+        const NAMES: [&str; 5] = ["simulate", "grid", "nelder_mead", "pattern_search", "multistart"];
+        let (name, args): (&ast::Ident, &[ast::Arg]) = match &e.kind {
+            ast::ExprKind::Path(segs) if segs.len() == 1 => (&segs[0], &[]),
+            ast::ExprKind::Call(c, args) => (c, args.as_slice()),
+            _ => {
+                self.report(Diagnostic::error("E0122", "invalid value", e.span, "expected a method such as `pattern_search`"));
+                return None;
+            }
+        };
+        let scope = Scope { module, ctx: Ctx::Const };
+        let num = |c: &mut Self, a: &ast::Arg| -> Option<f64> {
+            let x = c.expr(&a.value.expr, &scope)?;
+            c.expect_dim(&x, Dim::ONE, "a method option", name.span)?;
+            c.constant(&x)
+        };
+        match name.name.as_str() {
+            "simulate" | "grid" if args.is_empty() => Some(if name.name == "grid" { Method::Grid } else { Method::Simulate }),
+            "nelder_mead" | "pattern_search" => {
+                let mut o = SearchOptions::default();
+                for a in args {
+                    let key = a.name.as_ref().map(|n| n.name.as_str()).unwrap_or("");
+                    let v = num(self, a)?;
+                    match key {
+                        "tol_x" if v > 0.0 => o.tol_x = v,
+                        "tol_fun" if v > 0.0 => o.tol_fun = v,
+                        "max_iterations" if v >= 1.0 && v.fract() == 0.0 => o.max_iterations = Some(v as usize),
+                        _ => {
+                            self.report(
+                                Diagnostic::error("E0111", "unknown argument", a.value.span, format!("invalid option for `{}`", name.name))
+                                    .with_note("options: tol_x = positive, tol_fun = positive, max_iterations = whole number"),
+                            );
+                            return None;
+                        }
+                    }
+                }
+                Some(if name.name == "nelder_mead" { Method::NelderMead(o) } else { Method::PatternSearch(o) })
+            }
+            "multistart" => {
+                let Some(first) = args.first().filter(|a| a.name.is_none()) else {
+                    self.report(
+                        Diagnostic::error("E0110", "wrong number of arguments", e.span, "multistart needs the local method first")
+                            .with_hint("write `multistart(pattern_search, starts = 32, seed = 1)`"),
+                    );
+                    return None;
+                };
+                let inner = self.method_expr(&first.value.expr, module)?;
+                if !matches!(inner, Method::NelderMead(_) | Method::PatternSearch(_)) {
+                    self.report(Diagnostic::error("E0122", "invalid value", first.value.span, "the local method must be nelder_mead or pattern_search"));
+                    return None;
+                }
+                let mut starts = 16;
+                let mut seed = 0;
+                for a in &args[1..] {
+                    let key = a.name.as_ref().map(|n| n.name.as_str()).unwrap_or("");
+                    let v = num(self, a)?;
+                    match key {
+                        "starts" if v >= 1.0 && v.fract() == 0.0 && v <= 1e6 => starts = v as usize,
+                        "seed" if v >= 0.0 && v.fract() == 0.0 && v < 9.0e15 => seed = v as u64,
+                        _ => {
+                            self.report(
+                                Diagnostic::error("E0111", "unknown argument", a.value.span, "invalid option for `multistart`")
+                                    .with_note("options: starts = whole number >= 1, seed = whole number >= 0"),
+                            );
+                            return None;
+                        }
+                    }
+                }
+                Some(Method::MultiStart { inner: Box::new(inner), starts, seed })
+            }
+            other => {
+                let mut d = Diagnostic::error("E0101", "unknown name", name.span, format!("no method named `{other}`"));
+                d = match did_you_mean(other, NAMES) {
+                    Some(s) => d.with_hint(format!("did you mean `{s}`?")),
+                    None => d.with_note(format!("methods: {}", NAMES.join(", "))),
+                };
+                self.report(d);
+                None
+            }
+        }
+    }
+
+    fn method_fits(&mut self, method: &Method, vars: &[DesignVar], at: crate::source::Span, name: crate::source::Span) -> Option<()> {
+        match method {
+            Method::Simulate if !vars.is_empty() => {
+                self.report(
+                    Diagnostic::error("E0122", "invalid value", at, "a single simulation cannot vary parameters")
+                        .with_secondary(vars[0].span, "varied here")
+                        .with_hint("use `method = grid` for a sweep or an optimiser"),
+                );
+                None
+            }
+            Method::Grid => match vars.iter().find(|v| v.points.is_none()) {
+                Some(v) => {
+                    self.report(
+                        Diagnostic::error("E0121", "missing field", v.span, format!("`{}` has no grid size", v.name))
+                            .with_hint("add `points 25` to the `vary` statement"),
+                    );
+                    None
+                }
+                None if vars.is_empty() => {
+                    self.report(Diagnostic::error("E0121", "missing field", name, "a grid needs `vary` statements"));
+                    None
+                }
+                None => Some(()),
+            },
+            Method::NelderMead(_) | Method::PatternSearch(_) | Method::MultiStart { .. } if vars.is_empty() => {
+                self.report(Diagnostic::error("E0121", "missing field", name, "an optimisation needs `vary` statements"));
+                None
+            }
+            _ => Some(()),
+        }
+    }
+
+    fn flexibility(&mut self, v: &ast::Value) -> Option<Flexibility> {
+        self.no_clauses(v)?;
+        let text = match &v.expr.kind {
+            ast::ExprKind::Str(s) => s.clone(),
+            ast::ExprKind::Path(segs) if segs.len() == 1 => segs[0].name.clone(),
+            _ => String::new(),
+        };
+        Some(match text.as_str() {
+            "rigid" => Flexibility::Rigid,
+            "wings" => Flexibility::Wings,
+            "wings+fuselage" | "wings_fuselage" | "wings_and_fuselage" => Flexibility::WingsAndFuselage,
+            "full" => Flexibility::Full,
+            _ => {
+                self.report(
+                    Diagnostic::error("E0122", "invalid value", v.span, "unknown flexibility level")
+                        .with_note("levels: rigid, wings, wings_and_fuselage, full"),
+                );
+                return None;
+            }
+        })
+    }
+}

@@ -1,0 +1,81 @@
+//! The command line: clap definitions and one module per subcommand.
+//!
+//! Exit codes: 0 success, 1 the input has errors, 2 usage or I/O error,
+//! 3 numerical failure.
+
+mod check;
+mod explain;
+mod format;
+mod output;
+mod sets;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+pub use output::Reporter;
+pub use sets::{parse_sets, Assignment};
+
+/// Exit code: success.
+pub const EXIT_OK: u8 = 0;
+/// Exit code: the input has errors.
+pub const EXIT_INPUT: u8 = 1;
+/// Exit code: usage or I/O error.
+pub const EXIT_USAGE: u8 = 2;
+/// Exit code: a numerical failure.
+pub const EXIT_NUMERIC: u8 = 3;
+
+/// lgnc — compiler and toolchain for .lgn landing-gear network models.
+#[derive(Debug, Parser)]
+#[command(name = "lgnc", version, about, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// How diagnostics are printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum MessageFormat {
+    /// Rendered source excerpts with labels (stderr).
+    #[default]
+    Human,
+    /// One JSON document with every diagnostic (stdout).
+    Json,
+}
+
+/// Options shared by commands that compile input.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CompileArgs {
+    /// How to print diagnostics.
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
+    /// Colour diagnostics (auto: when stderr is a terminal and NO_COLOR is unset).
+    #[arg(long, value_enum, default_value_t = ColourChoice::Auto)]
+    pub color: ColourChoice,
+}
+
+/// Colour choice for human diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColourChoice {
+    Auto,
+    Always,
+    Never,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Parse, resolve and check files: units, dimensions, names, schemas.
+    Check(check::CheckArgs),
+    /// Format files canonically (in place, or report with --check).
+    Fmt(format::FmtArgs),
+    /// Explain an error code, e.g. `lgnc explain E0200`.
+    Explain(explain::ExplainArgs),
+}
+
+/// Runs a parsed command line and returns the exit code.
+pub fn run(cli: Cli) -> u8 {
+    match cli.command {
+        Command::Check(a) => check::run(a),
+        Command::Fmt(a) => format::run(a),
+        Command::Explain(a) => explain::run(a),
+    }
+}

@@ -1,0 +1,152 @@
+//! The stable error codes and their long explanations (`lgnc explain CODE`).
+
+/// One error code.
+#[derive(Debug, Clone, Copy)]
+pub struct Code {
+    pub code: &'static str,
+    pub title: &'static str,
+    pub explanation: &'static str,
+}
+
+macro_rules! codes {
+    ($($code:literal, $title:literal, $expl:literal;)*) => {
+        /// Every code lgnc emits, in numeric order.
+        pub const CODES: &[Code] = &[$(Code { code: $code, title: $title, explanation: $expl }),*];
+    };
+}
+
+codes! {
+    "E0001", "syntax error",
+        "The file does not follow the .lgn grammar at the marked place. The label says what \
+         the parser expected there. lgnc skips to the next top-level item and keeps checking, \
+         so later errors are reported too.\n\n    network N = spring(1 N/m) || ;   // expected a network term";
+    "E0002", "nesting too deep",
+        "Parentheses, brackets and braces may nest at most 64 levels deep. Deeper input is \
+         refused before parsing so that no input can exhaust the stack. Split the expression \
+         into named networks or constants.";
+    "E0003", "invalid number",
+        "A number literal is not a finite f64 (for example 1e999), or an integer was expected \
+         (node counts, exponents of units). Write the value in range, or use a unit prefix.";
+    "E0004", "mixed series and parallel without parentheses",
+        "`a || b -- c` could mean `(a || b) -- c` or `a || (b -- c)`. lgnc gives `||` \
+         (parallel) and `--` (series) the same precedence and refuses to guess: add parentheses.\n\n    \
+         spring(ka) || (damper(c2) -- inerter(b1))";
+    "E0005", "invalid doc comment",
+        "A `///` doc comment documents the item, field or parameter that follows it. One that \
+         is followed by nothing it can document is an error; use `//` for a plain comment.";
+    "E0010", "unknown unit",
+        "The unit is not one lgnc knows. Units are SI base and derived units (m, kg, s, N, Pa, \
+         J, W, Hz, rad), with SI prefixes (mm, kN, GPa, ...), and deg, in, ft, lbf, lbm, g0, \
+         g (gram), L, bar, psi, min, h. Combine them with `*`, `/` and integer powers written \
+         without spaces: `N*s^2/m^2`.";
+    "E0011", "unit power out of range",
+        "A unit or quantity was raised to a power that is not a small integer (|n| <= 12). \
+         Dimensions must have integer exponents.";
+    "E0101", "unknown name",
+        "The name is not defined in this file, not imported with `use`, and not a built-in. \
+         Check the spelling (the help suggests close names) or add a `use` line.";
+    "E0102", "duplicate definition",
+        "Two items, parameters, fields or nodes in the same scope have the same name. Rename \
+         one of them.";
+    "E0103", "module not found",
+        "A `use` names a module that does not exist. `use std::x` reads `stdlib/x.lgn` (or \
+         `stdlib/x/mod.lgn`); `use \"path.lgn\"` reads a file relative to the importing file.";
+    "E0104", "import outside the project",
+        "Relative imports may not leave the directory tree of the file that starts the \
+         compilation (the project root) or the stdlib, so that a model cannot silently read \
+         arbitrary files. Move the file into the project, or start lgnc from a parent file.";
+    "E0105", "cyclic definition",
+        "A network (or constant) refers to itself, directly or through others, so it has no \
+         finite definition. Break the cycle.";
+    "E0106", "wrong kind of item",
+        "The name refers to an item of another kind: for example a tyre where a network is \
+         expected. The note says what was expected.";
+    "E0107", "name not exported",
+        "The imported module has no item with this name.";
+    "E0110", "wrong number of arguments",
+        "A network or built-in was called with more positional arguments than it has \
+         parameters, or a parameter without default was not given.";
+    "E0111", "unknown argument",
+        "A named argument does not match any parameter of the network or built-in called, or \
+         the same parameter was given twice.";
+    "E0112", "unknown quantity kind",
+        "A parameter's type is neither a quantity kind (stiffness, damping, inertance, force, \
+         length, ...) nor a unit expression such as `N*s^2/m^2`.";
+    "E0120", "unknown field",
+        "The block has no field of this name. The help lists the fields it accepts.";
+    "E0121", "missing field",
+        "A required field of this block is not given.";
+    "E0122", "invalid value",
+        "The value has the wrong shape for this place: for example a single quantity where a \
+         tuple (x, y) or a list is expected, a network where a number is expected, or a \
+         string where a name is expected.";
+    "E0123", "invalid override",
+        "A `with a.b = value` override names a component or field the aircraft does not have.";
+    "E0124", "invalid network",
+        "A netlist network is not a connected two-terminal network: a node is used by only one \
+         element, a terminal is missing, or an element connects a node to itself.";
+    "E0200", "dimension mismatch",
+        "Quantities of different dimensions were added, compared, or passed where another \
+         dimension is expected. The labels show both sides; the note gives their dimensions in \
+         SI base units. For example spring(5 kg) passes a mass where a stiffness (N/m = kg/s^2) \
+         is expected.";
+    "E0201", "non-dimensionless exponent",
+        "An exponent, or the argument of exp, log, sin, cos or sqrt of a dimensioned quantity, \
+         must be a dimensionless number known at check time.";
+    "E0202", "non-finite value",
+        "A constant expression evaluates to infinity or NaN (for example division by zero).";
+    "E0203", "value out of range",
+        "The value is outside the range the field or element accepts: for example a negative \
+         spring stiffness, a node count below 2, or a damping ratio above 1.";
+    "E0300", "target is not positive-real",
+        "A target admittance or impedance must be positive-real to be realisable by a passive \
+         network of springs, dampers and inerters: no poles in Re s > 0, simple j-axis poles \
+         with positive residues, and Re Q(jw) >= 0 for all w. The note says which condition \
+         fails and where.";
+    "E0301", "invalid target",
+        "The target expression is not a rational function of `s` with numeric coefficients: \
+         it uses a network, a non-integer power of s, or a function of s.";
+    "E0400", "property file syntax error",
+        "An MSC Adams property file (.tir, .rdf) line could not be read: sections are \
+         `[NAME]`, entries `KEY = value`, comments start with `$`, tables are rows of numbers.";
+    "E0401", "missing property",
+        "A section or key that lgnc needs from the property file is absent.";
+    "E0402", "unknown property unit",
+        "The [UNITS] block names a unit lgnc does not know (it knows inch, foot, meter, mm, km, \
+         newton, pound_force, kilonewton, kg, pound_mass, gram, tonne, second, millisecond, \
+         radian, degree and their common spellings).";
+    "E0403", "invalid property table",
+        "A table such as [AIR_CURVE] must have rows of numbers with increasing first column \
+         and at least two rows.";
+    "E0404", "invalid property value",
+        "A property value has the wrong type (text where a number is expected) or is out of \
+         range (a negative radius).";
+    "E0500", "cannot read file",
+        "A source or property file could not be read. The note gives the operating system's \
+         reason.";
+}
+
+/// The code's entry, if it exists.
+pub fn lookup(code: &str) -> Option<&'static Code> {
+    let wanted = code.trim().to_ascii_uppercase();
+    CODES.iter().find(|c| c.code == wanted)
+}
+
+/// The long text for `lgnc explain CODE`.
+pub fn explain(code: &str) -> Option<String> {
+    lookup(code).map(|c| format!("{}: {}\n\n{}\n", c.code, c.title, c.explanation))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_are_unique_and_sorted() {
+        for w in CODES.windows(2) {
+            assert!(w[0].code < w[1].code, "{} before {}", w[0].code, w[1].code);
+        }
+        assert!(explain("e0200").is_some_and(|t| t.contains("dimension")));
+        assert!(explain("E9999").is_none());
+    }
+}

@@ -1,0 +1,139 @@
+//! Expressions as canonical text: the parentheses the author wrote, spaces
+//! around infix operators except `^`, units written compactly.
+
+use crate::ast::*;
+
+/// An expression.
+pub fn expr(e: &Expr) -> String {
+    match &e.kind {
+        ExprKind::Quantity(n, u) => quantity(n, u.as_ref(), ""),
+        ExprKind::Imaginary(n, u) => quantity(n, u.as_ref(), "j"),
+        ExprKind::Bool(b) => b.to_string(),
+        ExprKind::Str(s) => string_lit(s),
+        ExprKind::Path(segs) => segs.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join("."),
+        ExprKind::Call(c, args) => {
+            let a: Vec<String> = args
+                .iter()
+                .map(|a| match &a.name {
+                    Some(n) => format!("{} = {}", n.name, value(&a.value)),
+                    None => value(&a.value),
+                })
+                .collect();
+            format!("{}({})", c.name, a.join(", "))
+        }
+        ExprKind::Unary(op, x) => {
+            let sign = if *op == UnOp::Neg { "-" } else { "+" };
+            format!("{sign}{}", expr(x))
+        }
+        ExprKind::Binary(op, a, b) => {
+            if *op == BinOp::Pow {
+                format!("{}^{}", expr(a), expr(b))
+            } else {
+                format!("{} {} {}", expr(a), op.symbol(), expr(b))
+            }
+        }
+        ExprKind::Compare(ops, cmps) => {
+            let mut s = expr(&ops[0]);
+            for (o, c) in ops[1..].iter().zip(cmps) {
+                s.push_str(&format!(" {} {}", c.symbol(), expr(o)));
+            }
+            s
+        }
+        ExprKind::Paren(x) => format!("({})", expr(x)),
+        ExprKind::Tuple(items) => format!("({})", items.iter().map(expr).collect::<Vec<_>>().join(", ")),
+        ExprKind::List(items) => format!("[{}]", items.iter().map(value).collect::<Vec<_>>().join(", ")),
+    }
+}
+
+fn quantity(n: &Number, u: Option<&Unit>, suffix: &str) -> String {
+    match u {
+        Some(u) => format!("{}{suffix} {}", n.text, unit(u)),
+        None => format!("{}{suffix}", n.text),
+    }
+}
+
+/// A unit: `N*s^2/m^2`.
+pub fn unit(u: &Unit) -> String {
+    let mut s = String::new();
+    for (i, f) in u.factors.iter().enumerate() {
+        if i > 0 {
+            s.push(if f.divide { '/' } else { '*' });
+        }
+        s.push_str(&f.name);
+        if f.power != 1 {
+            s.push_str(&format!("^{}", f.power));
+        }
+    }
+    s
+}
+
+/// A type: `stiffness`, `N*s^2/m^2`.
+pub fn type_expr(t: &TypeExpr) -> String {
+    let mut s = String::new();
+    for (i, f) in t.factors.iter().enumerate() {
+        if i > 0 {
+            s.push(if f.divide { '/' } else { '*' });
+        }
+        s.push_str(&f.name.name);
+        if f.power != 1 {
+            s.push_str(&format!("^{}", f.power));
+        }
+    }
+    s
+}
+
+/// A parameter group: `k1, k2: stiffness = 1e6 N/m`.
+pub fn param(p: &Param) -> String {
+    let names: Vec<&str> = p.names.iter().map(|n| n.name.as_str()).collect();
+    let default = p.default.as_ref().map(|d| format!(" = {}", expr(d))).unwrap_or_default();
+    format!("{}: {}{default}", names.join(", "), type_expr(&p.ty))
+}
+
+/// A value with its `at` and `with` clauses.
+pub fn value(v: &Value) -> String {
+    format!("{}{}", expr(&v.expr), value_suffix(v))
+}
+
+/// The `at` / `with` clauses of a value, with a leading space.
+pub fn value_suffix(v: &Value) -> String {
+    let mut s = String::new();
+    if let Some((k, e)) = &v.at {
+        s.push_str(&format!(" at {} = {}", k.name, expr(e)));
+    }
+    if !v.with.is_empty() {
+        let o: Vec<String> = v
+            .with
+            .iter()
+            .map(|o| {
+                let path: Vec<&str> = o.path.iter().map(|p| p.name.as_str()).collect();
+                format!("{} = {}", path.join("."), expr(&o.value))
+            })
+            .collect();
+        s.push_str(&format!(" with {}", o.join(", ")));
+    }
+    s
+}
+
+/// The items of a list value without clauses, for one-per-line printing.
+pub fn list_items(v: &Value) -> Option<Vec<String>> {
+    match &v.expr.kind {
+        ExprKind::List(items) if !items.is_empty() => Some(items.iter().map(value).collect()),
+        _ => None,
+    }
+}
+
+/// A string literal with escapes.
+pub fn string_lit(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}

@@ -1,0 +1,188 @@
+//! lgnc: a compiler and toolchain for `.lgn` landing-gear network models.
+//!
+//! The pipeline, one module per stage:
+//!
+//! 1. [`syntax`]: text → [`ast`] (pest grammar `grammar/lgn.pest`), recovering
+//!    at the next top-level item after a syntax error.
+//! 2. [`resolve`]: follows `use` imports to the stdlib and to relative files.
+//! 3. [`check`]: names, parameter kinds, [`units`] to SI, dimensions, block
+//!    schemas, cycles → the typed [`model`].
+//! 4. Network algebra, positive-realness, synthesis, state space, airframe,
+//!    simulator, metrics and optimiser build on the model (later stages).
+//!
+//! Front-end stages report into a [`diag::Sink`] and keep going, so one run
+//! reports every error; [`diag`] renders them for terminals, JSON and editors.
+//! [`adams`] reads MSC Adams tyre and road property files.
+
+pub mod adams;
+pub mod ast;
+pub mod check;
+pub mod cli;
+pub mod diag;
+pub mod fmt;
+pub mod model;
+pub mod resolve;
+pub mod source;
+pub mod syntax;
+pub mod units;
+
+use std::path::PathBuf;
+
+use diag::{Diagnostic, Sink};
+use model::Model;
+use resolve::{LoadOptions, RootSource};
+use source::SourceMap;
+
+/// The result of compiling some files: sources, model and diagnostics.
+#[derive(Debug)]
+pub struct Compilation {
+    pub sources: SourceMap,
+    pub model: Model,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Compilation {
+    /// Whether any error was reported.
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+}
+
+/// Compiles root files (and what they import).
+pub fn compile_paths(paths: &[PathBuf]) -> Compilation {
+    let roots: Vec<RootSource> = paths.iter().cloned().map(RootSource::Path).collect();
+    compile(&roots, LoadOptions::default())
+}
+
+/// Compiles one source text, e.g. an editor buffer; `path` locates relative imports.
+pub fn compile_text(name: &str, text: String, path: Option<PathBuf>) -> Compilation {
+    let roots = [RootSource::Text {
+        name: name.to_string(),
+        path,
+        text,
+    }];
+    compile(&roots, LoadOptions::default())
+}
+
+/// Compiles the given roots.
+pub fn compile(roots: &[RootSource], opts: LoadOptions) -> Compilation {
+    let mut sources = SourceMap::new();
+    let mut sink = Sink::new();
+    let (loaded, root_ids) = resolve::load(&mut sources, roots, opts, &mut sink);
+    let model = check::check(&mut sources, &loaded, &root_ids, &mut sink);
+    Compilation {
+        sources,
+        model,
+        diagnostics: sink.into_sorted(),
+    }
+}
+
+/// What `--expr` text is read as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExprMode {
+    /// A network when it uses elements, `||` or `--`; a target otherwise.
+    Auto,
+    Network,
+    Target,
+}
+
+/// The name the `--expr` item gets in the model.
+pub const EXPR_ITEM: &str = "expr";
+
+/// Compiles a command-line expression as an item named [`EXPR_ITEM`], in the
+/// scope of `context` (a file) or, without one, of `std::layouts` and
+/// `std::struts`.
+pub fn compile_expr(expr: &str, context: Option<PathBuf>, mode: ExprMode, sets: &[String]) -> Compilation {
+    let roots = match context {
+        Some(p) => vec![RootSource::Path(p)],
+        None => vec![RootSource::Text {
+            name: "<prelude>".to_string(),
+            path: None,
+            text: "use std::layouts::*;\nuse std::struts::*;\n".to_string(),
+        }],
+    };
+    let mut sources = SourceMap::new();
+    let mut sink = Sink::new();
+    let (mut loaded, root_ids) = resolve::load(&mut sources, &roots, LoadOptions::default(), &mut sink);
+    // `--set` values become constants in the expression's scope.
+    match cli::parse_sets(&mut sources, sets) {
+        Ok(assignments) => {
+            if let Some(&root) = root_ids.first() {
+                for a in assignments {
+                    let span = a.name.span.join(a.value.span);
+                    loaded[root].ast.items.push(ast::Item {
+                        doc: Vec::new(),
+                        kind: ast::ItemKind::Const(ast::ConstItem {
+                            name: a.name,
+                            ty: None,
+                            value: ast::Value {
+                                span: a.value.span,
+                                expr: a.value,
+                                at: None,
+                                with: Vec::new(),
+                            },
+                        }),
+                        span,
+                    });
+                }
+            }
+        }
+        Err(d) => sink.extend(d),
+    }
+    let file = sources.add("<expr>", None, expr.to_string());
+    match syntax::parse_expr(file, expr) {
+        Ok(e) => {
+            let network = match mode {
+                ExprMode::Network => true,
+                ExprMode::Target => false,
+                ExprMode::Auto => looks_like_network(&e),
+            };
+            let name = ast::Ident {
+                name: EXPR_ITEM.to_string(),
+                span: e.span,
+            };
+            let kind = if network {
+                ast::ItemKind::Network(ast::NetworkItem {
+                    name,
+                    params: Vec::new(),
+                    body: ast::NetworkBody::Expr(e.clone()),
+                })
+            } else {
+                ast::ItemKind::Target(ast::TargetItem {
+                    name,
+                    params: Vec::new(),
+                    kind: ast::TargetKind::Admittance,
+                    kind_span: e.span,
+                    expr: e.clone(),
+                })
+            };
+            if let Some(&root) = root_ids.first() {
+                loaded[root].ast.items.push(ast::Item {
+                    doc: Vec::new(),
+                    kind,
+                    span: e.span,
+                });
+            }
+        }
+        Err(diags) => sink.extend(diags),
+    }
+    let model = check::check(&mut sources, &loaded, &root_ids, &mut sink);
+    Compilation {
+        sources,
+        model,
+        diagnostics: sink.into_sorted(),
+    }
+}
+
+/// Whether an expression is written as a network (elements, `||`, `--`, levers).
+fn looks_like_network(e: &ast::Expr) -> bool {
+    match &e.kind {
+        ast::ExprKind::Binary(ast::BinOp::Parallel | ast::BinOp::Series, _, _) => true,
+        ast::ExprKind::Call(c, _) => {
+            matches!(c.name.as_str(), "spring" | "damper" | "inerter" | "lever" | "orifice" | "gas_spring")
+                || c.name.chars().next().is_some_and(char::is_uppercase)
+        }
+        ast::ExprKind::Paren(inner) => looks_like_network(inner),
+        _ => false,
+    }
+}

@@ -1,0 +1,205 @@
+//! Checked tyres, roads, gears, aircraft, landing cases and studies.
+
+use super::{Expr, ItemId, Net};
+use crate::adams;
+use crate::source::Span;
+use crate::units::Dim;
+
+/// A checked constant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConstDef {
+    pub value: f64,
+    pub dim: Option<Dim>,
+}
+
+/// A tyre: AIR_BASIC data in SI units.
+#[derive(Debug, Clone)]
+pub struct TyreDef {
+    pub data: adams::Tyre,
+    /// The property file it was read from, if any.
+    pub file: Option<std::path::PathBuf>,
+}
+
+/// A road surface.
+#[derive(Debug, Clone)]
+pub enum RoadDef {
+    /// Read from an `.rdf` file.
+    File { data: adams::Road, path: std::path::PathBuf },
+    /// An infinite flat road at height `z_m` with friction coefficient `mu`.
+    Flat { z_m: f64, mu: f64 },
+}
+
+/// A tyre on a gear's axle.
+#[derive(Debug, Clone)]
+pub struct TyrePlacement {
+    pub tyre: ItemId,
+    /// Lateral position of the wheel centre (global y, right positive).
+    pub y_m: f64,
+    pub span: Span,
+}
+
+/// Masses of a gear's structural parts (Table 3.7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearMasses {
+    pub body_kg: f64,
+    pub piston_kg: f64,
+    pub axle_kg: f64,
+}
+
+/// Lengths of a gear's structural parts (Table 3.3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearLengths {
+    pub body_m: f64,
+    pub piston_m: f64,
+    pub axle_m: f64,
+}
+
+/// A landing gear: attachment, strut, masses and tyres.
+#[derive(Debug, Clone)]
+pub struct GearDef {
+    /// Attachment point (x, y, z) in aircraft axes.
+    pub attach_m: [f64; 3],
+    /// Whether the gear stands for a mirrored left/right pair (y and −y).
+    pub mirror: bool,
+    pub stroke_m: f64,
+    /// Torsional stiffness of the fore-aft attachment (N·m/rad).
+    pub attachment_stiffness: f64,
+    pub masses: GearMasses,
+    pub lengths: Option<GearLengths>,
+    pub tyres: Vec<TyrePlacement>,
+    /// Spin inertia of one wheel (tyre + rim), kg·m².
+    pub wheel_inertia_kg_m2: f64,
+    /// Mass of one wheel (tyre + rim), kg.
+    pub wheel_mass_kg: f64,
+    pub strut: Net,
+    pub strut_span: Span,
+}
+
+/// A gear's field replaced by a `with` override.
+#[derive(Debug, Clone)]
+pub struct GearOverride {
+    pub gear: ItemId,
+    pub strut: Net,
+    pub span: Span,
+}
+
+/// An aircraft: an airframe with gears.
+#[derive(Debug, Clone)]
+pub struct AircraftDef {
+    pub airframe: ItemId,
+    pub gears: Vec<ItemId>,
+    pub road: Option<ItemId>,
+}
+
+/// An aircraft reference with overrides (`a220_300 with mlg.strut = L2(...)`).
+#[derive(Debug, Clone)]
+pub struct AircraftRef {
+    pub aircraft: ItemId,
+    pub overrides: Vec<GearOverride>,
+    pub span: Span,
+}
+
+/// A landing case (Table 3.18).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LandingDef {
+    pub mass_kg: f64,
+    pub forward_m_s: f64,
+    pub sink_m_s: f64,
+    pub lateral_m_s: f64,
+    pub pitch_rad: f64,
+    pub roll_rad: f64,
+    pub yaw_rad: f64,
+    /// Mass configuration of the airframe (`OEM`, `MLM`, `MTOM`, ...).
+    pub config: Option<String>,
+}
+
+/// A design variable of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignVar {
+    pub name: String,
+    pub span: Span,
+    pub dim: Option<Dim>,
+    pub lo: f64,
+    pub hi: f64,
+    pub start: Option<f64>,
+    /// Grid points for sweeps.
+    pub points: Option<usize>,
+    pub log: bool,
+}
+
+/// Comparison operators of constraints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CmpOp {
+    Le,
+    Lt,
+    Ge,
+    Gt,
+}
+
+/// `subject to a <= b <= c`: a chain of comparisons.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Constraint {
+    pub operands: Vec<Expr>,
+    pub ops: Vec<CmpOp>,
+    pub span: Span,
+}
+
+/// Optimisation and sampling methods.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Method {
+    /// One simulation (no design variables).
+    Simulate,
+    /// A full-factorial grid over the design variables.
+    Grid,
+    NelderMead(SearchOptions),
+    PatternSearch(SearchOptions),
+    MultiStart {
+        inner: Box<Method>,
+        starts: usize,
+        seed: u64,
+    },
+}
+
+/// Stopping rules shared by the local searches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchOptions {
+    pub tol_x: f64,
+    pub tol_fun: f64,
+    pub max_iterations: Option<usize>,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        // MATLAB fminsearch / patternsearch defaults.
+        SearchOptions {
+            tol_x: 1e-4,
+            tol_fun: 1e-4,
+            max_iterations: None,
+        }
+    }
+}
+
+/// How flexible the airframe is in a simulation (Section 4.1.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flexibility {
+    Rigid,
+    Wings,
+    WingsAndFuselage,
+    Full,
+}
+
+/// A study: simulations of an aircraft in a landing case, possibly over design variables.
+#[derive(Debug, Clone)]
+pub struct StudyDef {
+    pub aircraft: AircraftRef,
+    pub case: ItemId,
+    pub vars: Vec<DesignVar>,
+    pub constraints: Vec<Constraint>,
+    /// The cost; `None` means Eq. 3.36.
+    pub objective: Option<Expr>,
+    pub method: Method,
+    pub flexibility: Flexibility,
+    pub cutoff_hz: Option<f64>,
+    pub tolerance: Option<f64>,
+    pub duration_s: Option<f64>,
+}

@@ -1,0 +1,142 @@
+//! Checked networks: elements, series/parallel compositions, instances of
+//! named networks, levers and netlists.
+
+use super::{Expr, ItemId};
+use crate::source::Span;
+use crate::units::Dim;
+
+/// A parameter of a network or target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamDef {
+    pub name: String,
+    pub span: Span,
+    pub doc: Vec<String>,
+    /// The kind name as written (`stiffness`), or the unit expression.
+    pub kind: String,
+    pub dim: Dim,
+    /// The default value in SI units.
+    pub default: Option<f64>,
+}
+
+/// A two-terminal network.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Net {
+    pub kind: NetKind,
+    pub span: Span,
+}
+
+/// The kinds of network node.
+#[derive(Debug, Clone, PartialEq)]
+pub enum NetKind {
+    /// A linear spring of stiffness k: admittance k/s.
+    Spring(Expr),
+    /// A linear damper of coefficient c: admittance c.
+    Damper(Expr),
+    /// An inerter of inertance b: admittance b s.
+    Inerter(Expr),
+    /// An orifice: F = C0 |v| v (nonlinear).
+    Orifice(Expr),
+    /// A polytropic gas spring: F = F0 (1 − x/stroke)^−γ (nonlinear).
+    GasSpring { f0: Expr, gamma: Expr, stroke: Expr },
+    /// A network seen through a lever of ratio n: admittance n² Q.
+    Lever { ratio: Expr, inner: Box<Net> },
+    /// Impedances add.
+    Series(Vec<Net>),
+    /// Admittances add.
+    Parallel(Vec<Net>),
+    /// A named network with every argument given (defaults filled in).
+    Instance { network: ItemId, args: Vec<Expr> },
+    /// Elements between named nodes.
+    Netlist(Netlist),
+}
+
+impl Net {
+    /// Whether the network contains a nonlinear element (orifice, gas spring).
+    pub fn is_nonlinear(&self, model: &super::Model) -> bool {
+        match &self.kind {
+            NetKind::Orifice(_) | NetKind::GasSpring { .. } => true,
+            NetKind::Spring(_) | NetKind::Damper(_) | NetKind::Inerter(_) => false,
+            NetKind::Lever { inner, .. } => inner.is_nonlinear(model),
+            NetKind::Series(v) | NetKind::Parallel(v) => v.iter().any(|n| n.is_nonlinear(model)),
+            NetKind::Instance { network, .. } => model.network(*network).is_some_and(|n| n.body.is_nonlinear(model)),
+            NetKind::Netlist(nl) => nl.edges.iter().any(|e| match &e.kind {
+                EdgeKind::Element(n, _, _) => n.is_nonlinear(model),
+                EdgeKind::Lever { .. } => false,
+            }),
+        }
+    }
+}
+
+/// Index of a node in [`Netlist::nodes`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(pub u32);
+
+/// Elements between named nodes, with two terminals.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Netlist {
+    /// Node names with the span of their first use.
+    pub nodes: Vec<(String, Span)>,
+    pub terminals: [NodeId; 2],
+    pub edges: Vec<Edge>,
+}
+
+/// One element of a netlist.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Edge {
+    pub kind: EdgeKind,
+    pub span: Span,
+}
+
+/// A two-terminal element, or a lever between two node pairs.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EdgeKind {
+    /// A two-terminal network from `from` to `to`.
+    Element(Box<Net>, NodeId, NodeId),
+    /// An ideal lever (transformer): the primary pair's relative velocity is
+    /// `ratio` times the secondary pair's.
+    Lever {
+        ratio: Expr,
+        primary: [NodeId; 2],
+        secondary: [NodeId; 2],
+    },
+}
+
+/// A checked network item.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NetworkDef {
+    pub params: Vec<ParamDef>,
+    pub body: Net,
+}
+
+/// Whether a target gives the admittance F/V or the impedance V/F.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TargetKind {
+    Admittance,
+    Impedance,
+}
+
+/// A checked target: a rational function of `s` with parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TargetDef {
+    pub params: Vec<ParamDef>,
+    pub kind: TargetKind,
+    pub body: TargetBody,
+    /// The span of the expression (diagnostics about positive-realness point here).
+    pub expr_span: Span,
+}
+
+/// How a target is written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TargetBody {
+    /// An expression in `s` (polynomial, factored or rational).
+    Rational(RationalExpr),
+    /// Zeros, poles (complex entries stand for conjugate pairs) and a gain.
+    Zpk {
+        zeros: Vec<(Expr, Expr)>,
+        poles: Vec<(Expr, Expr)>,
+        gain: Expr,
+    },
+}
+
+/// An expression in `s`: arithmetic over `s`, parameters and numbers.
+pub type RationalExpr = Expr;

@@ -1,0 +1,187 @@
+//! pest errors → diagnostics worded for people: "expected `;` or an operator,
+//! found `network`", pointing at the farthest place the parser reached.
+
+use pest::error::{Error, ErrorVariant, InputLocation};
+
+use super::Rule;
+use crate::diag::Diagnostic;
+use crate::source::{FileId, Span};
+
+/// What a rule means to a user, or `None` for rules that should not be named.
+pub fn describe_rule(rule: Rule) -> Option<&'static str> {
+    Some(match rule {
+        Rule::ident | Rule::path => "a name",
+        Rule::field_key => "a field name",
+        Rule::number | Rule::quantity => "a number",
+        Rule::imaginary => "an imaginary number",
+        Rule::unit | Rule::unit_name | Rule::unit_factor => "a unit",
+        Rule::unit_power => "an integer power",
+        Rule::string | Rule::string_inner => "a string",
+        Rule::boolean => "`true` or `false`",
+        Rule::expr | Rule::value | Rule::call | Rule::tuple | Rule::paren | Rule::list => "an expression",
+        Rule::op_le
+        | Rule::op_ge
+        | Rule::op_lt
+        | Rule::op_gt
+        | Rule::op_par
+        | Rule::op_ser
+        | Rule::op_add
+        | Rule::op_sub
+        | Rule::op_mul
+        | Rule::op_div
+        | Rule::op_pow => "an operator",
+        Rule::op_neg | Rule::op_pos => "an expression",
+        Rule::item => "an item (`network`, `target`, `gear`, ...)",
+        Rule::use_item => "`use`",
+        Rule::const_item => "`const`",
+        Rule::network_item => "`network`",
+        Rule::target_item => "`target`",
+        Rule::tyre_item => "`tyre`",
+        Rule::road_item => "`road`",
+        Rule::block_item | Rule::block_kind => "an item (`network`, `target`, `gear`, ...)",
+        Rule::params => "parameters",
+        Rule::param => "a parameter",
+        Rule::type_expr | Rule::type_factor => "a quantity kind or unit",
+        Rule::type_op => "`*` or `/`",
+        Rule::target_kind => "`admittance` or `impedance`",
+        Rule::netlist => "`between`",
+        Rule::edge => "a netlist element",
+        Rule::node_ref | Rule::node_pair => "a node name",
+        Rule::block => "`{`",
+        Rule::entry | Rule::field | Rule::sub_block => "a field",
+        Rule::vary => "`vary`",
+        Rule::vary_start => "`start`",
+        Rule::vary_points => "`points`",
+        Rule::vary_log => "`log`",
+        Rule::subject_to => "`subject to`",
+        Rule::minimize => "`minimize`",
+        Rule::at_clause => "`at`",
+        Rule::with_clause => "`with`",
+        Rule::override_ => "an override",
+        Rule::arg | Rule::named_arg => "an argument",
+        Rule::use_glob => "`*`",
+        Rule::use_list | Rule::use_name => "a name",
+        Rule::module_path => "a module path",
+        Rule::doc => "a doc comment",
+        _ => return None,
+    })
+}
+
+fn describe_token(tok: &str) -> String {
+    format!("`{tok}`")
+}
+
+/// Builds the E0001 diagnostic for a pest error on `text[offset..]`.
+pub fn syntax_error(file: FileId, text: &str, offset: usize, err: &Error<Rule>) -> Diagnostic {
+    let mut pos = match err.location {
+        InputLocation::Pos(p) => p,
+        InputLocation::Span((s, _)) => s,
+    };
+    let mut expected: Vec<String> = Vec::new();
+    // Attempts that expected only single characters come from inside a
+    // lookahead (e.g. the end of a keyword); the classic error is better then.
+    let rest = &text[offset.min(text.len())..];
+    let useful = err.parse_attempts().filter(|a| {
+        let word_continuation = a.expected_tokens().iter().all(|t| {
+            let t = t.to_string();
+            is_char_range(&t) || t == "_"
+        });
+        let next_is_word = rest[a.max_position.min(rest.len())..]
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_alphanumeric() || c == '_');
+        !(word_continuation && !next_is_word)
+    });
+    if let Some(attempts) = useful {
+        if attempts.max_position >= pos {
+            pos = attempts.max_position;
+            for stack in attempts.call_stacks() {
+                let rule = stack.deepest.get_rule().copied().or(stack.parent);
+                if let Some(d) = rule.and_then(describe_rule) {
+                    expected.push(d.to_string());
+                }
+            }
+            for tok in attempts.expected_tokens() {
+                let t = tok.to_string();
+                if t == "BUILTIN_RULE" || t.trim().is_empty() || t.starts_with("//") || t.starts_with("/*") {
+                    continue;
+                }
+                expected.push(describe_token(&t));
+            }
+        }
+    }
+    if expected.is_empty() {
+        if let ErrorVariant::ParsingError { positives, .. } = &err.variant {
+            expected.extend(positives.iter().filter_map(|r| describe_rule(*r)).map(str::to_string));
+        }
+    }
+    expected.sort();
+    expected.dedup();
+    if expected.iter().any(|e| e == "an expression") {
+        let operand = ["a name", "a number", "a string", "an imaginary number", "`true` or `false`"];
+        expected.retain(|e| !operand.contains(&e.as_str()));
+    }
+    let abs = (offset + pos).min(text.len());
+    let (found, end) = found_token(text, abs);
+    let wanted = join_alternatives(&expected);
+    let label = if wanted.is_empty() {
+        format!("unexpected {found}")
+    } else {
+        format!("expected {wanted}")
+    };
+    let mut diag = Diagnostic::error("E0001", "syntax error", Span::new(file, abs, end), label);
+    if !wanted.is_empty() {
+        diag = diag.with_note(format!("found {found}"));
+    }
+    if let Some(h) = hint_for(text, abs, &expected) {
+        diag = diag.with_hint(h);
+    }
+    diag
+}
+
+/// The token at `pos` as shown to the user, and its end.
+fn found_token(text: &str, pos: usize) -> (String, usize) {
+    let rest = &text[pos..];
+    let Some(c) = rest.chars().next() else {
+        return ("the end of the file".to_string(), pos);
+    };
+    let len = if c.is_alphanumeric() || c == '_' {
+        rest.find(|ch: char| !(ch.is_alphanumeric() || ch == '_' || ch == '.')).unwrap_or(rest.len())
+    } else if c == '\n' || c == '\r' {
+        return ("the end of the line".to_string(), pos);
+    } else {
+        c.len_utf8()
+    };
+    (format!("`{}`", &rest[..len]), pos + len)
+}
+
+fn join_alternatives(items: &[String]) -> String {
+    match items.len() {
+        0 => String::new(),
+        1 => items[0].clone(),
+        n if n <= 8 => format!("{} or {}", items[..n - 1].join(", "), items[n - 1]),
+        _ => format!("{}, ... ({} alternatives)", items[..6].join(", "), items.len()),
+    }
+}
+
+/// A hint for common mistakes, judged from the surrounding text.
+fn hint_for(text: &str, pos: usize, expected: &[String]) -> Option<String> {
+    let before = text[..pos].trim_end();
+    let rest = &text[pos..];
+    if expected.iter().any(|e| e == "`;`") {
+        return Some("end the item or field with `;`".to_string());
+    }
+    if rest.starts_with("==") {
+        return Some("use `<=` or `>=` for constraints; `=` assigns".to_string());
+    }
+    if before.ends_with("||") || before.ends_with("--") {
+        return Some("`||` and `--` join two networks, e.g. `spring(k) || damper(c)`".to_string());
+    }
+    None
+}
+
+/// Whether a displayed pest token is a character range such as `a..z`.
+fn is_char_range(t: &str) -> bool {
+    let chars: Vec<char> = t.chars().collect();
+    chars.len() == 4 && chars[1] == '.' && chars[2] == '.'
+}

@@ -1,0 +1,84 @@
+//! The unit table: base and derived SI units, imperial units, and SI prefixes.
+
+use super::Dim;
+
+/// A unit: its SI factor and dimension.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnitDef {
+    pub name: &'static str,
+    pub factor: f64,
+    pub dim: Dim,
+    /// Whether SI prefixes apply (`kN`, `mm`, `GPa`).
+    pub prefixable: bool,
+    pub description: &'static str,
+}
+
+const fn u(name: &'static str, factor: f64, dim: Dim, prefixable: bool, description: &'static str) -> UnitDef {
+    UnitDef {
+        name,
+        factor,
+        dim,
+        prefixable,
+        description,
+    }
+}
+
+const PI: f64 = std::f64::consts::PI;
+
+/// Every named unit. Exact definitions: 1 in = 0.0254 m, 1 ft = 0.3048 m,
+/// 1 lbm = 0.45359237 kg, 1 lbf = 1 lbm · g0 = 4.4482216152605 N, g0 = 9.80665 m/s².
+pub const UNITS: &[UnitDef] = &[
+    u("m", 1.0, Dim::LENGTH, true, "metre"),
+    u("g", 1e-3, Dim::MASS, true, "gram"),
+    u("s", 1.0, Dim::TIME, true, "second"),
+    u("N", 1.0, Dim::FORCE, true, "newton"),
+    u("Pa", 1.0, Dim::PRESSURE, true, "pascal"),
+    u("J", 1.0, Dim::ENERGY, true, "joule"),
+    u("W", 1.0, Dim::new(1, 2, -3), true, "watt"),
+    u("Hz", 1.0, Dim::RATE, true, "hertz (cycles per second)"),
+    u("rad", 1.0, Dim::ONE, true, "radian"),
+    u("deg", PI / 180.0, Dim::ONE, false, "degree of angle"),
+    u("rev", 2.0 * PI, Dim::ONE, false, "revolution"),
+    u("rpm", 2.0 * PI / 60.0, Dim::RATE, false, "revolution per minute (as an angular rate)"),
+    u("min", 60.0, Dim::TIME, false, "minute"),
+    u("h", 3600.0, Dim::TIME, false, "hour"),
+    u("L", 1e-3, Dim::new(0, 3, 0), true, "litre"),
+    u("t", 1e3, Dim::MASS, false, "tonne"),
+    u("bar", 1e5, Dim::PRESSURE, true, "bar"),
+    u("in", 0.0254, Dim::LENGTH, false, "inch"),
+    u("ft", 0.3048, Dim::LENGTH, false, "foot"),
+    u("lbm", 0.45359237, Dim::MASS, false, "pound mass"),
+    u("lbf", 4.4482216152605, Dim::FORCE, false, "pound force"),
+    u("psi", 4.4482216152605 / (0.0254 * 0.0254), Dim::PRESSURE, false, "pound force per square inch"),
+    u("kt", 1852.0 / 3600.0, Dim::VELOCITY, false, "knot"),
+    u("g0", 9.80665, Dim::ACCELERATION, false, "standard gravity"),
+];
+
+const PREFIXES: &[(&str, f64)] = &[
+    ("G", 1e9),
+    ("M", 1e6),
+    ("k", 1e3),
+    ("c", 1e-2),
+    ("m", 1e-3),
+    ("u", 1e-6),
+    ("µ", 1e-6),
+    ("n", 1e-9),
+];
+
+/// Finds a unit by name, with an SI prefix if the unit takes one.
+pub fn lookup_unit(name: &str) -> Option<UnitDef> {
+    if let Some(u) = UNITS.iter().find(|u| u.name == name) {
+        return Some(*u);
+    }
+    for (p, f) in PREFIXES {
+        if let Some(base) = name.strip_prefix(p) {
+            if let Some(u) = UNITS.iter().find(|u| u.name == base && u.prefixable) {
+                return Some(UnitDef {
+                    factor: u.factor * f,
+                    ..*u
+                });
+            }
+        }
+    }
+    None
+}
