@@ -163,6 +163,50 @@ impl Checker<'_> {
         Some(Some(e))
     }
 
+    /// `[(eta, value), ...]` or an expression, for chords and radii.
+    fn profile(&mut self, f: &mut Fields<'_>, key: &'static str, module: ModuleId) -> Option<Option<Profile>> {
+        let Some(field) = f.take(self, key) else { return Some(None) };
+        let ast::ExprKind::List(items) = &field.value.expr.kind else {
+            self.no_clauses(&field.value)?;
+            let scope = Scope { module, ctx: Ctx::Section };
+            let e = self.expr(&field.value.expr, &scope)?;
+            self.expect_dim(&e, Dim::LENGTH, &format!("`{key}`"), field.key.span)?;
+            return Some(Some(Profile::Expr(e)));
+        };
+        let scope = Scope { module, ctx: Ctx::Const };
+        let mut table: Vec<(f64, f64)> = Vec::new();
+        for it in items {
+            self.no_clauses(it)?;
+            let ast::ExprKind::Tuple(parts) = &it.expr.kind else {
+                self.report(Diagnostic::error("E0122", "invalid value", it.span, format!("a `{key}` table entry is (eta, length)")));
+                return None;
+            };
+            if parts.len() != 2 {
+                self.report(Diagnostic::error("E0122", "invalid value", it.span, format!("a `{key}` table entry is (eta, length)")));
+                return None;
+            }
+            let eta = self.expr(&parts[0], &scope)?;
+            self.expect_dim(&eta, Dim::ONE, "eta", it.span)?;
+            let v = self.expr(&parts[1], &scope)?;
+            self.expect_dim(&v, Dim::LENGTH, &format!("`{key}`"), it.span)?;
+            let (eta, v) = (self.constant(&eta)?, self.constant(&v)?);
+            let increasing = table.last().is_none_or(|(e, _)| eta > *e);
+            if !(0.0..=1.0).contains(&eta) || !increasing || v < 0.0 {
+                self.report(
+                    Diagnostic::error("E0203", "value out of range", it.span, "eta must increase from 0 to 1 and values be non-negative")
+                        .with_note(format!("eta = {eta}, value = {v}")),
+                );
+                return None;
+            }
+            table.push((eta, v));
+        }
+        if table.len() < 2 || table.first().is_some_and(|p| p.0 != 0.0) || table.last().is_some_and(|p| p.0 != 1.0) {
+            self.report(Diagnostic::error("E0122", "invalid value", field.value.span, format!("a `{key}` table must run from eta = 0 to eta = 1")));
+            return None;
+        }
+        Some(Some(Profile::Table(table)))
+    }
+
     fn beam(&mut self, b: &ast::SubBlock, module: ModuleId, materials: &[Material], beams: &[String]) -> Option<Beam> {
         let name = self.block_name(b)?;
         let mut f = Fields::new(&b.body, format!("beam `{}`", name.name), name.span);
@@ -204,8 +248,8 @@ impl Checker<'_> {
         let iyy = self.section_expr(&mut f, "Iyy", Dim::SECOND_MOMENT, module, Some("0.022 m^4"));
         let torsion = self.section_expr(&mut f, "J", Dim::SECOND_MOMENT, module, Some("0.0077 m^4"));
         let area = self.section_expr(&mut f, "A", Dim::AREA, module, Some("0.5 m^2"));
-        let chord = self.section_expr(&mut f, "chord", Dim::LENGTH, module, None);
-        let radius = self.section_expr(&mut f, "radius", Dim::LENGTH, module, None);
+        let chord = self.profile(&mut f, "chord", module);
+        let radius = self.profile(&mut f, "radius", module);
         let mass = match f.take(self, "mass") {
             Some(x) => self.bounded(&x.value, Dim::MASS, "`mass`", module, 0.0, None).map(Some),
             None => Some(None),

@@ -183,7 +183,11 @@ impl Checker<'_> {
                 continue;
             }
             let p = &params[index];
-            let what = format!("parameter `{}` of `{callee}` ({})", p.name, p.kind);
+            let what = if p.span.is_detached() {
+                format!("the {} argument of `{callee}`", p.name)
+            } else {
+                format!("parameter `{}` of `{callee}`", p.name)
+            };
             let checked = self.expr(&a.value.expr, scope).filter(|e| self.expect_dim(e, p.dim, &what, p.span).is_some());
             match checked {
                 Some(e) => bound[index] = Some(e),

@@ -114,10 +114,11 @@ pub fn value_suffix(v: &Value) -> String {
     s
 }
 
-/// The items of a list value without clauses, for one-per-line printing.
-pub fn list_items(v: &Value) -> Option<Vec<String>> {
+/// The brackets and items of a list or tuple value, for one-per-line printing.
+pub fn list_items(v: &Value) -> Option<(char, char, Vec<String>)> {
     match &v.expr.kind {
-        ExprKind::List(items) if !items.is_empty() => Some(items.iter().map(value).collect()),
+        ExprKind::List(items) if !items.is_empty() => Some(('[', ']', items.iter().map(value).collect())),
+        ExprKind::Tuple(items) => Some(('(', ')', items.iter().map(expr).collect())),
         _ => None,
     }
 }

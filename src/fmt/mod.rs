@@ -111,6 +111,7 @@ impl Printer<'_> {
 
     /// Emits, on their own lines, the comments that start before `pos`.
     fn comments_before(&mut self, pos: usize) {
+        let mut last_end = None;
         while let Some(c) = self.comments.get(self.next) {
             if c.start >= pos {
                 break;
@@ -120,9 +121,8 @@ impl Printer<'_> {
             if !self.out.is_empty() && !self.out.ends_with('\n') {
                 self.out.push('\n');
             }
+            last_end = Some(c.end);
             // Keep one blank line before a comment that had one.
-            let prev_end = if self.next >= 2 { self.comments[self.next - 2].end } else { 0 };
-            let _ = prev_end;
             if c.own_line && self.had_blank_before(c.start) && !self.out.is_empty() && !self.out.ends_with("\n\n") && !self.out.ends_with("{\n") {
                 self.out.push('\n');
             }
@@ -131,6 +131,12 @@ impl Printer<'_> {
                     self.pad();
                 }
                 self.out.push_str(l.trim_end());
+                self.out.push('\n');
+            }
+        }
+        // Keep one blank line between a comment and the node after it.
+        if let Some(end) = last_end {
+            if pos != usize::MAX && self.blank_between(end, pos) {
                 self.out.push('\n');
             }
         }
@@ -325,14 +331,14 @@ impl Printer<'_> {
                 let one = format!("{} = {v};", f.key.name);
                 if self.indent * 4 + one.len() <= WIDTH {
                     self.line(&one);
-                } else if let Some(items) = expr::list_items(&f.value) {
-                    self.line(&format!("{} = [", f.key.name));
+                } else if let Some((open, close, items)) = expr::list_items(&f.value) {
+                    self.line(&format!("{} = {open}", f.key.name));
                     self.indent += 1;
                     for it in items {
                         self.line(&format!("{it},"));
                     }
                     self.indent -= 1;
-                    self.line(&format!("]{};", expr::value_suffix(&f.value)));
+                    self.line(&format!("{close}{};", expr::value_suffix(&f.value)));
                 } else {
                     self.line(&one);
                 }

@@ -57,8 +57,8 @@ pub struct Beam {
     pub torsion: Expr,
     pub area: Expr,
     /// Local chord (lifting surfaces) or radius (fuselage), if given.
-    pub chord: Option<Expr>,
-    pub radius: Option<Expr>,
+    pub chord: Option<Profile>,
+    pub radius: Option<Profile>,
     pub mass_kg: Option<f64>,
     pub distribute: Distribution,
     /// The component this one is rigidly connected to at its root, if any.
@@ -117,4 +117,13 @@ pub struct Mode {
     pub damping: f64,
     /// Translations (x, y, z) of each point, in the order of [`ModalAirframe::points`].
     pub shape: Vec<[f64; 3]>,
+}
+
+/// A quantity along a beam: an expression of the section coordinates, or a
+/// table of (eta, value) points interpolated linearly.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Profile {
+    Expr(Expr),
+    /// Points with strictly increasing eta from 0 to 1, values in SI.
+    Table(Vec<(f64, f64)>),
 }
