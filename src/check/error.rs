@@ -45,6 +45,8 @@ pub fn expected(what: &str, want: Dim, found: Dim, at: Span, context: Span) -> D
 /// A unit that writes the dimension, for hints.
 pub fn unit_hint(dim: Dim) -> String {
     match crate::units::KINDS.iter().find(|k| k.dim == dim) {
+        Some(k) if dim.is_one() => k.name.to_string(),
+        Some(k) if k.unit == dim.to_string() => k.unit.to_string(),
         Some(k) => format!("{} (SI: {dim})", k.unit),
         None => dim.to_string(),
     }

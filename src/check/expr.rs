@@ -98,6 +98,7 @@ impl Checker<'_> {
         let mut dim = Dim::ONE;
         for f in &ty.factors {
             let base = match kind_by_name(&f.name.name) {
+                _ if f.name.name == "1" => Dim::ONE,
                 Some(k) => k.dim,
                 None => match lookup_unit(&f.name.name) {
                     Some(u) => u.dim,
@@ -392,7 +393,8 @@ impl Checker<'_> {
             Ctx::Const => {}
         }
         if name == "pi" {
-            return var(ExprKind::Number(std::f64::consts::PI), Dim::ONE);
+            // π is a pure number: like a number written without a unit.
+            return Some(Expr::number(std::f64::consts::PI, None, span));
         }
         if let Some(id) = self.model.module(scope.module).lookup(name) {
             return match self.model.item(id).def.kind() {

@@ -40,7 +40,7 @@ impl Checker<'_> {
         let x = self.expr(e, scope)?;
         self.rational_only(&x)?;
         match x.dim {
-            Some(d) if d != want && !(d.is_one() && has_bare_number(e)) => {
+            Some(d) if d != want && !(d.is_one() && has_free_number(&x)) => {
                 let what = if kind == TargetKind::Admittance { "an admittance" } else { "an impedance" };
                 self.report(
                     Diagnostic::error("E0200", "dimension mismatch", e.span, format!("this is {}", describe(d)))
@@ -188,15 +188,15 @@ impl Checker<'_> {
     }
 }
 
-/// Whether the expression contains a number written without a unit.
-fn has_bare_number(e: &ast::Expr) -> bool {
+/// Whether the checked expression contains a number without a dimension of
+/// its own (written without a unit, or a constant defined so), outside exponents.
+fn has_free_number(e: &Expr) -> bool {
     match &e.kind {
-        ast::ExprKind::Quantity(_, None) => true,
-        ast::ExprKind::Paren(a) | ast::ExprKind::Unary(_, a) => has_bare_number(a),
-        // The exponent of `s^2` is not a coefficient.
-        ast::ExprKind::Binary(ast::BinOp::Pow, a, _) => has_bare_number(a),
-        ast::ExprKind::Binary(_, a, b) => has_bare_number(a) || has_bare_number(b),
-        ast::ExprKind::Call(_, args) => args.iter().any(|a| has_bare_number(&a.value.expr)),
+        ExprKind::Number(_) => e.dim.is_none(),
+        ExprKind::Neg(a) => has_free_number(a),
+        ExprKind::Pow(a, _) => has_free_number(a),
+        ExprKind::Binary(_, a, b) => has_free_number(a) || has_free_number(b),
+        ExprKind::Call(_, args) => args.iter().any(has_free_number),
         _ => false,
     }
 }

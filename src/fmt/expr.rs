@@ -138,3 +138,60 @@ pub fn string_lit(s: &str) -> String {
     out.push('"');
     out
 }
+
+/// A call broken one argument per line, for calls that do not fit on one
+/// line: `name(\n    arg,\n    ...\n)` at `indent` levels (4 spaces each).
+/// Arguments that still do not fit are broken the same way. `None` if `e` is
+/// not a call with arguments.
+pub fn broken_call(e: &Expr, indent: usize) -> Option<String> {
+    let ExprKind::Call(c, args) = &e.kind else { return None };
+    if args.is_empty() {
+        return None;
+    }
+    let pad = "    ".repeat(indent + 1);
+    let mut s = format!("{}(\n", c.name);
+    for a in args {
+        let head = match &a.name {
+            Some(n) => format!("{} = ", n.name),
+            None => String::new(),
+        };
+        let one = format!("{head}{}", value(&a.value));
+        let text = if pad.len() + one.len() + 1 > super::WIDTH && a.value.at.is_none() && a.value.with.is_empty() {
+            match broken_call(&a.value.expr, indent + 1) {
+                Some(b) => format!("{head}{b}"),
+                None => one,
+            }
+        } else {
+            one
+        };
+        s.push_str(&format!("{pad}{text},\n"));
+    }
+    s.push_str(&"    ".repeat(indent));
+    s.push(')');
+    Some(s)
+}
+
+/// A value broken at its call (or at the call of its last `with` override)
+/// when it does not fit on one line.
+pub fn broken_value(v: &Value, indent: usize) -> Option<String> {
+    if let Some(last) = v.with.last() {
+        let b = broken_call(&last.value, indent)?;
+        let mut s = expr(&v.expr);
+        if let Some((k, e)) = &v.at {
+            s.push_str(&format!(" at {} = {}", k.name, expr(e)));
+        }
+        let others: Vec<String> = v.with[..v.with.len() - 1]
+            .iter()
+            .map(|o| format!("{} = {}", o.path.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join("."), expr(&o.value)))
+            .collect();
+        let path = last.path.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(".");
+        let mut parts = others;
+        parts.push(format!("{path} = {b}"));
+        s.push_str(&format!(" with {}", parts.join(", ")));
+        return Some(s);
+    }
+    if v.at.is_some() {
+        return None;
+    }
+    broken_call(&v.expr, indent)
+}

@@ -211,7 +211,11 @@ impl Printer<'_> {
                 match &n.body {
                     NetworkBody::Expr(e) => {
                         let body = expr::expr(e);
-                        self.signature(&head, &n.params, &format!(" = {body};"), &format!(" =\n    {body};"));
+                        let long_tail = match expr::broken_call(e, self.indent) {
+                            Some(b) => format!(" = {b};"),
+                            None => format!(" =\n    {body};"),
+                        };
+                        self.signature(&head, &n.params, &format!(" = {body};"), &long_tail);
                     }
                     NetworkBody::Netlist(nl) => {
                         let tail = format!(" between {}, {} {{", nl.terminals[0].name, nl.terminals[1].name);
@@ -277,12 +281,8 @@ impl Printer<'_> {
             return;
         }
         if !has_docs && pad + sig.len() <= WIDTH {
-            for (i, l) in format!("{sig}{long_tail}").lines().enumerate() {
-                if i == 0 {
-                    self.line(l);
-                } else {
-                    self.line(l);
-                }
+            for l in format!("{sig}{long_tail}").lines() {
+                self.line(l);
             }
             return;
         }
@@ -339,6 +339,9 @@ impl Printer<'_> {
                     }
                     self.indent -= 1;
                     self.line(&format!("{close}{};", expr::value_suffix(&f.value)));
+                } else if let Some(b) = expr::broken_value(&f.value, self.indent) {
+                    self.pad();
+                    self.out.push_str(&format!("{} = {b};\n", f.key.name));
                 } else {
                     self.line(&one);
                 }

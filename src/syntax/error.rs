@@ -41,7 +41,7 @@ pub fn describe_rule(rule: Rule) -> Option<&'static str> {
         Rule::block_item | Rule::block_kind => "an item (`network`, `target`, `gear`, ...)",
         Rule::params => "parameters",
         Rule::param => "a parameter",
-        Rule::type_expr | Rule::type_factor => "a quantity kind or unit",
+        Rule::type_expr | Rule::type_factor | Rule::type_one => "a quantity kind or unit",
         Rule::type_op => "`*` or `/`",
         Rule::target_kind => "`admittance` or `impedance`",
         Rule::netlist => "`between`",
@@ -103,7 +103,8 @@ pub fn syntax_error(file: FileId, text: &str, offset: usize, err: &Error<Rule>) 
             }
             for tok in attempts.expected_tokens() {
                 let t = tok.to_string();
-                if t == "BUILTIN_RULE" || t.trim().is_empty() || t.starts_with("//") || t.starts_with("/*") {
+                let noise = t == "BUILTIN_RULE" || t.trim().is_empty() || t == "\u{FEFF}" || t.starts_with("//") || t.starts_with("/*");
+                if noise || is_char_range(&t) || t == "_" {
                     continue;
                 }
                 expected.push(describe_token(&t));

@@ -95,7 +95,7 @@ impl fmt::Display for Dim {
     /// Prints SI base units, e.g. `kg·m/s²`, or `1` when dimensionless.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.is_one() {
-            return f.write_str("1 (dimensionless)");
+            return f.write_str("1");
         }
         let mut num = Vec::new();
         let mut den = Vec::new();
@@ -125,6 +125,9 @@ fn power(sym: &str, e: i8) -> String {
 
 /// A dimension with its common name, for messages: "stiffness (kg/s^2)".
 pub fn describe(dim: Dim) -> String {
+    if dim.is_one() {
+        return "dimensionless".to_string();
+    }
     match kinds::KINDS.iter().find(|k| k.dim == dim && k.primary) {
         Some(k) => format!("{} ({dim})", k.name.replace('_', " ")),
         None => dim.to_string(),
@@ -212,6 +215,7 @@ mod tests {
         assert_eq!(Dim::STIFFNESS.to_string(), "kg/s^2");
         assert_eq!(Dim::FORCE.to_string(), "kg·m/s^2");
         assert_eq!(describe(Dim::MASS), "mass (kg)");
-        assert_eq!(Dim::ONE.to_string(), "1 (dimensionless)");
+        assert_eq!(Dim::ONE.to_string(), "1");
+        assert_eq!(describe(Dim::ONE), "dimensionless");
     }
 }
