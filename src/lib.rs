@@ -92,7 +92,12 @@ pub const EXPR_ITEM: &str = "expr";
 /// Compiles a command-line expression as an item named [`EXPR_ITEM`], in the
 /// scope of `context` (a file) or, without one, of `std::layouts` and
 /// `std::struts`.
-pub fn compile_expr(expr: &str, context: Option<PathBuf>, mode: ExprMode, sets: &[String]) -> Compilation {
+pub fn compile_expr(
+    expr: &str,
+    context: Option<PathBuf>,
+    mode: ExprMode,
+    sets: &[String],
+) -> Compilation {
     let roots = match context {
         Some(p) => vec![RootSource::Path(p)],
         None => vec![RootSource::Text {
@@ -103,7 +108,8 @@ pub fn compile_expr(expr: &str, context: Option<PathBuf>, mode: ExprMode, sets: 
     };
     let mut sources = SourceMap::new();
     let mut sink = Sink::new();
-    let (mut loaded, root_ids) = resolve::load(&mut sources, &roots, LoadOptions::default(), &mut sink);
+    let (mut loaded, root_ids) =
+        resolve::load(&mut sources, &roots, LoadOptions::default(), &mut sink);
     // `--set` values become constants in the expression's scope.
     match cli::parse_sets(&mut sources, sets) {
         Ok(assignments) => {
@@ -179,8 +185,10 @@ fn looks_like_network(e: &ast::Expr) -> bool {
     match &e.kind {
         ast::ExprKind::Binary(ast::BinOp::Parallel | ast::BinOp::Series, _, _) => true,
         ast::ExprKind::Call(c, _) => {
-            matches!(c.name.as_str(), "spring" | "damper" | "inerter" | "lever" | "orifice" | "gas_spring")
-                || c.name.chars().next().is_some_and(char::is_uppercase)
+            matches!(
+                c.name.as_str(),
+                "spring" | "damper" | "inerter" | "lever" | "orifice" | "gas_spring"
+            ) || c.name.chars().next().is_some_and(char::is_uppercase)
         }
         ast::ExprKind::Paren(inner) => looks_like_network(inner),
         _ => false,

@@ -208,10 +208,9 @@ impl<'a> Files<'a> for SourceMap {
 
     fn line_range(&'a self, id: FileId, line_index: usize) -> Result<Range<usize>, files::Error> {
         let f = self.get(id).ok_or(files::Error::FileMissing)?;
-        f.line_range(line_index)
-            .ok_or(files::Error::LineTooLarge {
-                given: line_index,
-                max: f.line_starts.len().saturating_sub(1),
-            })
+        f.line_range(line_index).ok_or(files::Error::LineTooLarge {
+            given: line_index,
+            max: f.line_starts.len().saturating_sub(1),
+        })
     }
 }

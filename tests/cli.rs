@@ -38,8 +38,16 @@ fn spring_with_a_mass_is_an_error_with_position_and_help() {
 
 #[test]
 fn json_diagnostics_parse_and_carry_positions() {
-    let p = temp_file("json.lgn", "network N = spring(5 kg);\nnetwork M = damper(1 N/m);\n");
-    let (code, out, _) = lgnc(&["check", "--message-format", "json", p.to_str().expect("utf-8")]);
+    let p = temp_file(
+        "json.lgn",
+        "network N = spring(5 kg);\nnetwork M = damper(1 N/m);\n",
+    );
+    let (code, out, _) = lgnc(&[
+        "check",
+        "--message-format",
+        "json",
+        p.to_str().expect("utf-8"),
+    ]);
     assert_eq!(code, 1);
     let v: serde_json::Value = serde_json::from_str(&out).expect("one JSON document");
     let diags = v["diagnostics"].as_array().expect("array");
@@ -56,7 +64,13 @@ fn json_diagnostics_parse_and_carry_positions() {
 
 #[test]
 fn clean_files_exit_zero_and_json_is_empty() {
-    let (code, out, _) = lgnc(&["check", "--message-format", "json", "stdlib/layouts.lgn", "examples/layouts.lgn"]);
+    let (code, out, _) = lgnc(&[
+        "check",
+        "--message-format",
+        "json",
+        "stdlib/layouts.lgn",
+        "examples/layouts.lgn",
+    ]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
     assert_eq!(v["diagnostics"].as_array().map(Vec::len), Some(0));
@@ -72,9 +86,23 @@ fn missing_files_and_bad_usage_exit_two() {
 
 #[test]
 fn expressions_check_as_targets_or_networks() {
-    assert_eq!(lgnc(&["check", "--expr", "(s + 1)*(s + 3) / (s*(s + 2))"]).0, 0);
-    assert_eq!(lgnc(&["check", "--expr", "spring(1e5 N/m) || damper(2e3 N*s/m)"]).0, 0);
-    assert_eq!(lgnc(&["check", "--expr", "L6_2(c1 = 411 N*s/m, c2 = 7.631e4 N*s/m, b1 = 4963 kg)"]).0, 0);
+    assert_eq!(
+        lgnc(&["check", "--expr", "(s + 1)*(s + 3) / (s*(s + 2))"]).0,
+        0
+    );
+    assert_eq!(
+        lgnc(&["check", "--expr", "spring(1e5 N/m) || damper(2e3 N*s/m)"]).0,
+        0
+    );
+    assert_eq!(
+        lgnc(&[
+            "check",
+            "--expr",
+            "L6_2(c1 = 411 N*s/m, c2 = 7.631e4 N*s/m, b1 = 4963 kg)"
+        ])
+        .0,
+        0
+    );
     let (code, _, err) = lgnc(&["check", "--expr", "spring(5 kg)"]);
     assert_eq!(code, 1);
     assert!(err.contains("<expr>:1:8"), "{err}");
@@ -85,8 +113,23 @@ fn expressions_check_as_targets_or_networks() {
 
 #[test]
 fn set_gives_values_to_free_names() {
-    assert_eq!(lgnc(&["check", "--expr", "(s + a) / (s + b)", "--set", "a=1,b=2"]).0, 0);
-    assert_eq!(lgnc(&["check", "--expr", "spring(k1) || damper(c1)", "--set", "k1=1.5e6N/m", "--set", "c1=411"]).0, 0);
+    assert_eq!(
+        lgnc(&["check", "--expr", "(s + a) / (s + b)", "--set", "a=1,b=2"]).0,
+        0
+    );
+    assert_eq!(
+        lgnc(&[
+            "check",
+            "--expr",
+            "spring(k1) || damper(c1)",
+            "--set",
+            "k1=1.5e6N/m",
+            "--set",
+            "c1=411"
+        ])
+        .0,
+        0
+    );
     let (code, _, err) = lgnc(&["check", "--expr", "spring(k1)", "--set", "k1=3kg"]);
     assert_eq!(code, 1);
     assert!(err.contains("E0200"), "{err}");
@@ -95,9 +138,17 @@ fn set_gives_values_to_free_names() {
 
 #[test]
 fn fmt_check_passes_on_shipped_files_and_flags_changes() {
-    let (code, _, err) = lgnc(&["fmt", "--check", "stdlib/layouts.lgn", "examples/bridge.lgn"]);
+    let (code, _, err) = lgnc(&[
+        "fmt",
+        "--check",
+        "stdlib/layouts.lgn",
+        "examples/bridge.lgn",
+    ]);
     assert_eq!(code, 0, "{err}");
-    let p = temp_file("ugly.lgn", "network   N=spring( 1 N/m )||damper(2 N*s/m);\n");
+    let p = temp_file(
+        "ugly.lgn",
+        "network   N=spring( 1 N/m )||damper(2 N*s/m);\n",
+    );
     let (code, out, _) = lgnc(&["fmt", "--check", p.to_str().expect("utf-8")]);
     assert_eq!(code, 1);
     assert!(out.contains("ugly.lgn"));
@@ -115,5 +166,7 @@ fn explain_describes_codes() {
     let (code, out, _) = lgnc(&["explain"]);
     assert_eq!(code, 0);
     assert!(out.lines().count() >= 20);
-    assert!(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/diag/codes.rs").exists());
+    assert!(Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("src/diag/codes.rs")
+        .exists());
 }

@@ -7,7 +7,11 @@ use std::path::{Path, PathBuf};
 use lgnc::model::{ItemDef, ItemKindName};
 
 fn lgn_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir).expect("directory exists").flatten().map(|e| e.path()).collect();
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("directory exists")
+        .flatten()
+        .map(|e| e.path())
+        .collect();
     entries.sort();
     for p in entries {
         if p.is_dir() {
@@ -23,7 +27,11 @@ fn shipped() -> Vec<PathBuf> {
     let mut files = Vec::new();
     lgn_files(&root.join("stdlib"), &mut files);
     lgn_files(&root.join("examples"), &mut files);
-    assert!(files.len() >= 10, "found only {} shipped files", files.len());
+    assert!(
+        files.len() >= 10,
+        "found only {} shipped files",
+        files.len()
+    );
     files
 }
 
@@ -31,8 +39,13 @@ fn shipped() -> Vec<PathBuf> {
 fn shipped_files_check_clean() {
     for f in shipped() {
         let c = lgnc::compile_paths(std::slice::from_ref(&f));
-        let text = lgnc::diag::render_human(&c.diagnostics, &c.sources, lgnc::diag::RenderStyle::Plain);
-        assert!(c.diagnostics.is_empty(), "{} has diagnostics:\n{text}", f.display());
+        let text =
+            lgnc::diag::render_human(&c.diagnostics, &c.sources, lgnc::diag::RenderStyle::Plain);
+        assert!(
+            c.diagnostics.is_empty(),
+            "{} has diagnostics:\n{text}",
+            f.display()
+        );
     }
 }
 
@@ -49,7 +62,10 @@ fn root_item(file: &str, name: &str) -> (lgnc::Compilation, lgnc::model::ItemId)
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
     let c = lgnc::compile_paths(&[path]);
     assert!(c.diagnostics.is_empty());
-    let id = c.model.find(name).unwrap_or_else(|| panic!("{file} has no item {name}"));
+    let id = c
+        .model
+        .find(name)
+        .unwrap_or_else(|| panic!("{file} has no item {name}"));
     (c, id)
 }
 
@@ -81,14 +97,18 @@ fn layouts_have_the_thesis_names_and_parameters() {
 
 #[test]
 fn cases_match_table_3_18() {
-    let tables = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/thesis-tables.toml"));
+    let tables = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/thesis-tables.toml"),
+    );
     let Ok(tables) = tables else {
         eprintln!("SKIPPED: ../shared/reference/thesis-tables.toml not found");
         return;
     };
     for case in 1..=6 {
         let (c, id) = root_item("stdlib/cases.lgn", &format!("case{case}"));
-        let ItemDef::Landing(l) = &c.model.item(id).def else { panic!("case{case} is not a landing case") };
+        let ItemDef::Landing(l) = &c.model.item(id).def else {
+            panic!("case{case} is not a landing case")
+        };
         let row = reference_row(&tables, case);
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
         assert!(close(l.mass_kg, row[0]), "case{case} mass");
@@ -112,13 +132,20 @@ fn reference_row(text: &str, case: usize) -> [f64; 4] {
         let end = rest.find([',', ' ', '}']).unwrap_or(rest.len());
         rest[..end].parse().expect("number")
     };
-    [field("mass"), field("forward_velocity"), field("vertical_velocity"), field("theta_deg")]
+    [
+        field("mass"),
+        field("forward_velocity"),
+        field("vertical_velocity"),
+        field("theta_deg"),
+    ]
 }
 
 #[test]
 fn a220_gears_follow_tables_3_2_and_3_7() {
     let (c, id) = root_item("stdlib/a220_300.lgn", "mlg");
-    let ItemDef::Gear(g) = &c.model.item(id).def else { panic!("mlg is a gear") };
+    let ItemDef::Gear(g) = &c.model.item(id).def else {
+        panic!("mlg is a gear")
+    };
     assert_eq!(g.attach_m[0], 18.74);
     assert_eq!(g.attach_m[1], 3.36);
     assert!(g.mirror);

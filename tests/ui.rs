@@ -9,7 +9,9 @@ use std::path::{Path, PathBuf};
 use lgnc::diag::{render_human, to_json, RenderStyle};
 
 fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(rd) = std::fs::read_dir(dir) else { return };
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
     let mut entries: Vec<PathBuf> = rd.flatten().map(|e| e.path()).collect();
     entries.sort();
     for p in entries {
@@ -29,7 +31,12 @@ fn diff(expected: &str, actual: &str) -> String {
         match (e.get(i), a.get(i)) {
             (Some(x), Some(y)) if x == y => {}
             (x, y) => {
-                out.push_str(&format!("line {}:\n  - {}\n  + {}\n", i + 1, x.unwrap_or(&"<none>"), y.unwrap_or(&"<none>")));
+                out.push_str(&format!(
+                    "line {}:\n  - {}\n  + {}\n",
+                    i + 1,
+                    x.unwrap_or(&"<none>"),
+                    y.unwrap_or(&"<none>")
+                ));
             }
         }
     }
@@ -51,7 +58,9 @@ fn main() {
         }
         let c = lgnc::compile_paths(std::slice::from_ref(file));
         let human = render_human(&c.diagnostics, &c.sources, RenderStyle::Plain);
-        let json = serde_json::to_string_pretty(&to_json(&c.diagnostics, &c.sources)).expect("serialisable") + "\n";
+        let json = serde_json::to_string_pretty(&to_json(&c.diagnostics, &c.sources))
+            .expect("serialisable")
+            + "\n";
         let stderr_path = file.with_extension("stderr");
         let json_path = file.with_extension("json");
         if bless {
@@ -65,8 +74,15 @@ fn main() {
         for (path, actual) in [(&stderr_path, &human), (&json_path, &json)] {
             match std::fs::read_to_string(path) {
                 Ok(expected) if expected == *actual => {}
-                Ok(expected) => problems.push(format!("{} differs:\n{}", path.display(), diff(&expected, actual))),
-                Err(_) => problems.push(format!("{} is missing (run with LGNC_BLESS=1)", path.display())),
+                Ok(expected) => problems.push(format!(
+                    "{} differs:\n{}",
+                    path.display(),
+                    diff(&expected, actual)
+                )),
+                Err(_) => problems.push(format!(
+                    "{} is missing (run with LGNC_BLESS=1)",
+                    path.display()
+                )),
             }
         }
         if problems.is_empty() {

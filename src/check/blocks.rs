@@ -18,7 +18,9 @@ impl Checker<'_> {
         let path = loaded.dir.join(&lit.value);
         let root = loaded.allowed_root.clone();
         let stdlib = crate::resolve::stdlib_dir();
-        if let Err(d) = crate::resolve::check_inside(&path, Some(&root), stdlib.as_deref(), lit.span) {
+        if let Err(d) =
+            crate::resolve::check_inside(&path, Some(&root), stdlib.as_deref(), lit.span)
+        {
             self.report(*d);
             return None;
         }
@@ -33,14 +35,24 @@ impl Checker<'_> {
             }
             Err(e) => {
                 self.report(
-                    Diagnostic::error("E0500", "cannot read file", lit.span, format!("cannot read `{}`", lit.value)).with_note(e.to_string()),
+                    Diagnostic::error(
+                        "E0500",
+                        "cannot read file",
+                        lit.span,
+                        format!("cannot read `{}`", lit.value),
+                    )
+                    .with_note(e.to_string()),
                 );
                 None
             }
         }
     }
 
-    fn read_with<T>(&mut self, file: FileId, read: fn(FileId, &str, &mut Sink) -> Option<T>) -> Option<T> {
+    fn read_with<T>(
+        &mut self,
+        file: FileId,
+        read: fn(FileId, &str, &mut Sink) -> Option<T>,
+    ) -> Option<T> {
         let text = self.sources.file(file).text.clone();
         read(file, &text, self.sink)
     }
@@ -55,14 +67,20 @@ impl Checker<'_> {
                 if data.name.is_empty() {
                     data.name = lit.value.clone();
                 }
-                Some(TyreDef { data, file: Some(path) })
+                Some(TyreDef {
+                    data,
+                    file: Some(path),
+                })
             }
             ast::PropBody::Block(b) => {
                 let mut f = Fields::new(b, format!("tyre `{}`", p.name.name), p.name.span);
                 let base = match f.take(self, "from") {
                     Some(field) => {
                         let s = self.string_value(&field.value, "`from`")?;
-                        let lit = ast::StringLit { value: s, span: field.value.span };
+                        let lit = ast::StringLit {
+                            value: s,
+                            span: field.value.span,
+                        };
                         let (file, path) = self.property_file(id, &lit)?;
                         Some((self.read_with(file, adams::read_tyre)?, path))
                     }
@@ -74,8 +92,17 @@ impl Checker<'_> {
                 };
                 let inline = file.is_none();
                 let mut ok = true;
-                let mut num = |c: &mut Self, f: &mut Fields<'_>, key: &'static str, dim: Dim, slot: &mut f64, example: &str| {
-                    let field = if inline { f.require(c, key, example) } else { f.take(c, key) };
+                let mut num = |c: &mut Self,
+                               f: &mut Fields<'_>,
+                               key: &'static str,
+                               dim: Dim,
+                               slot: &mut f64,
+                               example: &str| {
+                    let field = if inline {
+                        f.require(c, key, example)
+                    } else {
+                        f.take(c, key)
+                    };
                     if let Some(field) = field {
                         match c.bounded(&field.value, dim, &format!("`{key}`"), module, 0.0, None) {
                             Some(v) => *slot = v,
@@ -85,13 +112,38 @@ impl Checker<'_> {
                         ok = false;
                     }
                 };
-                num(self, &mut f, "unloaded_radius", Dim::LENGTH, &mut t.unloaded_radius_m, "0.5334 m");
-                num(self, &mut f, "width", Dim::LENGTH, &mut t.width_m, "0.381 m");
-                num(self, &mut f, "vertical_damping", Dim::DAMPING, &mut t.vertical_damping_n_s_per_m, "1557 N*s/m");
+                num(
+                    self,
+                    &mut f,
+                    "unloaded_radius",
+                    Dim::LENGTH,
+                    &mut t.unloaded_radius_m,
+                    "0.5334 m",
+                );
+                num(
+                    self,
+                    &mut f,
+                    "width",
+                    Dim::LENGTH,
+                    &mut t.width_m,
+                    "0.381 m",
+                );
+                num(
+                    self,
+                    &mut f,
+                    "vertical_damping",
+                    Dim::DAMPING,
+                    &mut t.vertical_damping_n_s_per_m,
+                    "1557 N*s/m",
+                );
                 num(self, &mut f, "cslip", Dim::FORCE, &mut t.cslip_n, "77755 N");
                 num(self, &mut f, "umax", Dim::ONE, &mut t.umax, "0.8");
                 num(self, &mut f, "umin", Dim::ONE, &mut t.umin, "0.2");
-                let mut opt = |c: &mut Self, f: &mut Fields<'_>, key: &'static str, dim: Dim, slot: &mut f64| {
+                let mut opt = |c: &mut Self,
+                               f: &mut Fields<'_>,
+                               key: &'static str,
+                               dim: Dim,
+                               slot: &mut f64| {
                     if let Some(field) = f.take(c, key) {
                         match c.bounded(&field.value, dim, &format!("`{key}`"), module, 0.0, None) {
                             Some(v) => *slot = v,
@@ -100,15 +152,44 @@ impl Checker<'_> {
                     }
                 };
                 opt(self, &mut f, "aspect_ratio", Dim::ONE, &mut t.aspect_ratio);
-                opt(self, &mut f, "relaxation_length", Dim::LENGTH, &mut t.relaxation_length_m);
-                opt(self, &mut f, "rolling_resistance", Dim::ONE, &mut t.rolling_resistance);
+                opt(
+                    self,
+                    &mut f,
+                    "relaxation_length",
+                    Dim::LENGTH,
+                    &mut t.relaxation_length_m,
+                );
+                opt(
+                    self,
+                    &mut f,
+                    "rolling_resistance",
+                    Dim::ONE,
+                    &mut t.rolling_resistance,
+                );
                 opt(self, &mut f, "calpha", Dim::FORCE, &mut t.calpha_n_per_rad);
-                opt(self, &mut f, "rr_defl_factor", Dim::ONE, &mut t.rr_defl_factor);
+                opt(
+                    self,
+                    &mut f,
+                    "rr_defl_factor",
+                    Dim::ONE,
+                    &mut t.rr_defl_factor,
+                );
                 if let Some(field) = f.take(self, "bottoming_radius") {
-                    t.bottoming_radius_m = self.bounded(&field.value, Dim::LENGTH, "`bottoming_radius`", module, 0.0, None);
+                    t.bottoming_radius_m = self.bounded(
+                        &field.value,
+                        Dim::LENGTH,
+                        "`bottoming_radius`",
+                        module,
+                        0.0,
+                        None,
+                    );
                     ok &= t.bottoming_radius_m.is_some();
                 }
-                let curve = if inline { f.require(self, "curve", "[(0 in, 0 lbf), (1 in, 8000 lbf)]") } else { f.take(self, "curve") };
+                let curve = if inline {
+                    f.require(self, "curve", "[(0 in, 0 lbf), (1 in, 8000 lbf)]")
+                } else {
+                    f.take(self, "curve")
+                };
                 if let Some(field) = curve {
                     match self.curve(&field.value, module) {
                         Some(c) => t.air_curve = c,
@@ -120,8 +201,13 @@ impl Checker<'_> {
                 f.finish(self);
                 if t.umin > t.umax {
                     self.report(
-                        Diagnostic::error("E0203", "value out of range", p.name.span, "`umin` exceeds `umax`")
-                            .with_note(format!("umin = {}, umax = {}", t.umin, t.umax)),
+                        Diagnostic::error(
+                            "E0203",
+                            "value out of range",
+                            p.name.span,
+                            "`umin` exceeds `umax`",
+                        )
+                        .with_note(format!("umin = {}, umax = {}", t.umin, t.umax)),
                     );
                     ok = false;
                 }
@@ -133,7 +219,12 @@ impl Checker<'_> {
     /// `[(pen, force), ...]` with increasing penetration.
     fn curve(&mut self, v: &ast::Value, module: ModuleId) -> Option<Vec<(f64, f64)>> {
         let ast::ExprKind::List(items) = &v.expr.kind else {
-            self.report(Diagnostic::error("E0122", "invalid value", v.span, "`curve` must be a list of (penetration, force) pairs"));
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                v.span,
+                "`curve` must be a list of (penetration, force) pairs",
+            ));
             return None;
         };
         let mut out: Vec<(f64, f64)> = Vec::new();
@@ -142,11 +233,19 @@ impl Checker<'_> {
             let parts = match &it.expr.kind {
                 ast::ExprKind::Tuple(p) if p.len() == 2 => p,
                 _ => {
-                    self.report(Diagnostic::error("E0122", "invalid value", it.span, "a curve point is (penetration, force)"));
+                    self.report(Diagnostic::error(
+                        "E0122",
+                        "invalid value",
+                        it.span,
+                        "a curve point is (penetration, force)",
+                    ));
                     return None;
                 }
             };
-            let scope = Scope { module, ctx: Ctx::Const };
+            let scope = Scope {
+                module,
+                ctx: Ctx::Const,
+            };
             let value = |c: &mut Self, e: &ast::Expr, dim: Dim, what: &str| {
                 let x = c.expr(e, &scope)?;
                 c.expect_dim(&x, dim, what, Span::DETACHED)?;
@@ -158,8 +257,13 @@ impl Checker<'_> {
             if let Some(&(last, _)) = out.last() {
                 if pen <= last {
                     self.report(
-                        Diagnostic::error("E0203", "value out of range", it.span, "penetrations must increase along the curve")
-                            .with_note(format!("{pen} m follows {last} m")),
+                        Diagnostic::error(
+                            "E0203",
+                            "value out of range",
+                            it.span,
+                            "penetrations must increase along the curve",
+                        )
+                        .with_note(format!("{pen} m follows {last} m")),
                     );
                     return None;
                 }
@@ -167,7 +271,12 @@ impl Checker<'_> {
             out.push((pen, force));
         }
         if out.len() < 2 {
-            self.report(Diagnostic::error("E0122", "invalid value", v.span, "`curve` needs at least two points"));
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                v.span,
+                "`curve` needs at least two points",
+            ));
             return None;
         }
         Some(out)
@@ -184,7 +293,9 @@ impl Checker<'_> {
             }
             ast::PropBody::Block(b) => {
                 let mut f = Fields::new(b, format!("road `{}`", p.name.name), p.name.span);
-                let mu = f.require(self, "mu", "1.0").and_then(|x| self.bounded(&x.value, Dim::ONE, "`mu`", module, 0.0, None));
+                let mu = f
+                    .require(self, "mu", "1.0")
+                    .and_then(|x| self.bounded(&x.value, Dim::ONE, "`mu`", module, 0.0, None));
                 let z = match f.take(self, "height") {
                     Some(x) => self.quantity_value(&x.value, Dim::LENGTH, "`height`", module),
                     None => Some(0.0),
@@ -198,30 +309,69 @@ impl Checker<'_> {
     /// Checks a gear item.
     pub fn gear(&mut self, b: &ast::BlockItem, module: ModuleId) -> Option<GearDef> {
         let mut f = Fields::new(&b.body, format!("gear `{}`", b.name.name), b.name.span);
-        let attach = f.require(self, "attach", "(18.74 m, 3.36 m)").and_then(|x| self.point(&x.value, "`attach`", module, true));
+        let attach = f
+            .require(self, "attach", "(18.74 m, 3.36 m)")
+            .and_then(|x| self.point(&x.value, "`attach`", module, true));
         let mirror = match f.take(self, "mirror") {
             Some(x) => self.bool_value(&x.value, "`mirror`"),
             None => Some(false),
         };
-        let stroke = f
-            .require(self, "stroke", "0.5 m")
-            .and_then(|x| self.bounded(&x.value, Dim::LENGTH, "`stroke`", module, f64::MIN_POSITIVE, None));
+        let stroke = f.require(self, "stroke", "0.5 m").and_then(|x| {
+            self.bounded(
+                &x.value,
+                Dim::LENGTH,
+                "`stroke`",
+                module,
+                f64::MIN_POSITIVE,
+                None,
+            )
+        });
         let stiff = f
             .require(self, "attachment_stiffness", "1e5 N*m/deg")
-            .and_then(|x| self.bounded(&x.value, Dim::ROTATIONAL_STIFFNESS, "`attachment_stiffness`", module, 0.0, None));
+            .and_then(|x| {
+                self.bounded(
+                    &x.value,
+                    Dim::ROTATIONAL_STIFFNESS,
+                    "`attachment_stiffness`",
+                    module,
+                    0.0,
+                    None,
+                )
+            });
         let wheel_inertia = f
             .require(self, "wheel_inertia", "14.72 kg*m^2")
-            .and_then(|x| self.bounded(&x.value, Dim::INERTIA, "`wheel_inertia`", module, 0.0, None));
+            .and_then(|x| {
+                self.bounded(&x.value, Dim::INERTIA, "`wheel_inertia`", module, 0.0, None)
+            });
         let wheel_mass = f
             .require(self, "wheel_mass", "126.9 kg")
             .and_then(|x| self.bounded(&x.value, Dim::MASS, "`wheel_mass`", module, 0.0, None));
-        let masses = self.triple_block(&mut f, "masses", ["body", "piston", "axle"], Dim::MASS, module, true);
-        let lengths = self.triple_block(&mut f, "lengths", ["body", "piston", "axle"], Dim::LENGTH, module, false);
-        let tyres = f.require(self, "tyres", "[mlg at y = 3.81 m, mlg at y = 2.92 m]").and_then(|x| self.tyre_list(&x.value, module));
+        let masses = self.triple_block(
+            &mut f,
+            "masses",
+            ["body", "piston", "axle"],
+            Dim::MASS,
+            module,
+            true,
+        );
+        let lengths = self.triple_block(
+            &mut f,
+            "lengths",
+            ["body", "piston", "axle"],
+            Dim::LENGTH,
+            module,
+            false,
+        );
+        let tyres = f
+            .require(self, "tyres", "[mlg at y = 3.81 m, mlg at y = 2.92 m]")
+            .and_then(|x| self.tyre_list(&x.value, module));
         let strut_field = f.require(self, "strut", "oleo(F0 = 10805 N, C0 = 25294 N*s^2/m^2)");
         let strut = strut_field.and_then(|x| {
             self.no_clauses(&x.value)?;
-            let scope = Scope { module, ctx: Ctx::Const };
+            let scope = Scope {
+                module,
+                ctx: Ctx::Const,
+            };
             self.net(&x.value.expr, &scope)
         });
         f.finish(self);
@@ -250,26 +400,49 @@ impl Checker<'_> {
     }
 
     /// A sub-block with three named quantities. Outer `None`: error; inner `None`: absent.
-    fn triple_block(&mut self, f: &mut Fields<'_>, kind: &'static str, keys: [&'static str; 3], dim: Dim, module: ModuleId, required: bool) -> Option<Option<[f64; 3]>> {
+    fn triple_block(
+        &mut self,
+        f: &mut Fields<'_>,
+        kind: &'static str,
+        keys: [&'static str; 3],
+        dim: Dim,
+        module: ModuleId,
+        required: bool,
+    ) -> Option<Option<[f64; 3]>> {
         let blocks = f.blocks(kind);
         let Some(first) = blocks.first() else {
             if required {
                 self.report(
-                    Diagnostic::error("E0121", "missing field", f.name_span, format!("{} has no `{kind}` block", f.what))
-                        .with_hint(format!("add `{kind} {{ {} = ...; {} = ...; {} = ...; }}`", keys[0], keys[1], keys[2])),
+                    Diagnostic::error(
+                        "E0121",
+                        "missing field",
+                        f.name_span,
+                        format!("{} has no `{kind}` block", f.what),
+                    )
+                    .with_hint(format!(
+                        "add `{kind} {{ {} = ...; {} = ...; {} = ...; }}`",
+                        keys[0], keys[1], keys[2]
+                    )),
                 );
                 return None;
             }
             return Some(None);
         };
         for extra in blocks.iter().skip(1) {
-            self.report(super::error::duplicate(kind, extra.kind.span, first.kind.span));
+            self.report(super::error::duplicate(
+                kind,
+                extra.kind.span,
+                first.kind.span,
+            ));
         }
         let mut inner = Fields::new(&first.body, format!("`{kind}`"), first.kind.span);
         let mut out = [0.0; 3];
         let mut ok = true;
         for (i, k) in keys.iter().enumerate() {
-            match inner.require(self, k, "...").and_then(|x| self.bounded(&x.value, dim, &format!("`{k}`"), module, 0.0, None)) {
+            match inner
+                .require(self, k, "...")
+                .and_then(|x| self.bounded(&x.value, dim, &format!("`{k}`"), module, 0.0, None))
+            {
                 Some(v) => out[i] = v,
                 None => ok = false,
             }
@@ -282,7 +455,12 @@ impl Checker<'_> {
     fn tyre_list(&mut self, v: &ast::Value, module: ModuleId) -> Option<Vec<TyrePlacement>> {
         self.no_clauses(v)?;
         let ast::ExprKind::List(items) = &v.expr.kind else {
-            self.report(Diagnostic::error("E0122", "invalid value", v.span, "`tyres` must be a list such as [mlg at y = 3.81 m]"));
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                v.span,
+                "`tyres` must be a list such as [mlg at y = 3.81 m]",
+            ));
             return None;
         };
         let mut out = Vec::new();
@@ -290,38 +468,68 @@ impl Checker<'_> {
         for it in items {
             let Some((key, at)) = &it.at else {
                 self.report(
-                    Diagnostic::error("E0122", "invalid value", it.span, "each tyre needs a lateral position")
-                        .with_hint("write `tyre_name at y = 3.81 m`"),
+                    Diagnostic::error(
+                        "E0122",
+                        "invalid value",
+                        it.span,
+                        "each tyre needs a lateral position",
+                    )
+                    .with_hint("write `tyre_name at y = 3.81 m`"),
                 );
                 ok = false;
                 continue;
             };
             if key.name != "y" {
-                self.report(Diagnostic::error("E0120", "unknown field", key.span, format!("tyres are placed `at y = ...`, not `at {} = ...`", key.name)));
+                self.report(Diagnostic::error(
+                    "E0120",
+                    "unknown field",
+                    key.span,
+                    format!("tyres are placed `at y = ...`, not `at {} = ...`", key.name),
+                ));
                 ok = false;
                 continue;
             }
             let ast::ExprKind::Path(segs) = &it.expr.kind else {
-                self.report(Diagnostic::error("E0122", "invalid value", it.expr.span, "expected a tyre name"));
+                self.report(Diagnostic::error(
+                    "E0122",
+                    "invalid value",
+                    it.expr.span,
+                    "expected a tyre name",
+                ));
                 ok = false;
                 continue;
             };
-            let Some(tyre) = segs.first().and_then(|s| self.item_ref(s, ItemKindName::Tyre, module)) else {
+            let Some(tyre) = segs
+                .first()
+                .and_then(|s| self.item_ref(s, ItemKindName::Tyre, module))
+            else {
                 ok = false;
                 continue;
             };
-            let scope = Scope { module, ctx: Ctx::Const };
+            let scope = Scope {
+                module,
+                ctx: Ctx::Const,
+            };
             let y = self.expr(at, &scope).and_then(|e| {
                 self.expect_dim(&e, Dim::LENGTH, "a tyre position", Span::DETACHED)?;
                 self.constant(&e)
             });
             match y {
-                Some(y_m) => out.push(TyrePlacement { tyre, y_m, span: it.span }),
+                Some(y_m) => out.push(TyrePlacement {
+                    tyre,
+                    y_m,
+                    span: it.span,
+                }),
                 None => ok = false,
             }
         }
         if out.is_empty() && ok {
-            self.report(Diagnostic::error("E0122", "invalid value", v.span, "a gear needs at least one tyre"));
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                v.span,
+                "a gear needs at least one tyre",
+            ));
             return None;
         }
         ok.then_some(out)
@@ -330,14 +538,21 @@ impl Checker<'_> {
     /// Checks an aircraft item.
     pub fn aircraft(&mut self, b: &ast::BlockItem, module: ModuleId) -> Option<AircraftDef> {
         let mut f = Fields::new(&b.body, format!("aircraft `{}`", b.name.name), b.name.span);
-        let airframe = f.require(self, "airframe", "a220_300_airframe").and_then(|x| {
-            let w = self.word(&x.value, "`airframe`")?;
-            self.item_ref(w, ItemKindName::Airframe, module)
-        });
+        let airframe = f
+            .require(self, "airframe", "a220_300_airframe")
+            .and_then(|x| {
+                let w = self.word(&x.value, "`airframe`")?;
+                self.item_ref(w, ItemKindName::Airframe, module)
+            });
         let gears = f.require(self, "gears", "[nlg, mlg]").and_then(|x| {
             self.no_clauses(&x.value)?;
             let ast::ExprKind::List(items) = &x.value.expr.kind else {
-                self.report(Diagnostic::error("E0122", "invalid value", x.value.span, "`gears` must be a list of gear names"));
+                self.report(Diagnostic::error(
+                    "E0122",
+                    "invalid value",
+                    x.value.span,
+                    "`gears` must be a list of gear names",
+                ));
                 return None;
             };
             let mut out = Vec::new();
@@ -350,7 +565,8 @@ impl Checker<'_> {
         let road = match f.take(self, "road") {
             Some(x) => {
                 let w = self.word(&x.value, "`road`");
-                w.and_then(|w| self.item_ref(w, ItemKindName::Road, module)).map(Some)
+                w.and_then(|w| self.item_ref(w, ItemKindName::Road, module))
+                    .map(Some)
             }
             None => Some(None),
         };
@@ -364,17 +580,31 @@ impl Checker<'_> {
 
     /// Checks a landing case.
     pub fn landing(&mut self, b: &ast::BlockItem, module: ModuleId) -> Option<LandingDef> {
-        let mut f = Fields::new(&b.body, format!("landing case `{}`", b.name.name), b.name.span);
-        let req = |c: &mut Self, f: &mut Fields<'_>, key: &'static str, dim: Dim, ex: &str, min: f64| {
-            f.require(c, key, ex).and_then(|x| c.bounded(&x.value, dim, &format!("`{key}`"), module, min, None))
-        };
-        let mass = req(self, &mut f, "mass", Dim::MASS, "58740 kg", f64::MIN_POSITIVE);
+        let mut f = Fields::new(
+            &b.body,
+            format!("landing case `{}`", b.name.name),
+            b.name.span,
+        );
+        let req =
+            |c: &mut Self, f: &mut Fields<'_>, key: &'static str, dim: Dim, ex: &str, min: f64| {
+                f.require(c, key, ex)
+                    .and_then(|x| c.bounded(&x.value, dim, &format!("`{key}`"), module, min, None))
+            };
+        let mass = req(
+            self,
+            &mut f,
+            "mass",
+            Dim::MASS,
+            "58740 kg",
+            f64::MIN_POSITIVE,
+        );
         let forward = req(self, &mut f, "forward", Dim::VELOCITY, "70 m/s", 0.0);
         let sink = req(self, &mut f, "sink", Dim::VELOCITY, "3.05 m/s", 0.0);
-        let opt = |c: &mut Self, f: &mut Fields<'_>, key: &'static str, dim: Dim| match f.take(c, key) {
-            Some(x) => c.quantity_value(&x.value, dim, &format!("`{key}`"), module),
-            None => Some(0.0),
-        };
+        let opt =
+            |c: &mut Self, f: &mut Fields<'_>, key: &'static str, dim: Dim| match f.take(c, key) {
+                Some(x) => c.quantity_value(&x.value, dim, &format!("`{key}`"), module),
+                None => Some(0.0),
+            };
         let lateral = opt(self, &mut f, "lateral", Dim::VELOCITY);
         let pitch = opt(self, &mut f, "pitch", Dim::ONE);
         let roll = opt(self, &mut f, "roll", Dim::ONE);

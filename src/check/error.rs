@@ -6,9 +6,14 @@ use crate::units::{describe, Dim};
 
 /// E0102: a name defined twice.
 pub fn duplicate(name: &str, span: Span, previous: Span) -> Diagnostic {
-    Diagnostic::error("E0102", "duplicate definition", span, format!("`{name}` is defined again here"))
-        .with_secondary(previous, format!("`{name}` was first defined here"))
-        .with_hint("rename one of them")
+    Diagnostic::error(
+        "E0102",
+        "duplicate definition",
+        span,
+        format!("`{name}` is defined again here"),
+    )
+    .with_secondary(previous, format!("`{name}` was first defined here"))
+    .with_hint("rename one of them")
 }
 
 /// How a possibly unknown dimension reads in a message.
@@ -21,10 +26,18 @@ pub fn dim_text(dim: Option<Dim>) -> String {
 
 /// E0200 for two operands of `op` with different dimensions.
 pub fn mismatch(op: &str, lhs: (Span, Dim), rhs: (Span, Dim)) -> Diagnostic {
-    Diagnostic::error("E0200", "dimension mismatch", rhs.0, format!("this is {}", describe(rhs.1)))
-        .with_secondary(lhs.0, format!("this is {}", describe(lhs.1)))
-        .with_note(format!("both sides of `{op}` must have the same dimension"))
-        .with_hint(format!("convert one side; the left-hand side is in {}", unit_hint(lhs.1)))
+    Diagnostic::error(
+        "E0200",
+        "dimension mismatch",
+        rhs.0,
+        format!("this is {}", describe(rhs.1)),
+    )
+    .with_secondary(lhs.0, format!("this is {}", describe(lhs.1)))
+    .with_note(format!("both sides of `{op}` must have the same dimension"))
+    .with_hint(format!(
+        "convert one side; the left-hand side is in {}",
+        unit_hint(lhs.1)
+    ))
 }
 
 /// E0200 for a value of the wrong dimension where `what` is expected.

@@ -24,7 +24,10 @@ pub(crate) enum Ctx<'a> {
     /// Beam section coordinates (`eta`, `x`, ...).
     Section,
     /// A study's design variables, and its metrics when `metrics` is set.
-    Study { vars: &'a [DesignVar], metrics: bool },
+    Study {
+        vars: &'a [DesignVar],
+        metrics: bool,
+    },
 }
 
 /// Where an expression is checked.
@@ -46,10 +49,21 @@ impl Checker<'_> {
             };
             let default = match &p.default {
                 Some(e) => {
-                    let scope = Scope { module, ctx: Ctx::Const };
+                    let scope = Scope {
+                        module,
+                        ctx: Ctx::Const,
+                    };
                     let checked = self.expr(e, &scope);
                     let v = checked.and_then(|c| {
-                        self.expect_dim(&c, dim, &format!("the default of `{}`", p.names.first().map(|n| n.name.as_str()).unwrap_or("")), p.ty.span)?;
+                        self.expect_dim(
+                            &c,
+                            dim,
+                            &format!(
+                                "the default of `{}`",
+                                p.names.first().map(|n| n.name.as_str()).unwrap_or("")
+                            ),
+                            p.ty.span,
+                        )?;
                         self.constant(&c)
                     });
                     if v.is_none() {
@@ -67,8 +81,13 @@ impl Checker<'_> {
                 }
                 if n.name == "s" {
                     self.report(
-                        Diagnostic::error("E0102", "duplicate definition", n.span, "`s` is the Laplace variable")
-                            .with_hint("choose another parameter name"),
+                        Diagnostic::error(
+                            "E0102",
+                            "duplicate definition",
+                            n.span,
+                            "`s` is the Laplace variable",
+                        )
+                        .with_hint("choose another parameter name"),
                     );
                     ok = false;
                 }
@@ -122,8 +141,13 @@ impl Checker<'_> {
                 },
             };
             let p = if f.divide { -f.power } else { f.power };
-            let Some(d) = base.powi(p).and_then(|b| dim.mul(b)) else {
-                self.report(Diagnostic::error("E0011", "unit power out of range", f.name.span, "the power overflows"));
+            let Some(d) = base.powi(p).and_then(|b| dim.times(b)) else {
+                self.report(Diagnostic::error(
+                    "E0011",
+                    "unit power out of range",
+                    f.name.span,
+                    "the power overflows",
+                ));
                 return None;
             };
             dim = d;
@@ -148,8 +172,13 @@ impl Checker<'_> {
             Some(v) if v.is_finite() => Some(v),
             Some(v) => {
                 self.report(
-                    Diagnostic::error("E0202", "non-finite value", e.span, format!("this evaluates to {v}"))
-                        .with_hint("check for a division by zero or an overflow"),
+                    Diagnostic::error(
+                        "E0202",
+                        "non-finite value",
+                        e.span,
+                        format!("this evaluates to {v}"),
+                    )
+                    .with_hint("check for a division by zero or an overflow"),
                 );
                 None
             }
@@ -188,15 +217,27 @@ impl Checker<'_> {
             ast::ExprKind::Call(callee, args) => self.call(callee, args, span, scope),
             ast::ExprKind::Compare(..) => {
                 self.report(
-                    Diagnostic::error("E0122", "invalid value", span, "a comparison is not a value")
-                        .with_hint("comparisons belong in `subject to` constraints"),
+                    Diagnostic::error(
+                        "E0122",
+                        "invalid value",
+                        span,
+                        "a comparison is not a value",
+                    )
+                    .with_hint("comparisons belong in `subject to` constraints"),
                 );
                 None
             }
             ast::ExprKind::Imaginary(..) => {
                 self.report(
-                    Diagnostic::error("E0122", "invalid value", span, "an imaginary number is not a value here")
-                        .with_hint("imaginary numbers are used only for the poles and zeros of `zpk(...)`"),
+                    Diagnostic::error(
+                        "E0122",
+                        "invalid value",
+                        span,
+                        "an imaginary number is not a value here",
+                    )
+                    .with_hint(
+                        "imaginary numbers are used only for the poles and zeros of `zpk(...)`",
+                    ),
                 );
                 None
             }
@@ -207,28 +248,53 @@ impl Checker<'_> {
                     ast::ExprKind::Tuple(_) => "a tuple",
                     _ => "a list",
                 };
-                self.report(Diagnostic::error("E0122", "invalid value", span, format!("expected a quantity, found {what}")));
+                self.report(Diagnostic::error(
+                    "E0122",
+                    "invalid value",
+                    span,
+                    format!("expected a quantity, found {what}"),
+                ));
                 None
             }
         }
     }
 
     /// A number with an optional unit, converted to SI.
-    pub fn quantity(&mut self, value: f64, unit: Option<&ast::Unit>, scope: &Scope<'_>) -> Option<(f64, Option<Dim>)> {
-        let Some(unit) = unit else { return Some((value, None)) };
-        let factors = unit.factors.iter().map(|f| (f.name.as_str(), f.power, f.divide));
+    pub fn quantity(
+        &mut self,
+        value: f64,
+        unit: Option<&ast::Unit>,
+        scope: &Scope<'_>,
+    ) -> Option<(f64, Option<Dim>)> {
+        let Some(unit) = unit else {
+            return Some((value, None));
+        };
+        let factors = unit
+            .factors
+            .iter()
+            .map(|f| (f.name.as_str(), f.power, f.divide));
         match units::resolve_factors(factors) {
             Ok(scale) => {
                 let v = value * scale.factor;
                 if !v.is_finite() {
-                    self.report(Diagnostic::error("E0003", "invalid number", unit.span, "the value overflows in SI units"));
+                    self.report(Diagnostic::error(
+                        "E0003",
+                        "invalid number",
+                        unit.span,
+                        "the value overflows in SI units",
+                    ));
                     return None;
                 }
                 Some((v, Some(scale.dim)))
             }
             Err(units::UnitError::Unknown(i)) => {
                 let f = &unit.factors[i];
-                let mut d = Diagnostic::error("E0010", "unknown unit", f.span, format!("`{}` is not a unit", f.name));
+                let mut d = Diagnostic::error(
+                    "E0010",
+                    "unknown unit",
+                    f.span,
+                    format!("`{}` is not a unit", f.name),
+                );
                 if self.name_exists(&f.name, scope) {
                     d = d.with_hint(format!(
                         "`{}` is a name; to multiply by it, write `*` with spaces, e.g. `2 * {}`",
@@ -243,7 +309,12 @@ impl Checker<'_> {
                 None
             }
             Err(units::UnitError::Overflow(i)) => {
-                self.report(Diagnostic::error("E0011", "unit power out of range", unit.factors[i].span, "the power overflows"));
+                self.report(Diagnostic::error(
+                    "E0011",
+                    "unit power out of range",
+                    unit.factors[i].span,
+                    "the power overflows",
+                ));
                 None
             }
         }
@@ -259,11 +330,25 @@ impl Checker<'_> {
             || self.model.module(scope.module).lookup(name).is_some()
     }
 
-    fn binary(&mut self, op: ast::BinOp, a: &ast::Expr, b: &ast::Expr, span: Span, scope: &Scope<'_>) -> Option<Expr> {
+    fn binary(
+        &mut self,
+        op: ast::BinOp,
+        a: &ast::Expr,
+        b: &ast::Expr,
+        span: Span,
+        scope: &Scope<'_>,
+    ) -> Option<Expr> {
         if matches!(op, ast::BinOp::Parallel | ast::BinOp::Series) {
             self.report(
-                Diagnostic::error("E0122", "invalid value", span, format!("`{}` joins networks, not quantities", op.symbol()))
-                    .with_hint("a network is expected only where a network belongs, e.g. `strut = ...`"),
+                Diagnostic::error(
+                    "E0122",
+                    "invalid value",
+                    span,
+                    format!("`{}` joins networks, not quantities", op.symbol()),
+                )
+                .with_hint(
+                    "a network is expected only where a network belongs, e.g. `strut = ...`",
+                ),
             );
             return None;
         }
@@ -273,7 +358,11 @@ impl Checker<'_> {
         let (kind, dim) = match op {
             ast::BinOp::Add | ast::BinOp::Sub => {
                 let dim = self.unify(op.symbol(), &x, &y)?;
-                let aop = if op == ast::BinOp::Add { ArithOp::Add } else { ArithOp::Sub };
+                let aop = if op == ast::BinOp::Add {
+                    ArithOp::Add
+                } else {
+                    ArithOp::Sub
+                };
                 (ExprKind::Binary(aop, Box::new(x), Box::new(y)), dim)
             }
             ast::BinOp::Mul | ast::BinOp::Div => {
@@ -281,17 +370,30 @@ impl Checker<'_> {
                     (None, None) => None,
                     (a, b) => {
                         let (a, b) = (a.unwrap_or(Dim::ONE), b.unwrap_or(Dim::ONE));
-                        let d = if op == ast::BinOp::Mul { a.mul(b) } else { a.div(b) };
+                        let d = if op == ast::BinOp::Mul {
+                            a.times(b)
+                        } else {
+                            a.per(b)
+                        };
                         match d {
                             Some(d) => Some(d),
                             None => {
-                                self.report(Diagnostic::error("E0011", "unit power out of range", span, "the dimension overflows"));
+                                self.report(Diagnostic::error(
+                                    "E0011",
+                                    "unit power out of range",
+                                    span,
+                                    "the dimension overflows",
+                                ));
                                 return None;
                             }
                         }
                     }
                 };
-                let aop = if op == ast::BinOp::Mul { ArithOp::Mul } else { ArithOp::Div };
+                let aop = if op == ast::BinOp::Mul {
+                    ArithOp::Mul
+                } else {
+                    ArithOp::Div
+                };
                 (ExprKind::Binary(aop, Box::new(x), Box::new(y)), dim)
             }
             _ => {
@@ -307,8 +409,13 @@ impl Checker<'_> {
         if let Some(d) = y.dim {
             if !d.is_one() {
                 self.report(
-                    Diagnostic::error("E0201", "non-dimensionless exponent", y.span, format!("this exponent is {}", dim_text(Some(d))))
-                        .with_note("exponents must be dimensionless numbers"),
+                    Diagnostic::error(
+                        "E0201",
+                        "non-dimensionless exponent",
+                        y.span,
+                        format!("this exponent is {}", dim_text(Some(d))),
+                    )
+                    .with_note("exponents must be dimensionless numbers"),
                 );
                 return None;
             }
@@ -322,7 +429,12 @@ impl Checker<'_> {
                     Some(n) => match d.powi(n as i32) {
                         Some(p) => Some(Some(p)),
                         None => {
-                            self.report(Diagnostic::error("E0011", "unit power out of range", y.span, "the dimension overflows"));
+                            self.report(Diagnostic::error(
+                                "E0011",
+                                "unit power out of range",
+                                y.span,
+                                "the dimension overflows",
+                            ));
                             None
                         }
                     },
@@ -355,13 +467,24 @@ impl Checker<'_> {
         let span = segs.iter().fold(first.span, |a, b| a.join(b.span));
         if segs.len() > 1 {
             self.report(
-                Diagnostic::error("E0101", "unknown name", span, format!("`{}` is not a value", self.sources.snippet(span)))
-                    .with_hint("dotted paths are used only in `with` overrides"),
+                Diagnostic::error(
+                    "E0101",
+                    "unknown name",
+                    span,
+                    format!("`{}` is not a value", self.sources.snippet(span)),
+                )
+                .with_hint("dotted paths are used only in `with` overrides"),
             );
             return None;
         }
         let name = first.name.as_str();
-        let var = |kind, dim| Some(Expr { kind, dim: Some(dim), span });
+        let var = |kind, dim| {
+            Some(Expr {
+                kind,
+                dim: Some(dim),
+                span,
+            })
+        };
         match scope.ctx {
             Ctx::Params(ps) | Ctx::Target(ps) => {
                 if let Some(i) = ps.iter().position(|p| p.name == name) {
@@ -404,15 +527,25 @@ impl Checker<'_> {
                 }
                 ItemKindName::Network => {
                     self.report(
-                        Diagnostic::error("E0106", "wrong kind of item", span, format!("`{name}` is a network, not a value"))
-                            .with_secondary(self.model.item(id).name_span, "defined here"),
+                        Diagnostic::error(
+                            "E0106",
+                            "wrong kind of item",
+                            span,
+                            format!("`{name}` is a network, not a value"),
+                        )
+                        .with_secondary(self.model.item(id).name_span, "defined here"),
                     );
                     None
                 }
                 k => {
                     self.report(
-                        Diagnostic::error("E0106", "wrong kind of item", span, format!("`{name}` is a {}, not a value", k.keyword()))
-                            .with_secondary(self.model.item(id).name_span, "defined here"),
+                        Diagnostic::error(
+                            "E0106",
+                            "wrong kind of item",
+                            span,
+                            format!("`{name}` is a {}, not a value", k.keyword()),
+                        )
+                        .with_secondary(self.model.item(id).name_span, "defined here"),
                     );
                     None
                 }
@@ -426,7 +559,9 @@ impl Checker<'_> {
     pub fn unknown_name(&mut self, name: &ast::Ident, scope: &Scope<'_>, what: &str) {
         let mut candidates: Vec<String> = Vec::new();
         match scope.ctx {
-            Ctx::Params(ps) | Ctx::Target(ps) => candidates.extend(ps.iter().map(|p| p.name.clone())),
+            Ctx::Params(ps) | Ctx::Target(ps) => {
+                candidates.extend(ps.iter().map(|p| p.name.clone()))
+            }
             Ctx::Section => candidates.extend(SectionVar::ALL.iter().map(|v| v.name().to_string())),
             Ctx::Study { vars, metrics } => {
                 candidates.extend(vars.iter().map(|v| v.name.clone()));
@@ -439,13 +574,22 @@ impl Checker<'_> {
         let m = self.model.module(scope.module);
         candidates.extend(m.items.keys().cloned());
         candidates.extend(m.imports.keys().cloned());
-        let mut d = Diagnostic::error("E0101", "unknown name", name.span, format!("no {what} named `{}`", name.name));
+        let mut d = Diagnostic::error(
+            "E0101",
+            "unknown name",
+            name.span,
+            format!("no {what} named `{}`", name.name),
+        );
         if let Some(s) = did_you_mean(&name.name, candidates.iter().map(String::as_str)) {
             d = d.with_hint(format!("did you mean `{s}`?"));
         } else if matches!(scope.ctx, Ctx::Study { metrics: true, .. }) {
             d = d.with_note(format!(
                 "metrics available here: {}",
-                Metric::ALL.iter().map(|(_, n, _)| *n).collect::<Vec<_>>().join(", ")
+                Metric::ALL
+                    .iter()
+                    .map(|(_, n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ));
         } else if name.name == "s" {
             d = d.with_note("`s` (the Laplace variable) is available only in targets");
@@ -453,22 +597,37 @@ impl Checker<'_> {
         self.report(d);
     }
 
-    fn call(&mut self, callee: &ast::Ident, args: &[ast::Arg], span: Span, scope: &Scope<'_>) -> Option<Expr> {
+    fn call(
+        &mut self,
+        callee: &ast::Ident,
+        args: &[ast::Arg],
+        span: Span,
+        scope: &Scope<'_>,
+    ) -> Option<Expr> {
         let Some(f) = Func::by_name(&callee.name) else {
-            let is_network = matches!(callee.name.as_str(), "spring" | "damper" | "inerter" | "lever" | "orifice" | "gas_spring")
-                || self
-                    .model
-                    .module(scope.module)
-                    .lookup(&callee.name)
-                    .is_some_and(|id| self.model.item(id).def.kind() == ItemKindName::Network);
+            let is_network = matches!(
+                callee.name.as_str(),
+                "spring" | "damper" | "inerter" | "lever" | "orifice" | "gas_spring"
+            ) || self
+                .model
+                .module(scope.module)
+                .lookup(&callee.name)
+                .is_some_and(|id| self.model.item(id).def.kind() == ItemKindName::Network);
             if is_network {
                 self.report(
                     Diagnostic::error("E0122", "invalid value", span, "expected a quantity, found a network")
                         .with_note("networks may appear where a network is expected: a network body, `strut = ...`"),
                 );
             } else {
-                let mut d = Diagnostic::error("E0101", "unknown name", callee.span, format!("no function named `{}`", callee.name));
-                let fns = ["exp", "ln", "log", "log10", "sqrt", "sin", "cos", "tan", "abs", "min", "max"];
+                let mut d = Diagnostic::error(
+                    "E0101",
+                    "unknown name",
+                    callee.span,
+                    format!("no function named `{}`", callee.name),
+                );
+                let fns = [
+                    "exp", "ln", "log", "log10", "sqrt", "sin", "cos", "tan", "abs", "min", "max",
+                ];
                 if let Some(s) = did_you_mean(&callee.name, fns) {
                     d = d.with_hint(format!("did you mean `{s}`?"));
                 } else {
@@ -483,7 +642,11 @@ impl Checker<'_> {
                 "E0110",
                 "wrong number of arguments",
                 span,
-                format!("`{}` takes {} positional argument(s)", callee.name, f.arity()),
+                format!(
+                    "`{}` takes {} positional argument(s)",
+                    callee.name,
+                    f.arity()
+                ),
             ));
             return None;
         }
@@ -510,9 +673,14 @@ impl Checker<'_> {
             _ => {
                 if let Some(d) = checked[0].dim.filter(|d| !d.is_one()) {
                     self.report(
-                        Diagnostic::error("E0201", "non-dimensionless exponent", checked[0].span, format!("this is {}", dim_text(Some(d))))
-                            .with_note(format!("`{}` takes a dimensionless argument", callee.name))
-                            .with_hint(format!("divide by a reference value in {}", unit_hint(d))),
+                        Diagnostic::error(
+                            "E0201",
+                            "non-dimensionless exponent",
+                            checked[0].span,
+                            format!("this is {}", dim_text(Some(d))),
+                        )
+                        .with_note(format!("`{}` takes a dimensionless argument", callee.name))
+                        .with_hint(format!("divide by a reference value in {}", unit_hint(d))),
                     );
                     return None;
                 }

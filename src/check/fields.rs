@@ -41,7 +41,9 @@ impl<'a> Fields<'a> {
                     self.used[i] = true;
                     match found {
                         None => found = Some(f),
-                        Some(first) => c.report(super::error::duplicate(key, f.key.span, first.key.span)),
+                        Some(first) => {
+                            c.report(super::error::duplicate(key, f.key.span, first.key.span))
+                        }
                     }
                 }
             }
@@ -50,12 +52,22 @@ impl<'a> Fields<'a> {
     }
 
     /// The field `key`, reporting E0121 when absent.
-    pub fn require(&mut self, c: &mut Checker<'_>, key: &'static str, example: &str) -> Option<&'a ast::Field> {
+    pub fn require(
+        &mut self,
+        c: &mut Checker<'_>,
+        key: &'static str,
+        example: &str,
+    ) -> Option<&'a ast::Field> {
         let f = self.take(c, key);
         if f.is_none() {
             c.report(
-                Diagnostic::error("E0121", "missing field", self.name_span, format!("{} has no `{key}`", self.what))
-                    .with_hint(format!("add `{key} = {example};`")),
+                Diagnostic::error(
+                    "E0121",
+                    "missing field",
+                    self.name_span,
+                    format!("{} has no `{key}`", self.what),
+                )
+                .with_hint(format!("add `{key} = {example};`")),
             );
         }
         f
@@ -80,7 +92,12 @@ impl<'a> Fields<'a> {
     pub fn statements(&mut self) -> Vec<&'a ast::Entry> {
         let mut out = Vec::new();
         for (i, e) in self.block.entries.iter().enumerate() {
-            if matches!(e.kind, ast::EntryKind::Vary(_) | ast::EntryKind::SubjectTo(_) | ast::EntryKind::Minimize(_)) {
+            if matches!(
+                e.kind,
+                ast::EntryKind::Vary(_)
+                    | ast::EntryKind::SubjectTo(_)
+                    | ast::EntryKind::Minimize(_)
+            ) {
                 self.used[i] = true;
                 out.push(e);
             }
@@ -101,10 +118,17 @@ impl<'a> Fields<'a> {
                 ast::EntryKind::SubjectTo(_) => ("subject to".to_string(), e.span, "statement"),
                 ast::EntryKind::Minimize(_) => ("minimize".to_string(), e.span, "statement"),
             };
-            let mut d = Diagnostic::error("E0120", "unknown field", span, format!("{} has no {noun} `{name}`", self.what));
+            let mut d = Diagnostic::error(
+                "E0120",
+                "unknown field",
+                span,
+                format!("{} has no {noun} `{name}`", self.what),
+            );
             d = match did_you_mean(&name, self.accepted.iter().copied()) {
                 Some(s) => d.with_hint(format!("did you mean `{s}`?")),
-                None if noun == "statement" => d.with_note("`vary`, `subject to` and `minimize` belong in a study"),
+                None if noun == "statement" => {
+                    d.with_note("`vary`, `subject to` and `minimize` belong in a study")
+                }
                 None => d.with_note(format!("accepted: {}", self.accepted.join(", "))),
             };
             c.report(d);
@@ -114,16 +138,33 @@ impl<'a> Fields<'a> {
 
 impl Checker<'_> {
     /// A constant quantity of dimension `dim` (numbers without unit are SI).
-    pub fn quantity_value(&mut self, v: &ast::Value, dim: Dim, what: &str, module: ModuleId) -> Option<f64> {
+    pub fn quantity_value(
+        &mut self,
+        v: &ast::Value,
+        dim: Dim,
+        what: &str,
+        module: ModuleId,
+    ) -> Option<f64> {
         self.no_clauses(v)?;
-        let scope = Scope { module, ctx: Ctx::Const };
+        let scope = Scope {
+            module,
+            ctx: Ctx::Const,
+        };
         let e = self.expr(&v.expr, &scope)?;
         self.expect_dim(&e, dim, what, Span::DETACHED)?;
         self.constant(&e)
     }
 
     /// A quantity that must be at least `min` (and, if given, at most `max`).
-    pub fn bounded(&mut self, v: &ast::Value, dim: Dim, what: &str, module: ModuleId, min: f64, max: Option<f64>) -> Option<f64> {
+    pub fn bounded(
+        &mut self,
+        v: &ast::Value,
+        dim: Dim,
+        what: &str,
+        module: ModuleId,
+        min: f64,
+        max: Option<f64>,
+    ) -> Option<f64> {
         let x = self.quantity_value(v, dim, what, module)?;
         let bad = x < min || max.is_some_and(|m| x > m);
         if bad {
@@ -133,8 +174,16 @@ impl Checker<'_> {
                 None => format!("at least {min}"),
             };
             self.report(
-                Diagnostic::error("E0203", "value out of range", v.span, format!("{what} is {x} (SI)"))
-                    .with_note(format!("{what} must be {range} in SI units ({})", describe(dim))),
+                Diagnostic::error(
+                    "E0203",
+                    "value out of range",
+                    v.span,
+                    format!("{what} is {x} (SI)"),
+                )
+                .with_note(format!(
+                    "{what} must be {range} in SI units ({})",
+                    describe(dim)
+                )),
             );
             return None;
         }
@@ -142,15 +191,33 @@ impl Checker<'_> {
     }
 
     /// A tuple of 2 or 3 quantities (`(x, y)` or `(x, y, z)`); a missing z is 0.
-    pub fn point(&mut self, v: &ast::Value, what: &str, module: ModuleId, allow_2d: bool) -> Option<[f64; 3]> {
+    pub fn point(
+        &mut self,
+        v: &ast::Value,
+        what: &str,
+        module: ModuleId,
+        allow_2d: bool,
+    ) -> Option<[f64; 3]> {
         self.no_clauses(v)?;
         let parts = self.tuple_parts(&v.expr, what)?;
         if !(parts.len() == 3 || (allow_2d && parts.len() == 2)) {
-            let want = if allow_2d { "(x, y) or (x, y, z)" } else { "(x, y, z)" };
-            self.report(Diagnostic::error("E0122", "invalid value", v.span, format!("{what} must be {want}")));
+            let want = if allow_2d {
+                "(x, y) or (x, y, z)"
+            } else {
+                "(x, y, z)"
+            };
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                v.span,
+                format!("{what} must be {want}"),
+            ));
             return None;
         }
-        let scope = Scope { module, ctx: Ctx::Const };
+        let scope = Scope {
+            module,
+            ctx: Ctx::Const,
+        };
         let mut out = [0.0; 3];
         for (i, p) in parts.iter().enumerate() {
             let e = self.expr(p, &scope)?;
@@ -161,7 +228,14 @@ impl Checker<'_> {
     }
 
     /// A tuple of `n` quantities of one dimension.
-    pub fn tuple_of(&mut self, v: &ast::Value, n: &[usize], dim: Dim, what: &str, module: ModuleId) -> Option<Vec<f64>> {
+    pub fn tuple_of(
+        &mut self,
+        v: &ast::Value,
+        n: &[usize],
+        dim: Dim,
+        what: &str,
+        module: ModuleId,
+    ) -> Option<Vec<f64>> {
         self.no_clauses(v)?;
         let parts = self.tuple_parts(&v.expr, what)?;
         if !n.contains(&parts.len()) {
@@ -170,11 +244,18 @@ impl Checker<'_> {
                 "E0122",
                 "invalid value",
                 v.span,
-                format!("{what} takes {} values, found {}", counts.join(" or "), parts.len()),
+                format!(
+                    "{what} takes {} values, found {}",
+                    counts.join(" or "),
+                    parts.len()
+                ),
             ));
             return None;
         }
-        let scope = Scope { module, ctx: Ctx::Const };
+        let scope = Scope {
+            module,
+            ctx: Ctx::Const,
+        };
         let mut out = Vec::new();
         for p in parts {
             let e = self.expr(p, &scope)?;
@@ -188,7 +269,12 @@ impl Checker<'_> {
         match &e.kind {
             ast::ExprKind::Tuple(items) => Some(items.iter().collect()),
             _ => {
-                self.report(Diagnostic::error("E0122", "invalid value", e.span, format!("{what} must be a tuple such as (1 m, 2 m)")));
+                self.report(Diagnostic::error(
+                    "E0122",
+                    "invalid value",
+                    e.span,
+                    format!("{what} must be a tuple such as (1 m, 2 m)"),
+                ));
                 None
             }
         }
@@ -200,7 +286,12 @@ impl Checker<'_> {
         match &v.expr.kind {
             ast::ExprKind::Str(s) => Some(s.clone()),
             _ => {
-                self.report(Diagnostic::error("E0122", "invalid value", v.span, format!("{what} must be a string in double quotes")));
+                self.report(Diagnostic::error(
+                    "E0122",
+                    "invalid value",
+                    v.span,
+                    format!("{what} must be a string in double quotes"),
+                ));
                 None
             }
         }
@@ -212,19 +303,37 @@ impl Checker<'_> {
         match &v.expr.kind {
             ast::ExprKind::Bool(b) => Some(*b),
             _ => {
-                self.report(Diagnostic::error("E0122", "invalid value", v.span, format!("{what} must be `true` or `false`")));
+                self.report(Diagnostic::error(
+                    "E0122",
+                    "invalid value",
+                    v.span,
+                    format!("{what} must be `true` or `false`"),
+                ));
                 None
             }
         }
     }
 
     /// A whole number of at least `min`.
-    pub fn count_value(&mut self, v: &ast::Value, what: &str, min: usize, module: ModuleId) -> Option<usize> {
+    pub fn count_value(
+        &mut self,
+        v: &ast::Value,
+        what: &str,
+        min: usize,
+        module: ModuleId,
+    ) -> Option<usize> {
         let x = self.quantity_value(v, Dim::ONE, what, module)?;
         if x.fract() != 0.0 || x < min as f64 || x > 1e7 {
             self.report(
-                Diagnostic::error("E0003", "invalid number", v.span, format!("{what} must be a whole number"))
-                    .with_note(format!("{what} must be an integer between {min} and 10000000")),
+                Diagnostic::error(
+                    "E0003",
+                    "invalid number",
+                    v.span,
+                    format!("{what} must be a whole number"),
+                )
+                .with_note(format!(
+                    "{what} must be an integer between {min} and 10000000"
+                )),
             );
             return None;
         }
@@ -237,16 +346,29 @@ impl Checker<'_> {
         match &v.expr.kind {
             ast::ExprKind::Path(segs) if segs.len() == 1 => segs.first(),
             _ => {
-                self.report(Diagnostic::error("E0122", "invalid value", v.span, format!("{what} must be a name")));
+                self.report(Diagnostic::error(
+                    "E0122",
+                    "invalid value",
+                    v.span,
+                    format!("{what} must be a name"),
+                ));
                 None
             }
         }
     }
 
     /// A reference to an item of the given kind.
-    pub fn item_ref(&mut self, ident: &ast::Ident, kind: ItemKindName, module: ModuleId) -> Option<ItemId> {
+    pub fn item_ref(
+        &mut self,
+        ident: &ast::Ident,
+        kind: ItemKindName,
+        module: ModuleId,
+    ) -> Option<ItemId> {
         let Some(id) = self.model.module(module).lookup(&ident.name) else {
-            let scope = Scope { module, ctx: Ctx::Const };
+            let scope = Scope {
+                module,
+                ctx: Ctx::Const,
+            };
             self.unknown_name(ident, &scope, kind.keyword());
             return None;
         };
@@ -258,7 +380,12 @@ impl Checker<'_> {
                     "E0106",
                     "wrong kind of item",
                     ident.span,
-                    format!("expected a {}, found {} `{}`", kind.keyword(), found.keyword(), ident.name),
+                    format!(
+                        "expected a {}, found {} `{}`",
+                        kind.keyword(),
+                        found.keyword(),
+                        ident.name
+                    ),
                 )
                 .with_secondary(item.name_span, "defined here"),
             );
@@ -273,11 +400,21 @@ impl Checker<'_> {
     /// Refuses `at` and `with` clauses where they have no meaning.
     pub fn no_clauses(&mut self, v: &ast::Value) -> Option<()> {
         if let Some((k, _)) = &v.at {
-            self.report(Diagnostic::error("E0122", "invalid value", k.span, "`at` is allowed only for tyres in a gear's `tyres` list"));
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                k.span,
+                "`at` is allowed only for tyres in a gear's `tyres` list",
+            ));
             return None;
         }
         if let Some(o) = v.with.first() {
-            self.report(Diagnostic::error("E0122", "invalid value", o.span, "`with` is allowed only after an aircraft in a study"));
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                o.span,
+                "`with` is allowed only after an aircraft in a study",
+            ));
             return None;
         }
         Some(())

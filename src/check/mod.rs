@@ -26,6 +26,9 @@ use crate::units::Dim;
 
 pub(crate) use expr::{Ctx, Scope};
 
+/// A network on the cycle-search stack: index, its dependencies, next dependency.
+type Frame = (usize, Vec<(ItemId, Span)>, usize);
+
 /// The result of a constant's evaluation.
 #[derive(Debug, Clone, Copy)]
 enum ConstState {
@@ -48,7 +51,12 @@ pub(crate) struct Checker<'a> {
 }
 
 /// Checks every loaded module; `roots` are indices into `loaded`.
-pub fn check(sources: &mut SourceMap, loaded: &[Loaded], roots: &[usize], sink: &mut Sink) -> Model {
+pub fn check(
+    sources: &mut SourceMap,
+    loaded: &[Loaded],
+    roots: &[usize],
+    sink: &mut Sink,
+) -> Model {
     let mut c = Checker {
         sources,
         loaded,
@@ -129,10 +137,13 @@ impl Checker<'_> {
                 imports: Default::default(),
             };
             for (ii, item) in m.ast.items.iter().enumerate() {
-                let (Some(name), Some(kind)) = (item.kind.name(), kind_of(&item.kind)) else { continue };
+                let (Some(name), Some(kind)) = (item.kind.name(), kind_of(&item.kind)) else {
+                    continue;
+                };
                 if let Some(prev) = module.items.get(&name.name) {
                     let prev_span = self.model.item(*prev).name_span;
-                    self.sink.push(error::duplicate(&name.name, name.span, prev_span));
+                    self.sink
+                        .push(error::duplicate(&name.name, name.span, prev_span));
                     continue;
                 }
                 let id = ItemId(self.model.items.len() as u32);
@@ -154,7 +165,9 @@ impl Checker<'_> {
     fn resolve_imports(&mut self) {
         for (mi, m) in self.loaded.iter().enumerate() {
             for imp in &m.imports {
-                let ast::ItemKind::Use(u) = &m.ast.items[imp.item_index].kind else { continue };
+                let ast::ItemKind::Use(u) = &m.ast.items[imp.item_index].kind else {
+                    continue;
+                };
                 let use_span = m.ast.items[imp.item_index].span;
                 let target = self.model.modules[imp.module].clone();
                 let bring = |c: &mut Self, name: &ast::Ident, alias: Option<&ast::Ident>| {
@@ -165,7 +178,10 @@ impl Checker<'_> {
                             name.span,
                             format!("`{}` has no item `{}`", target.name, name.name),
                         );
-                        if let Some(s) = crate::diag::did_you_mean(&name.name, target.items.keys().map(String::as_str)) {
+                        if let Some(s) = crate::diag::did_you_mean(
+                            &name.name,
+                            target.items.keys().map(String::as_str),
+                        ) {
                             d = d.with_hint(format!("did you mean `{s}`?"));
                         }
                         c.sink.push(d);
@@ -210,7 +226,9 @@ impl Checker<'_> {
                 return;
             }
         }
-        self.model.modules[module].imports.insert(name.to_string(), (id, span));
+        self.model.modules[module]
+            .imports
+            .insert(name.to_string(), (id, span));
     }
 
     fn collect_signatures(&mut self) {
@@ -264,8 +282,13 @@ impl Checker<'_> {
             Some(ConstState::Pending) => {
                 let item = self.model.item(id);
                 self.sink.push(
-                    Diagnostic::error("E0105", "cyclic definition", item.name_span, format!("`{}` depends on itself", item.name))
-                        .with_hint("a constant cannot be defined in terms of itself"),
+                    Diagnostic::error(
+                        "E0105",
+                        "cyclic definition",
+                        item.name_span,
+                        format!("`{}` depends on itself", item.name),
+                    )
+                    .with_hint("a constant cannot be defined in terms of itself"),
                 );
                 self.consts.insert(id, ConstState::Failed);
                 return None;
@@ -273,16 +296,26 @@ impl Checker<'_> {
             None => {}
         }
         self.consts.insert(id, ConstState::Pending);
-        let ast::ItemKind::Const(c) = self.ast(id).kind.clone() else { return None };
+        let ast::ItemKind::Const(c) = self.ast(id).kind.clone() else {
+            return None;
+        };
         let module = self.model.item(id).module;
-        let scope = Scope { module, ctx: Ctx::Const };
+        let scope = Scope {
+            module,
+            ctx: Ctx::Const,
+        };
         let result = self.expr(&c.value.expr, &scope).and_then(|e| {
             let want = match &c.ty {
                 Some(t) => Some(self.type_dim(t)?),
                 None => None,
             };
             if let Some((dim, _)) = want {
-                self.expect_dim(&e, dim, &format!("the constant `{}`", c.name.name), c.name.span)?;
+                self.expect_dim(
+                    &e,
+                    dim,
+                    &format!("the constant `{}`", c.name.name),
+                    c.name.span,
+                )?;
             }
             let dim = want.map(|(d, _)| d).or(e.dim);
             let v = self.constant(&e)?;
@@ -314,7 +347,7 @@ impl Checker<'_> {
             if state[start] != 0 || self.model.network(ItemId(start as u32)).is_none() {
                 continue;
             }
-            let mut stack: Vec<(usize, Vec<(ItemId, Span)>, usize)> = Vec::new();
+            let mut stack: Vec<Frame> = Vec::new();
             let deps = self.instance_deps(ItemId(start as u32));
             stack.push((start, deps, 0));
             state[start] = 1;
@@ -325,8 +358,15 @@ impl Checker<'_> {
                     stack[top].2 += 1;
                     let d = dep.0 as usize;
                     if state[d] == 1 && !reported {
-                        let members: Vec<usize> = stack.iter().map(|(i, _, _)| *i).skip_while(|i| *i != d).collect();
-                        let cycle: Vec<String> = members.iter().map(|i| self.model.items[*i].name.clone()).collect();
+                        let members: Vec<usize> = stack
+                            .iter()
+                            .map(|(i, _, _)| *i)
+                            .skip_while(|i| *i != d)
+                            .collect();
+                        let cycle: Vec<String> = members
+                            .iter()
+                            .map(|i| self.model.items[*i].name.clone())
+                            .collect();
                         cyclic.extend(members);
                         let from = self.model.items[node].name.clone();
                         self.sink.push(
@@ -337,7 +377,11 @@ impl Checker<'_> {
                                 format!("`{from}` uses `{}` here", self.model.items[d].name),
                             )
                             .with_secondary(self.model.items[d].name_span, "which is defined here")
-                            .with_note(format!("cycle: {} -> {}", cycle.join(" -> "), self.model.items[d].name))
+                            .with_note(format!(
+                                "cycle: {} -> {}",
+                                cycle.join(" -> "),
+                                self.model.items[d].name
+                            ))
                             .with_hint("a network cannot contain itself; break the cycle"),
                         );
                         reported = true;

@@ -17,10 +17,22 @@ struct Builtin {
 }
 
 const BUILTINS: &[Builtin] = &[
-    Builtin { name: "spring", params: &[("k", Dim::STIFFNESS, "a stiffness")] },
-    Builtin { name: "damper", params: &[("c", Dim::DAMPING, "a damping coefficient")] },
-    Builtin { name: "inerter", params: &[("b", Dim::MASS, "an inertance")] },
-    Builtin { name: "orifice", params: &[("C0", Dim::QUADRATIC_DAMPING, "an orifice coefficient")] },
+    Builtin {
+        name: "spring",
+        params: &[("k", Dim::STIFFNESS, "a stiffness")],
+    },
+    Builtin {
+        name: "damper",
+        params: &[("c", Dim::DAMPING, "a damping coefficient")],
+    },
+    Builtin {
+        name: "inerter",
+        params: &[("b", Dim::MASS, "an inertance")],
+    },
+    Builtin {
+        name: "orifice",
+        params: &[("C0", Dim::QUADRATIC_DAMPING, "an orifice coefficient")],
+    },
     Builtin {
         name: "gas_spring",
         params: &[
@@ -29,14 +41,25 @@ const BUILTINS: &[Builtin] = &[
             ("stroke", Dim::LENGTH, "a stroke"),
         ],
     },
-    Builtin { name: "lever", params: &[("ratio", Dim::ONE, "a lever ratio")] },
+    Builtin {
+        name: "lever",
+        params: &[("ratio", Dim::ONE, "a lever ratio")],
+    },
 ];
 
 impl Checker<'_> {
     /// Checks a network item.
-    pub fn network(&mut self, id: ItemId, n: &ast::NetworkItem, module: ModuleId) -> Option<NetworkDef> {
+    pub fn network(
+        &mut self,
+        id: ItemId,
+        n: &ast::NetworkItem,
+        module: ModuleId,
+    ) -> Option<NetworkDef> {
         let params = self.sigs.get(&id)?.clone();
-        let scope = Scope { module, ctx: Ctx::Params(&params) };
+        let scope = Scope {
+            module,
+            ctx: Ctx::Params(&params),
+        };
         let body = match &n.body {
             ast::NetworkBody::Expr(e) => self.net(e, &scope)?,
             ast::NetworkBody::Netlist(nl) => Net {
@@ -58,8 +81,16 @@ impl Checker<'_> {
                 for side in [a, b] {
                     match self.net(side, scope) {
                         Some(n) => match (n.kind, op) {
-                            (NetKind::Parallel(v), ast::BinOp::Parallel) if !matches!(side.kind, ast::ExprKind::Paren(_)) => parts.extend(v),
-                            (NetKind::Series(v), ast::BinOp::Series) if !matches!(side.kind, ast::ExprKind::Paren(_)) => parts.extend(v),
+                            (NetKind::Parallel(v), ast::BinOp::Parallel)
+                                if !matches!(side.kind, ast::ExprKind::Paren(_)) =>
+                            {
+                                parts.extend(v)
+                            }
+                            (NetKind::Series(v), ast::BinOp::Series)
+                                if !matches!(side.kind, ast::ExprKind::Paren(_)) =>
+                            {
+                                parts.extend(v)
+                            }
                             (kind, _) => parts.push(Net { kind, span: n.span }),
                         },
                         None => ok = false,
@@ -68,11 +99,17 @@ impl Checker<'_> {
                 if !ok {
                     return None;
                 }
-                let kind = if *op == ast::BinOp::Parallel { NetKind::Parallel(parts) } else { NetKind::Series(parts) };
+                let kind = if *op == ast::BinOp::Parallel {
+                    NetKind::Parallel(parts)
+                } else {
+                    NetKind::Series(parts)
+                };
                 Some(Net { kind, span })
             }
             ast::ExprKind::Call(callee, args) => self.net_call(callee, args, span, scope),
-            ast::ExprKind::Path(segs) if segs.len() == 1 => self.net_call(&segs[0], &[], span, scope),
+            ast::ExprKind::Path(segs) if segs.len() == 1 => {
+                self.net_call(&segs[0], &[], span, scope)
+            }
             _ => {
                 let mut d = Diagnostic::error("E0122", "invalid value", span, "expected a network");
                 d = d.with_hint("build networks from spring(k), damper(c), inerter(b), `||` (parallel) and `--` (series)");
@@ -82,7 +119,13 @@ impl Checker<'_> {
         }
     }
 
-    fn net_call(&mut self, callee: &ast::Ident, args: &[ast::Arg], span: Span, scope: &Scope<'_>) -> Option<Net> {
+    fn net_call(
+        &mut self,
+        callee: &ast::Ident,
+        args: &[ast::Arg],
+        span: Span,
+        scope: &Scope<'_>,
+    ) -> Option<Net> {
         if let Some(b) = BUILTINS.iter().find(|b| b.name == callee.name) {
             return self.builtin(b, callee, args, span, scope);
         }
@@ -90,13 +133,26 @@ impl Checker<'_> {
             if let Ctx::Params(ps) = scope.ctx {
                 if ps.iter().any(|p| p.name == callee.name) {
                     self.report(
-                        Diagnostic::error("E0122", "invalid value", span, format!("`{}` is a parameter, not a network", callee.name))
-                            .with_hint(format!("use it as an element value, e.g. `spring({})`", callee.name)),
+                        Diagnostic::error(
+                            "E0122",
+                            "invalid value",
+                            span,
+                            format!("`{}` is a parameter, not a network", callee.name),
+                        )
+                        .with_hint(format!(
+                            "use it as an element value, e.g. `spring({})`",
+                            callee.name
+                        )),
                     );
                     return None;
                 }
             }
-            let mut d = Diagnostic::error("E0101", "unknown name", callee.span, format!("no network named `{}`", callee.name));
+            let mut d = Diagnostic::error(
+                "E0101",
+                "unknown name",
+                callee.span,
+                format!("no network named `{}`", callee.name),
+            );
             let m = self.model.module(scope.module);
             let mut names: Vec<&str> = BUILTINS.iter().map(|b| b.name).collect();
             names.extend(m.items.keys().map(String::as_str));
@@ -119,13 +175,23 @@ impl Checker<'_> {
             )
             .with_secondary(self.model.item(id).name_span, "defined here");
             if kind == ItemKindName::Target {
-                d = d.with_hint(format!("realise the target as a network with `lgnc synth FILE {}`", callee.name));
+                d = d.with_hint(format!(
+                    "realise the target as a network with `lgnc synth FILE {}`",
+                    callee.name
+                ));
             }
             self.report(d);
             return None;
         }
         let params = self.sigs.get(&id)?.clone();
-        let args = self.bind_args(&callee.name, &params, args, span, self.model.item(id).name_span, scope)?;
+        let args = self.bind_args(
+            &callee.name,
+            &params,
+            args,
+            span,
+            self.model.item(id).name_span,
+            scope,
+        )?;
         Some(Net {
             kind: NetKind::Instance { network: id, args },
             span,
@@ -133,7 +199,15 @@ impl Checker<'_> {
     }
 
     /// Matches positional and named arguments to parameters, filling defaults.
-    fn bind_args(&mut self, callee: &str, params: &[ParamDef], args: &[ast::Arg], span: Span, def_span: Span, scope: &Scope<'_>) -> Option<Vec<Expr>> {
+    fn bind_args(
+        &mut self,
+        callee: &str,
+        params: &[ParamDef],
+        args: &[ast::Arg],
+        span: Span,
+        def_span: Span,
+        scope: &Scope<'_>,
+    ) -> Option<Vec<Expr>> {
         let mut bound: Vec<Option<Expr>> = vec![None; params.len()];
         let mut ok = true;
         let mut positional = 0;
@@ -142,13 +216,29 @@ impl Checker<'_> {
                 Some(n) => match params.iter().position(|p| p.name == n.name) {
                     Some(i) => i,
                     None => {
-                        let mut d = Diagnostic::error("E0111", "unknown argument", n.span, format!("`{callee}` has no parameter `{}`", n.name));
-                        if let Some(s) = did_you_mean(&n.name, params.iter().map(|p| p.name.as_str())) {
+                        let mut d = Diagnostic::error(
+                            "E0111",
+                            "unknown argument",
+                            n.span,
+                            format!("`{callee}` has no parameter `{}`", n.name),
+                        );
+                        if let Some(s) =
+                            did_you_mean(&n.name, params.iter().map(|p| p.name.as_str()))
+                        {
                             d = d.with_hint(format!("did you mean `{s}`?"));
                         } else {
-                            d = d.with_note(format!("parameters: {}", params.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(", ")));
+                            d = d.with_note(format!(
+                                "parameters: {}",
+                                params
+                                    .iter()
+                                    .map(|p| p.name.as_str())
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ));
                         }
-                        self.report(d.with_secondary(def_span, format!("`{callee}` is defined here")));
+                        self.report(
+                            d.with_secondary(def_span, format!("`{callee}` is defined here")),
+                        );
                         ok = false;
                         continue;
                     }
@@ -162,7 +252,11 @@ impl Checker<'_> {
                                 "E0110",
                                 "wrong number of arguments",
                                 a.value.span,
-                                format!("`{callee}` takes {} argument(s); this is argument {}", params.len(), i + 1),
+                                format!(
+                                    "`{callee}` takes {} argument(s); this is argument {}",
+                                    params.len(),
+                                    i + 1
+                                ),
                             )
                             .with_secondary(def_span, format!("`{callee}` is defined here")),
                         );
@@ -188,7 +282,9 @@ impl Checker<'_> {
             } else {
                 format!("parameter `{}` of `{callee}`", p.name)
             };
-            let checked = self.expr(&a.value.expr, scope).filter(|e| self.expect_dim(e, p.dim, &what, p.span).is_some());
+            let checked = self
+                .expr(&a.value.expr, scope)
+                .filter(|e| self.expect_dim(e, p.dim, &what, p.span).is_some());
             match checked {
                 Some(e) => bound[index] = Some(e),
                 None => {
@@ -210,18 +306,37 @@ impl Checker<'_> {
             }
         }
         if !missing.is_empty() {
-            let list = missing.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", ");
+            let list = missing
+                .iter()
+                .map(|m| format!("`{m}`"))
+                .collect::<Vec<_>>()
+                .join(", ");
             self.report(
-                Diagnostic::error("E0110", "wrong number of arguments", span, format!("missing {list}"))
-                    .with_secondary(def_span, format!("`{callee}` is defined here"))
-                    .with_hint(format!("give every parameter without a default, e.g. `{callee}({} = ...)`", missing[0])),
+                Diagnostic::error(
+                    "E0110",
+                    "wrong number of arguments",
+                    span,
+                    format!("missing {list}"),
+                )
+                .with_secondary(def_span, format!("`{callee}` is defined here"))
+                .with_hint(format!(
+                    "give every parameter without a default, e.g. `{callee}({} = ...)`",
+                    missing[0]
+                )),
             );
             return None;
         }
         ok.then_some(out)
     }
 
-    fn builtin(&mut self, b: &Builtin, callee: &ast::Ident, args: &[ast::Arg], span: Span, scope: &Scope<'_>) -> Option<Net> {
+    fn builtin(
+        &mut self,
+        b: &Builtin,
+        callee: &ast::Ident,
+        args: &[ast::Arg],
+        span: Span,
+        scope: &Scope<'_>,
+    ) -> Option<Net> {
         let is_lever = b.name == "lever";
         // A lever in a series/parallel expression takes the network it scales last.
         let (value_args, inner) = if is_lever && args.len() == 2 && args[1].name.is_none() {
@@ -241,14 +356,26 @@ impl Checker<'_> {
                 default: None,
             })
             .collect();
-        let mut vals = self.bind_args(&callee.name, &params, value_args, span, Span::DETACHED, scope)?;
+        let mut vals = self.bind_args(
+            &callee.name,
+            &params,
+            value_args,
+            span,
+            Span::DETACHED,
+            scope,
+        )?;
         for v in &vals {
             if let Some(c) = v.constant() {
                 if c < 0.0 || (is_lever && c == 0.0) {
                     self.report(
-                        Diagnostic::error("E0203", "value out of range", v.span, format!("{} must be positive", b.params[0].2))
-                            .with_note(format!("`{}` is {c}", callee.name))
-                            .with_hint("passive elements have non-negative values"),
+                        Diagnostic::error(
+                            "E0203",
+                            "value out of range",
+                            v.span,
+                            format!("{} must be positive", b.params[0].2),
+                        )
+                        .with_note(format!("`{}` is {c}", callee.name))
+                        .with_hint("passive elements have non-negative values"),
                     );
                     return None;
                 }
@@ -262,18 +389,30 @@ impl Checker<'_> {
             "gas_spring" => {
                 let stroke = vals.remove(2);
                 let gamma = vals.remove(1);
-                NetKind::GasSpring { f0: vals.remove(0), gamma, stroke }
+                NetKind::GasSpring {
+                    f0: vals.remove(0),
+                    gamma,
+                    stroke,
+                }
             }
             _ => {
                 let Some(inner) = inner else {
                     self.report(
-                        Diagnostic::error("E0110", "wrong number of arguments", span, "`lever(ratio, network)` needs the network it scales")
-                            .with_hint("in a netlist, write `lever(ratio) from (a, b) to (c, d);`"),
+                        Diagnostic::error(
+                            "E0110",
+                            "wrong number of arguments",
+                            span,
+                            "`lever(ratio, network)` needs the network it scales",
+                        )
+                        .with_hint("in a netlist, write `lever(ratio) from (a, b) to (c, d);`"),
                     );
                     return None;
                 };
                 let inner = self.net(&inner.value.expr, scope)?;
-                NetKind::Lever { ratio: vals.remove(0), inner: Box::new(inner) }
+                NetKind::Lever {
+                    ratio: vals.remove(0),
+                    inner: Box::new(inner),
+                }
             }
         };
         Some(Net { kind, span })
@@ -291,8 +430,13 @@ impl Checker<'_> {
         let [ta, tb] = &nl.terminals;
         if ta.name == tb.name {
             self.report(
-                Diagnostic::error("E0124", "invalid network", tb.span, "both terminals are the same node")
-                    .with_hint("a two-terminal network needs two distinct terminals"),
+                Diagnostic::error(
+                    "E0124",
+                    "invalid network",
+                    tb.span,
+                    "both terminals are the same node",
+                )
+                .with_hint("a two-terminal network needs two distinct terminals"),
             );
             return None;
         }
@@ -300,7 +444,8 @@ impl Checker<'_> {
         let mut edges = Vec::new();
         let mut ok = true;
         for e in &nl.edges {
-            let is_lever = matches!(&e.element.kind, ast::ExprKind::Call(c, _) if c.name == "lever");
+            let is_lever =
+                matches!(&e.element.kind, ast::ExprKind::Call(c, _) if c.name == "lever");
             match (&e.from, &e.to) {
                 (ast::NodeRef::Node(a), ast::NodeRef::Node(b)) if !is_lever => {
                     let Some(element) = self.net(&e.element, scope) else {
@@ -309,8 +454,13 @@ impl Checker<'_> {
                     };
                     if a.name == b.name {
                         self.report(
-                            Diagnostic::error("E0124", "invalid network", e.to.span(), "this element connects a node to itself")
-                                .with_hint("an element must join two different nodes"),
+                            Diagnostic::error(
+                                "E0124",
+                                "invalid network",
+                                e.to.span(),
+                                "this element connects a node to itself",
+                            )
+                            .with_hint("an element must join two different nodes"),
                         );
                         ok = false;
                         continue;
@@ -322,7 +472,9 @@ impl Checker<'_> {
                     });
                 }
                 (ast::NodeRef::Pair(a1, a2, _), ast::NodeRef::Pair(b1, b2, _)) if is_lever => {
-                    let ast::ExprKind::Call(_, args) = &e.element.kind else { continue };
+                    let ast::ExprKind::Call(_, args) = &e.element.kind else {
+                        continue;
+                    };
                     if args.len() != 1 {
                         self.report(Diagnostic::error(
                             "E0110",
@@ -337,14 +489,21 @@ impl Checker<'_> {
                         ok = false;
                         continue;
                     };
-                    if self.expect_dim(&ratio, Dim::ONE, "a lever ratio", e.element.span).is_none() {
+                    if self
+                        .expect_dim(&ratio, Dim::ONE, "a lever ratio", e.element.span)
+                        .is_none()
+                    {
                         ok = false;
                         continue;
                     }
                     let primary = [node(a1, &mut nodes), node(a2, &mut nodes)];
                     let secondary = [node(b1, &mut nodes), node(b2, &mut nodes)];
                     edges.push(Edge {
-                        kind: EdgeKind::Lever { ratio, primary, secondary },
+                        kind: EdgeKind::Lever {
+                            ratio,
+                            primary,
+                            secondary,
+                        },
                         span: e.span,
                     });
                 }
@@ -370,7 +529,9 @@ impl Checker<'_> {
                     degree[a.0 as usize] += 1;
                     degree[b.0 as usize] += 1;
                 }
-                EdgeKind::Lever { primary, secondary, .. } => {
+                EdgeKind::Lever {
+                    primary, secondary, ..
+                } => {
                     for n in primary.iter().chain(secondary) {
                         degree[n.0 as usize] += 1;
                     }
@@ -378,16 +539,34 @@ impl Checker<'_> {
             }
         }
         for (i, (name, span)) in nodes.iter().enumerate() {
-            let need = if terminals.contains(&NodeId(i as u32)) { 1 } else { 2 };
+            let need = if terminals.contains(&NodeId(i as u32)) {
+                1
+            } else {
+                2
+            };
             if degree[i] < need {
                 self.report(
-                    Diagnostic::error("E0124", "invalid network", *span, format!("node `{name}` is connected to only {} element(s)", degree[i]))
-                        .with_note("an internal node needs at least two elements and a terminal at least one")
-                        .with_hint("check the spelling of the node names"),
+                    Diagnostic::error(
+                        "E0124",
+                        "invalid network",
+                        *span,
+                        format!(
+                            "node `{name}` is connected to only {} element(s)",
+                            degree[i]
+                        ),
+                    )
+                    .with_note(
+                        "an internal node needs at least two elements and a terminal at least one",
+                    )
+                    .with_hint("check the spelling of the node names"),
                 );
                 ok = false;
             }
         }
-        ok.then_some(Netlist { nodes, terminals, edges })
+        ok.then_some(Netlist {
+            nodes,
+            terminals,
+            edges,
+        })
     }
 }

@@ -21,8 +21,20 @@ impl Checker<'_> {
                 ok &= self.vary(v, module, &mut vars).is_some();
             }
         }
-        let vscope = Scope { module, ctx: Ctx::Study { vars: &vars, metrics: false } };
-        let mscope = Scope { module, ctx: Ctx::Study { vars: &vars, metrics: true } };
+        let vscope = Scope {
+            module,
+            ctx: Ctx::Study {
+                vars: &vars,
+                metrics: false,
+            },
+        };
+        let mscope = Scope {
+            module,
+            ctx: Ctx::Study {
+                vars: &vars,
+                metrics: true,
+            },
+        };
         let mut constraints = Vec::new();
         let mut objective = None;
         for e in &statements {
@@ -33,7 +45,12 @@ impl Checker<'_> {
                 },
                 ast::EntryKind::Minimize(x) => {
                     if objective.is_some() {
-                        self.report(Diagnostic::error("E0102", "duplicate definition", x.span, "a study has one objective"));
+                        self.report(Diagnostic::error(
+                            "E0102",
+                            "duplicate definition",
+                            x.span,
+                            "a study has one objective",
+                        ));
                         ok = false;
                         continue;
                     }
@@ -53,7 +70,9 @@ impl Checker<'_> {
                 _ => {}
             }
         }
-        let aircraft = f.require(self, "aircraft", "a220_300").and_then(|x| self.aircraft_ref(&x.value, &vscope));
+        let aircraft = f
+            .require(self, "aircraft", "a220_300")
+            .and_then(|x| self.aircraft_ref(&x.value, &vscope));
         let case = f.require(self, "case", "case4").and_then(|x| {
             let w = self.word(&x.value, "`case`")?;
             self.item_ref(w, ItemKindName::Landing, module)
@@ -73,17 +92,22 @@ impl Checker<'_> {
             Some(x) => self.flexibility(&x.value),
             None => Some(Flexibility::Full),
         };
-        let opt = |c: &mut Self, f: &mut Fields<'_>, key: &'static str, dim: Dim| match f.take(c, key) {
-            Some(x) => c.bounded(&x.value, dim, &format!("`{key}`"), module, 0.0, None).map(Some),
-            None => Some(None),
-        };
+        let opt =
+            |c: &mut Self, f: &mut Fields<'_>, key: &'static str, dim: Dim| match f.take(c, key) {
+                Some(x) => c
+                    .bounded(&x.value, dim, &format!("`{key}`"), module, 0.0, None)
+                    .map(Some),
+                None => Some(None),
+            };
         let cutoff = opt(self, &mut f, "cutoff", Dim::RATE);
         let tolerance = opt(self, &mut f, "tolerance", Dim::ONE);
         let duration = opt(self, &mut f, "duration", Dim::TIME);
         f.finish(self);
         let method = method?;
         if let Some(m) = &method_field {
-            ok &= self.method_fits(&method, &vars, m.value.span, b.name.span).is_some();
+            ok &= self
+                .method_fits(&method, &vars, m.value.span, b.name.span)
+                .is_some();
         }
         if !ok {
             return None;
@@ -104,7 +128,10 @@ impl Checker<'_> {
     }
 
     fn vary(&mut self, v: &ast::Vary, module: ModuleId, vars: &mut Vec<DesignVar>) -> Option<()> {
-        let scope = Scope { module, ctx: Ctx::Const };
+        let scope = Scope {
+            module,
+            ctx: Ctx::Const,
+        };
         let lo = self.expr(&v.lo, &scope);
         let hi = self.expr(&v.hi, &scope);
         let (lo, hi) = (lo?, hi?);
@@ -112,16 +139,26 @@ impl Checker<'_> {
         let (lov, hiv) = (self.constant(&lo)?, self.constant(&hi)?);
         if lov >= hiv {
             self.report(
-                Diagnostic::error("E0203", "value out of range", v.hi.span, "the upper bound is not above the lower bound")
-                    .with_secondary(v.lo.span, "lower bound")
-                    .with_note(format!("{lov} .. {hiv} (SI)")),
+                Diagnostic::error(
+                    "E0203",
+                    "value out of range",
+                    v.hi.span,
+                    "the upper bound is not above the lower bound",
+                )
+                .with_secondary(v.lo.span, "lower bound")
+                .with_note(format!("{lov} .. {hiv} (SI)")),
             );
             return None;
         }
         if let (Some(span), true) = (v.log, lov <= 0.0) {
             self.report(
-                Diagnostic::error("E0203", "value out of range", span, "a log-scaled variable needs a positive lower bound")
-                    .with_secondary(v.lo.span, format!("this is {lov}")),
+                Diagnostic::error(
+                    "E0203",
+                    "value out of range",
+                    span,
+                    "a log-scaled variable needs a positive lower bound",
+                )
+                .with_secondary(v.lo.span, format!("this is {lov}")),
             );
             return None;
         }
@@ -133,7 +170,15 @@ impl Checker<'_> {
                 }
                 let x = self.constant(&e)?;
                 if x < lov || x > hiv {
-                    self.report(Diagnostic::error("E0203", "value out of range", s.span, "the start lies outside the bounds").with_note(format!("{x} is not in {lov} .. {hiv}")));
+                    self.report(
+                        Diagnostic::error(
+                            "E0203",
+                            "value out of range",
+                            s.span,
+                            "the start lies outside the bounds",
+                        )
+                        .with_note(format!("{x} is not in {lov} .. {hiv}")),
+                    );
                     return None;
                 }
                 Some(x)
@@ -144,8 +189,16 @@ impl Checker<'_> {
             Some(p) => {
                 let e = self.expr(p, &scope)?;
                 let n = self.constant(&e)?;
-                if n.fract() != 0.0 || !(2.0..=100_000.0).contains(&n) || e.dim.is_some_and(|d| !d.is_one()) {
-                    self.report(Diagnostic::error("E0003", "invalid number", p.span, "`points` must be a whole number from 2 to 100000"));
+                if n.fract() != 0.0
+                    || !(2.0..=100_000.0).contains(&n)
+                    || e.dim.is_some_and(|d| !d.is_one())
+                {
+                    self.report(Diagnostic::error(
+                        "E0003",
+                        "invalid number",
+                        p.span,
+                        "`points` must be a whole number from 2 to 100000",
+                    ));
                     return None;
                 }
                 Some(n as usize)
@@ -175,7 +228,9 @@ impl Checker<'_> {
         let ast::ExprKind::Compare(operands, ops) = &e.kind else {
             self.report(
                 Diagnostic::error("E0122", "invalid value", e.span, "expected a comparison")
-                    .with_hint("write e.g. `subject to 598410 N/m <= 1 / (1/k1 + 1/k2) <= 673211 N/m;`"),
+                    .with_hint(
+                        "write e.g. `subject to 598410 N/m <= 1 / (1/k1 + 1/k2) <= 673211 N/m;`",
+                    ),
             );
             return None;
         };
@@ -193,7 +248,12 @@ impl Checker<'_> {
             self.unify(sym, &checked[i], &checked[i + 1])?;
         }
         if !checked.iter().any(|c| c.constant().is_none()) {
-            self.report(Diagnostic::error("E0122", "invalid value", e.span, "this constraint uses no design variable or metric"));
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                e.span,
+                "this constraint uses no design variable or metric",
+            ));
             return None;
         }
         let ops = ops
@@ -205,31 +265,60 @@ impl Checker<'_> {
                 ast::CmpOp::Gt => CmpOp::Gt,
             })
             .collect();
-        Some(Constraint { operands: checked, ops, span: e.span })
+        Some(Constraint {
+            operands: checked,
+            ops,
+            span: e.span,
+        })
     }
 
     /// `a220_300 with mlg.strut = L2(c1, b1), nlg.strut = ...`
     fn aircraft_ref(&mut self, v: &ast::Value, scope: &Scope<'_>) -> Option<AircraftRef> {
         if let Some((k, _)) = &v.at {
-            self.report(Diagnostic::error("E0122", "invalid value", k.span, "`at` has no meaning here"));
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                k.span,
+                "`at` has no meaning here",
+            ));
             return None;
         }
         let ast::ExprKind::Path(segs) = &v.expr.kind else {
-            self.report(Diagnostic::error("E0122", "invalid value", v.expr.span, "expected an aircraft name"));
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                v.expr.span,
+                "expected an aircraft name",
+            ));
             return None;
         };
         let ident = segs.first()?;
         let id = self.item_ref(ident, ItemKindName::Aircraft, scope.module)?;
-        let ItemDef::Aircraft(def) = &self.model.item(id).def else { return None };
+        let ItemDef::Aircraft(def) = &self.model.item(id).def else {
+            return None;
+        };
         let gears = def.gears.clone();
         let mut overrides = Vec::new();
         let mut ok = true;
         for o in &v.with {
-            let names: Vec<&str> = gears.iter().map(|g| self.model.item(*g).name.as_str()).collect();
-            let gear = o.path.first().and_then(|g| gears.iter().copied().find(|id| self.model.item(*id).name == g.name));
+            let names: Vec<&str> = gears
+                .iter()
+                .map(|g| self.model.item(*g).name.as_str())
+                .collect();
+            let gear = o.path.first().and_then(|g| {
+                gears
+                    .iter()
+                    .copied()
+                    .find(|id| self.model.item(*id).name == g.name)
+            });
             let Some(gear) = gear else {
                 let g = o.path.first().map(|g| g.name.as_str()).unwrap_or("");
-                let mut d = Diagnostic::error("E0123", "invalid override", o.path.first().map(|g| g.span).unwrap_or(o.span), format!("`{}` has no gear `{g}`", ident.name));
+                let mut d = Diagnostic::error(
+                    "E0123",
+                    "invalid override",
+                    o.path.first().map(|g| g.span).unwrap_or(o.span),
+                    format!("`{}` has no gear `{g}`", ident.name),
+                );
                 d = match did_you_mean(g, names.iter().copied()) {
                     Some(s) => d.with_hint(format!("did you mean `{s}`?")),
                     None => d.with_note(format!("its gears are: {}", names.join(", "))),
@@ -243,19 +332,35 @@ impl Checker<'_> {
                 _ => {
                     let at = o.path.get(1).map(|f| f.span).unwrap_or(o.span);
                     self.report(
-                        Diagnostic::error("E0123", "invalid override", at, "only a gear's `strut` can be overridden")
-                            .with_hint(format!("write `with {}.strut = ...`", self.model.item(gear).name)),
+                        Diagnostic::error(
+                            "E0123",
+                            "invalid override",
+                            at,
+                            "only a gear's `strut` can be overridden",
+                        )
+                        .with_hint(format!(
+                            "write `with {}.strut = ...`",
+                            self.model.item(gear).name
+                        )),
                     );
                     ok = false;
                     continue;
                 }
             }
             match self.net(&o.value, scope) {
-                Some(strut) => overrides.push(GearOverride { gear, strut, span: o.span }),
+                Some(strut) => overrides.push(GearOverride {
+                    gear,
+                    strut,
+                    span: o.span,
+                }),
                 None => ok = false,
             }
         }
-        ok.then_some(AircraftRef { aircraft: id, overrides, span: v.span })
+        ok.then_some(AircraftRef {
+            aircraft: id,
+            overrides,
+            span: v.span,
+        })
     }
 
     fn method(&mut self, v: &ast::Value, module: ModuleId) -> Option<Method> {
@@ -264,23 +369,41 @@ impl Checker<'_> {
     }
 
     fn method_expr(&mut self, e: &ast::Expr, module: ModuleId) -> Option<Method> {
-        const NAMES: [&str; 5] = ["simulate", "grid", "nelder_mead", "pattern_search", "multistart"];
+        const NAMES: [&str; 5] = [
+            "simulate",
+            "grid",
+            "nelder_mead",
+            "pattern_search",
+            "multistart",
+        ];
         let (name, args): (&ast::Ident, &[ast::Arg]) = match &e.kind {
             ast::ExprKind::Path(segs) if segs.len() == 1 => (&segs[0], &[]),
             ast::ExprKind::Call(c, args) => (c, args.as_slice()),
             _ => {
-                self.report(Diagnostic::error("E0122", "invalid value", e.span, "expected a method such as `pattern_search`"));
+                self.report(Diagnostic::error(
+                    "E0122",
+                    "invalid value",
+                    e.span,
+                    "expected a method such as `pattern_search`",
+                ));
                 return None;
             }
         };
-        let scope = Scope { module, ctx: Ctx::Const };
+        let scope = Scope {
+            module,
+            ctx: Ctx::Const,
+        };
         let num = |c: &mut Self, a: &ast::Arg| -> Option<f64> {
             let x = c.expr(&a.value.expr, &scope)?;
             c.expect_dim(&x, Dim::ONE, "a method option", name.span)?;
             c.constant(&x)
         };
         match name.name.as_str() {
-            "simulate" | "grid" if args.is_empty() => Some(if name.name == "grid" { Method::Grid } else { Method::Simulate }),
+            "simulate" | "grid" if args.is_empty() => Some(if name.name == "grid" {
+                Method::Grid
+            } else {
+                Method::Simulate
+            }),
             "nelder_mead" | "pattern_search" => {
                 let mut o = SearchOptions::default();
                 for a in args {
@@ -289,7 +412,9 @@ impl Checker<'_> {
                     match key {
                         "tol_x" if v > 0.0 => o.tol_x = v,
                         "tol_fun" if v > 0.0 => o.tol_fun = v,
-                        "max_iterations" if v >= 1.0 && v.fract() == 0.0 => o.max_iterations = Some(v as usize),
+                        "max_iterations" if v >= 1.0 && v.fract() == 0.0 => {
+                            o.max_iterations = Some(v as usize)
+                        }
                         _ => {
                             self.report(
                                 Diagnostic::error("E0111", "unknown argument", a.value.span, format!("invalid option for `{}`", name.name))
@@ -299,19 +424,33 @@ impl Checker<'_> {
                         }
                     }
                 }
-                Some(if name.name == "nelder_mead" { Method::NelderMead(o) } else { Method::PatternSearch(o) })
+                Some(if name.name == "nelder_mead" {
+                    Method::NelderMead(o)
+                } else {
+                    Method::PatternSearch(o)
+                })
             }
             "multistart" => {
                 let Some(first) = args.first().filter(|a| a.name.is_none()) else {
                     self.report(
-                        Diagnostic::error("E0110", "wrong number of arguments", e.span, "multistart needs the local method first")
-                            .with_hint("write `multistart(pattern_search, starts = 32, seed = 1)`"),
+                        Diagnostic::error(
+                            "E0110",
+                            "wrong number of arguments",
+                            e.span,
+                            "multistart needs the local method first",
+                        )
+                        .with_hint("write `multistart(pattern_search, starts = 32, seed = 1)`"),
                     );
                     return None;
                 };
                 let inner = self.method_expr(&first.value.expr, module)?;
                 if !matches!(inner, Method::NelderMead(_) | Method::PatternSearch(_)) {
-                    self.report(Diagnostic::error("E0122", "invalid value", first.value.span, "the local method must be nelder_mead or pattern_search"));
+                    self.report(Diagnostic::error(
+                        "E0122",
+                        "invalid value",
+                        first.value.span,
+                        "the local method must be nelder_mead or pattern_search",
+                    ));
                     return None;
                 }
                 let mut starts = 16;
@@ -324,17 +463,33 @@ impl Checker<'_> {
                         "seed" if v >= 0.0 && v.fract() == 0.0 && v < 9.0e15 => seed = v as u64,
                         _ => {
                             self.report(
-                                Diagnostic::error("E0111", "unknown argument", a.value.span, "invalid option for `multistart`")
-                                    .with_note("options: starts = whole number >= 1, seed = whole number >= 0"),
+                                Diagnostic::error(
+                                    "E0111",
+                                    "unknown argument",
+                                    a.value.span,
+                                    "invalid option for `multistart`",
+                                )
+                                .with_note(
+                                    "options: starts = whole number >= 1, seed = whole number >= 0",
+                                ),
                             );
                             return None;
                         }
                     }
                 }
-                Some(Method::MultiStart { inner: Box::new(inner), starts, seed })
+                Some(Method::MultiStart {
+                    inner: Box::new(inner),
+                    starts,
+                    seed,
+                })
             }
             other => {
-                let mut d = Diagnostic::error("E0101", "unknown name", name.span, format!("no method named `{other}`"));
+                let mut d = Diagnostic::error(
+                    "E0101",
+                    "unknown name",
+                    name.span,
+                    format!("no method named `{other}`"),
+                );
                 d = match did_you_mean(other, NAMES) {
                     Some(s) => d.with_hint(format!("did you mean `{s}`?")),
                     None => d.with_note(format!("methods: {}", NAMES.join(", "))),
@@ -345,32 +500,60 @@ impl Checker<'_> {
         }
     }
 
-    fn method_fits(&mut self, method: &Method, vars: &[DesignVar], at: crate::source::Span, name: crate::source::Span) -> Option<()> {
+    fn method_fits(
+        &mut self,
+        method: &Method,
+        vars: &[DesignVar],
+        at: crate::source::Span,
+        name: crate::source::Span,
+    ) -> Option<()> {
         match method {
             Method::Simulate if !vars.is_empty() => {
                 self.report(
-                    Diagnostic::error("E0122", "invalid value", at, "a single simulation cannot vary parameters")
-                        .with_secondary(vars[0].span, "varied here")
-                        .with_hint("use `method = grid` for a sweep or an optimiser"),
+                    Diagnostic::error(
+                        "E0122",
+                        "invalid value",
+                        at,
+                        "a single simulation cannot vary parameters",
+                    )
+                    .with_secondary(vars[0].span, "varied here")
+                    .with_hint("use `method = grid` for a sweep or an optimiser"),
                 );
                 None
             }
             Method::Grid => match vars.iter().find(|v| v.points.is_none()) {
                 Some(v) => {
                     self.report(
-                        Diagnostic::error("E0121", "missing field", v.span, format!("`{}` has no grid size", v.name))
-                            .with_hint("add `points 25` to the `vary` statement"),
+                        Diagnostic::error(
+                            "E0121",
+                            "missing field",
+                            v.span,
+                            format!("`{}` has no grid size", v.name),
+                        )
+                        .with_hint("add `points 25` to the `vary` statement"),
                     );
                     None
                 }
                 None if vars.is_empty() => {
-                    self.report(Diagnostic::error("E0121", "missing field", name, "a grid needs `vary` statements"));
+                    self.report(Diagnostic::error(
+                        "E0121",
+                        "missing field",
+                        name,
+                        "a grid needs `vary` statements",
+                    ));
                     None
                 }
                 None => Some(()),
             },
-            Method::NelderMead(_) | Method::PatternSearch(_) | Method::MultiStart { .. } if vars.is_empty() => {
-                self.report(Diagnostic::error("E0121", "missing field", name, "an optimisation needs `vary` statements"));
+            Method::NelderMead(_) | Method::PatternSearch(_) | Method::MultiStart { .. }
+                if vars.is_empty() =>
+            {
+                self.report(Diagnostic::error(
+                    "E0121",
+                    "missing field",
+                    name,
+                    "an optimisation needs `vary` statements",
+                ));
                 None
             }
             _ => Some(()),
@@ -387,12 +570,19 @@ impl Checker<'_> {
         Some(match text.as_str() {
             "rigid" => Flexibility::Rigid,
             "wings" => Flexibility::Wings,
-            "wings+fuselage" | "wings_fuselage" | "wings_and_fuselage" => Flexibility::WingsAndFuselage,
+            "wings+fuselage" | "wings_fuselage" | "wings_and_fuselage" => {
+                Flexibility::WingsAndFuselage
+            }
             "full" => Flexibility::Full,
             _ => {
                 self.report(
-                    Diagnostic::error("E0122", "invalid value", v.span, "unknown flexibility level")
-                        .with_note("levels: rigid, wings, wings_and_fuselage, full"),
+                    Diagnostic::error(
+                        "E0122",
+                        "invalid value",
+                        v.span,
+                        "unknown flexibility level",
+                    )
+                    .with_note("levels: rigid, wings, wings_and_fuselage, full"),
                 );
                 return None;
             }

@@ -10,13 +10,21 @@ use crate::units::{describe, Dim};
 
 impl Checker<'_> {
     /// Checks a target item.
-    pub fn target(&mut self, id: ItemId, t: &ast::TargetItem, module: ModuleId) -> Option<TargetDef> {
+    pub fn target(
+        &mut self,
+        id: ItemId,
+        t: &ast::TargetItem,
+        module: ModuleId,
+    ) -> Option<TargetDef> {
         let params = self.sigs.get(&id)?.clone();
         let kind = match t.kind {
             ast::TargetKind::Admittance => TargetKind::Admittance,
             ast::TargetKind::Impedance => TargetKind::Impedance,
         };
-        let scope = Scope { module, ctx: Ctx::Target(&params) };
+        let scope = Scope {
+            module,
+            ctx: Ctx::Target(&params),
+        };
         let body = self.target_body(&t.expr, kind, &scope)?;
         Some(TargetDef {
             params,
@@ -27,7 +35,12 @@ impl Checker<'_> {
     }
 
     /// Checks a target expression (also used for `--expr`).
-    pub fn target_body(&mut self, e: &ast::Expr, kind: TargetKind, scope: &Scope<'_>) -> Option<TargetBody> {
+    pub fn target_body(
+        &mut self,
+        e: &ast::Expr,
+        kind: TargetKind,
+        scope: &Scope<'_>,
+    ) -> Option<TargetBody> {
         let want = match kind {
             TargetKind::Admittance => Dim::ADMITTANCE,
             TargetKind::Impedance => Dim::IMPEDANCE,
@@ -41,7 +54,11 @@ impl Checker<'_> {
         self.rational_only(&x)?;
         match x.dim {
             Some(d) if d != want && !(d.is_one() && has_free_number(&x)) => {
-                let what = if kind == TargetKind::Admittance { "an admittance" } else { "an impedance" };
+                let what = if kind == TargetKind::Admittance {
+                    "an admittance"
+                } else {
+                    "an impedance"
+                };
                 self.report(
                     Diagnostic::error("E0200", "dimension mismatch", e.span, format!("this is {}", describe(d)))
                         .with_note(format!("{what} F/V must be {}", describe(want)))
@@ -59,20 +76,41 @@ impl Checker<'_> {
         match &e.kind {
             ExprKind::Call(_, args) if args.iter().any(has_s) => {
                 self.report(
-                    Diagnostic::error("E0301", "invalid target", e.span, "a function of `s` is not rational")
-                        .with_note("targets are ratios of polynomials in s"),
+                    Diagnostic::error(
+                        "E0301",
+                        "invalid target",
+                        e.span,
+                        "a function of `s` is not rational",
+                    )
+                    .with_note("targets are ratios of polynomials in s"),
                 );
                 None
             }
             ExprKind::Pow(base, exp) => {
                 if has_s(exp) {
-                    self.report(Diagnostic::error("E0301", "invalid target", exp.span, "the power of `s` must be a constant"));
+                    self.report(Diagnostic::error(
+                        "E0301",
+                        "invalid target",
+                        exp.span,
+                        "the power of `s` must be a constant",
+                    ));
                     return None;
                 }
-                if has_s(base) && !exp.constant().is_some_and(|n| n.fract() == 0.0 && n.abs() <= 64.0) {
+                if has_s(base)
+                    && !exp
+                        .constant()
+                        .is_some_and(|n| n.fract() == 0.0 && n.abs() <= 64.0)
+                {
                     self.report(
-                        Diagnostic::error("E0301", "invalid target", exp.span, "expected an integer power")
-                            .with_note("powers of expressions in s must be integers between -64 and 64"),
+                        Diagnostic::error(
+                            "E0301",
+                            "invalid target",
+                            exp.span,
+                            "expected an integer power",
+                        )
+                        .with_note(
+                            "powers of expressions in s must be integers between -64 and 64",
+                        ),
                     );
                     return None;
                 }
@@ -87,15 +125,26 @@ impl Checker<'_> {
         }
     }
 
-    fn zpk(&mut self, e: &ast::Expr, args: &[ast::Arg], want: Dim, scope: &Scope<'_>) -> Option<TargetBody> {
+    fn zpk(
+        &mut self,
+        e: &ast::Expr,
+        args: &[ast::Arg],
+        want: Dim,
+        scope: &Scope<'_>,
+    ) -> Option<TargetBody> {
         let mut zeros = None;
         let mut poles = None;
         let mut gain = None;
         for a in args {
             let Some(name) = &a.name else {
                 self.report(
-                    Diagnostic::error("E0111", "unknown argument", a.value.span, "zpk takes named arguments")
-                        .with_hint("write `zpk(zeros = [...], poles = [...], gain = ...)`"),
+                    Diagnostic::error(
+                        "E0111",
+                        "unknown argument",
+                        a.value.span,
+                        "zpk takes named arguments",
+                    )
+                    .with_hint("write `zpk(zeros = [...], poles = [...], gain = ...)`"),
                 );
                 return None;
             };
@@ -105,8 +154,13 @@ impl Checker<'_> {
                 "gain" => gain = Some(self.expr(&a.value.expr, scope)?),
                 other => {
                     self.report(
-                        Diagnostic::error("E0111", "unknown argument", name.span, format!("zpk has no argument `{other}`"))
-                            .with_note("zpk takes zeros, poles and gain"),
+                        Diagnostic::error(
+                            "E0111",
+                            "unknown argument",
+                            name.span,
+                            format!("zpk has no argument `{other}`"),
+                        )
+                        .with_note("zpk takes zeros, poles and gain"),
                     );
                     return None;
                 }
@@ -116,10 +170,14 @@ impl Checker<'_> {
         let poles = poles.unwrap_or_default();
         let gain = gain.unwrap_or_else(|| Expr::number(1.0, None, e.span));
         // Q = K ∏(s − z)/∏(s − p) has dimension K · T^(np − nz).
-        let order = |v: &Vec<(Expr, Expr)>| v.iter().map(|(_, im)| if im.constant() == Some(0.0) { 1 } else { 2 }).sum::<i32>();
+        let order = |v: &Vec<(Expr, Expr)>| {
+            v.iter()
+                .map(|(_, im)| if im.constant() == Some(0.0) { 1 } else { 2 })
+                .sum::<i32>()
+        };
         let excess = order(&poles) - order(&zeros);
         if let Some(gd) = gain.dim {
-            let expected = Dim::TIME.powi(-excess).and_then(|t| want.mul(t));
+            let expected = Dim::TIME.powi(-excess).and_then(|t| want.times(t));
             if let Some(x) = expected {
                 if gd != x {
                     self.report(
@@ -141,7 +199,12 @@ impl Checker<'_> {
     /// A list of poles or zeros: real numbers or `re + im j` for conjugate pairs.
     fn roots(&mut self, e: &ast::Expr, scope: &Scope<'_>) -> Option<Vec<(Expr, Expr)>> {
         let ast::ExprKind::List(items) = &e.kind else {
-            self.report(Diagnostic::error("E0122", "invalid value", e.span, "expected a list of roots, e.g. `[-1, -2 + 3j]`"));
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                e.span,
+                "expected a list of roots, e.g. `[-1, -2 + 3j]`",
+            ));
             return None;
         };
         let mut out = Vec::new();
@@ -166,13 +229,21 @@ impl Checker<'_> {
             ast::ExprKind::Paren(inner) => self.complex(inner, scope),
             ast::ExprKind::Unary(ast::UnOp::Neg, inner) => {
                 let (re, im) = self.complex(inner, scope)?;
-                let neg = |x: Expr| Expr { dim: x.dim, span: x.span, kind: ExprKind::Neg(Box::new(x)) };
+                let neg = |x: Expr| Expr {
+                    dim: x.dim,
+                    span: x.span,
+                    kind: ExprKind::Neg(Box::new(x)),
+                };
                 Some((neg(re), neg(im)))
             }
             ast::ExprKind::Binary(op @ (ast::BinOp::Add | ast::BinOp::Sub), a, b) => {
                 let (ar, ai) = self.complex(a, scope)?;
                 let (br, bi) = self.complex(b, scope)?;
-                let aop = if *op == ast::BinOp::Add { ArithOp::Add } else { ArithOp::Sub };
+                let aop = if *op == ast::BinOp::Add {
+                    ArithOp::Add
+                } else {
+                    ArithOp::Sub
+                };
                 let join = |x: Expr, y: Expr| Expr {
                     dim: x.dim.or(y.dim),
                     span: e.span,

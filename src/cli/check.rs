@@ -31,11 +31,18 @@ pub fn run(args: CheckArgs) -> u8 {
                 eprintln!("error: --expr takes at most one FILE for context");
                 return EXIT_USAGE;
             }
-            compile_expr(expr, args.files.first().cloned(), ExprMode::Auto, &args.sets)
+            compile_expr(
+                expr,
+                args.files.first().cloned(),
+                ExprMode::Auto,
+                &args.sets,
+            )
         }
         None => {
             if args.files.is_empty() {
-                eprintln!("error: nothing to check; give FILE… or --expr EXPR (see `lgnc check --help`)");
+                eprintln!(
+                    "error: nothing to check; give FILE… or --expr EXPR (see `lgnc check --help`)"
+                );
                 return EXIT_USAGE;
             }
             if !args.sets.is_empty() {
@@ -55,7 +62,10 @@ pub fn run(args: CheckArgs) -> u8 {
     } else {
         if reporter.format == super::MessageFormat::Human {
             let n = compilation.model.modules.len();
-            eprintln!("ok: {n} module{} checked, no errors", if n == 1 { "" } else { "s" });
+            eprintln!(
+                "ok: {n} module{} checked, no errors",
+                if n == 1 { "" } else { "s" }
+            );
         }
         EXIT_OK
     }

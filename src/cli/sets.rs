@@ -34,7 +34,10 @@ fn split_top_level(text: &str) -> Vec<(usize, &str)> {
 }
 
 /// Parses every `--set` argument; each becomes its own `<set>` source.
-pub fn parse_sets(sources: &mut SourceMap, args: &[String]) -> Result<Vec<Assignment>, Vec<Diagnostic>> {
+pub fn parse_sets(
+    sources: &mut SourceMap,
+    args: &[String],
+) -> Result<Vec<Assignment>, Vec<Diagnostic>> {
     let mut out = Vec::new();
     let mut errors = Vec::new();
     for arg in args {
@@ -62,7 +65,10 @@ mod tests {
 
     #[test]
     fn splits_commas_outside_brackets() {
-        let parts: Vec<&str> = split_top_level("c1=411,b1=f(1, 2),x=3").into_iter().map(|p| p.1).collect();
+        let parts: Vec<&str> = split_top_level("c1=411,b1=f(1, 2),x=3")
+            .into_iter()
+            .map(|p| p.1)
+            .collect();
         assert_eq!(parts, ["c1=411", "b1=f(1, 2)", "x=3"]);
     }
 
@@ -72,6 +78,8 @@ mod tests {
         let a = parse_sets(&mut sources, &["k1=1.5e6N/m,c1=411".to_string()]).expect("valid");
         assert_eq!(a.len(), 2);
         assert_eq!(a[0].name.name, "k1");
-        assert!(matches!(&a[0].value.kind, ast::ExprKind::Quantity(n, Some(_)) if n.value == 1.5e6));
+        assert!(
+            matches!(&a[0].value.kind, ast::ExprKind::Quantity(n, Some(_)) if n.value == 1.5e6)
+        );
     }
 }

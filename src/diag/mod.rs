@@ -57,7 +57,12 @@ pub struct Diagnostic {
 
 impl Diagnostic {
     /// An error with a primary label.
-    pub fn error(code: &'static str, title: impl Into<String>, span: Span, label: impl Into<String>) -> Diagnostic {
+    pub fn error(
+        code: &'static str,
+        title: impl Into<String>,
+        span: Span,
+        label: impl Into<String>,
+    ) -> Diagnostic {
         Diagnostic {
             severity: Severity::Error,
             code,
@@ -70,7 +75,12 @@ impl Diagnostic {
     }
 
     /// A warning with a primary label.
-    pub fn warning(code: &'static str, title: impl Into<String>, span: Span, label: impl Into<String>) -> Diagnostic {
+    pub fn warning(
+        code: &'static str,
+        title: impl Into<String>,
+        span: Span,
+        label: impl Into<String>,
+    ) -> Diagnostic {
         Diagnostic {
             severity: Severity::Warning,
             ..Diagnostic::error(code, title, span, label)
@@ -141,8 +151,13 @@ impl Sink {
 
     /// Sorts by file and position, keeping the order of equal positions.
     pub fn sort(&mut self) {
-        self.diags
-            .sort_by_key(|d| (d.primary.span.file, d.primary.span.start, d.primary.span.end));
+        self.diags.sort_by_key(|d| {
+            (
+                d.primary.span.file,
+                d.primary.span.start,
+                d.primary.span.end,
+            )
+        });
         self.diags.dedup();
     }
 
@@ -153,7 +168,10 @@ impl Sink {
 }
 
 /// Suggests the closest candidate to `name` (edit distance ≤ 1/3 of its length).
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(1);
     candidates
         .into_iter()
@@ -187,7 +205,10 @@ mod tests {
 
     #[test]
     fn suggestions_pick_the_closest_name() {
-        assert_eq!(did_you_mean("strok", ["stroke", "mass", "attach"]), Some("stroke"));
+        assert_eq!(
+            did_you_mean("strok", ["stroke", "mass", "attach"]),
+            Some("stroke")
+        );
         assert_eq!(did_you_mean("zzzz", ["stroke", "mass"]), None);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
     }

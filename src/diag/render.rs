@@ -22,9 +22,17 @@ fn to_codespan(diag: &Diagnostic, map: &SourceMap) -> cs::Diagnostic<crate::sour
     };
     let mut labels = Vec::new();
     let mut notes = Vec::new();
-    let valid = |s: Span| !s.is_detached() && map.get(s.file).is_some_and(|f| s.range().end <= f.text.len());
+    let valid = |s: Span| {
+        !s.is_detached()
+            && map
+                .get(s.file)
+                .is_some_and(|f| s.range().end <= f.text.len())
+    };
     if valid(diag.primary.span) {
-        labels.push(cs::Label::primary(diag.primary.span.file, diag.primary.span.range()).with_message(&diag.primary.message));
+        labels.push(
+            cs::Label::primary(diag.primary.span.file, diag.primary.span.range())
+                .with_message(&diag.primary.message),
+        );
     } else if !diag.primary.message.is_empty() {
         notes.push(diag.primary.message.clone());
     }
@@ -132,10 +140,16 @@ pub fn to_json(diags: &[Diagnostic], map: &SourceMap) -> Vec<JsonDiagnostic> {
             let mut children: Vec<JsonChild> = d
                 .notes
                 .iter()
-                .map(|n| JsonChild { level: "note", message: n.clone() })
+                .map(|n| JsonChild {
+                    level: "note",
+                    message: n.clone(),
+                })
                 .collect();
             if let Some(h) = &d.hint {
-                children.push(JsonChild { level: "help", message: h.clone() });
+                children.push(JsonChild {
+                    level: "help",
+                    message: h.clone(),
+                });
             }
             JsonDiagnostic {
                 message: d.title.clone(),
@@ -151,8 +165,14 @@ pub fn to_json(diags: &[Diagnostic], map: &SourceMap) -> Vec<JsonDiagnostic> {
 
 /// Renders diagnostics as one JSON document: `{"diagnostics": [...], "errors": n, "warnings": n}`.
 pub fn render_json(diags: &[Diagnostic], map: &SourceMap) -> String {
-    let errors = diags.iter().filter(|d| d.severity == Severity::Error).count();
-    let warnings = diags.iter().filter(|d| d.severity == Severity::Warning).count();
+    let errors = diags
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .count();
+    let warnings = diags
+        .iter()
+        .filter(|d| d.severity == Severity::Warning)
+        .count();
     let doc = serde_json::json!({
         "diagnostics": to_json(diags, map),
         "errors": errors,

@@ -10,7 +10,11 @@ pub fn expr(e: &Expr) -> String {
         ExprKind::Imaginary(n, u) => quantity(n, u.as_ref(), "j"),
         ExprKind::Bool(b) => b.to_string(),
         ExprKind::Str(s) => string_lit(s),
-        ExprKind::Path(segs) => segs.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join("."),
+        ExprKind::Path(segs) => segs
+            .iter()
+            .map(|s| s.name.as_str())
+            .collect::<Vec<_>>()
+            .join("."),
         ExprKind::Call(c, args) => {
             let a: Vec<String> = args
                 .iter()
@@ -40,8 +44,14 @@ pub fn expr(e: &Expr) -> String {
             s
         }
         ExprKind::Paren(x) => format!("({})", expr(x)),
-        ExprKind::Tuple(items) => format!("({})", items.iter().map(expr).collect::<Vec<_>>().join(", ")),
-        ExprKind::List(items) => format!("[{}]", items.iter().map(value).collect::<Vec<_>>().join(", ")),
+        ExprKind::Tuple(items) => format!(
+            "({})",
+            items.iter().map(expr).collect::<Vec<_>>().join(", ")
+        ),
+        ExprKind::List(items) => format!(
+            "[{}]",
+            items.iter().map(value).collect::<Vec<_>>().join(", ")
+        ),
     }
 }
 
@@ -85,7 +95,11 @@ pub fn type_expr(t: &TypeExpr) -> String {
 /// A parameter group: `k1, k2: stiffness = 1e6 N/m`.
 pub fn param(p: &Param) -> String {
     let names: Vec<&str> = p.names.iter().map(|n| n.name.as_str()).collect();
-    let default = p.default.as_ref().map(|d| format!(" = {}", expr(d))).unwrap_or_default();
+    let default = p
+        .default
+        .as_ref()
+        .map(|d| format!(" = {}", expr(d)))
+        .unwrap_or_default();
     format!("{}: {}{default}", names.join(", "), type_expr(&p.ty))
 }
 
@@ -117,7 +131,9 @@ pub fn value_suffix(v: &Value) -> String {
 /// The brackets and items of a list or tuple value, for one-per-line printing.
 pub fn list_items(v: &Value) -> Option<(char, char, Vec<String>)> {
     match &v.expr.kind {
-        ExprKind::List(items) if !items.is_empty() => Some(('[', ']', items.iter().map(value).collect())),
+        ExprKind::List(items) if !items.is_empty() => {
+            Some(('[', ']', items.iter().map(value).collect()))
+        }
         ExprKind::Tuple(items) => Some(('(', ')', items.iter().map(expr).collect())),
         _ => None,
     }
@@ -144,7 +160,9 @@ pub fn string_lit(s: &str) -> String {
 /// Arguments that still do not fit are broken the same way. `None` if `e` is
 /// not a call with arguments.
 pub fn broken_call(e: &Expr, indent: usize) -> Option<String> {
-    let ExprKind::Call(c, args) = &e.kind else { return None };
+    let ExprKind::Call(c, args) = &e.kind else {
+        return None;
+    };
     if args.is_empty() {
         return None;
     }
@@ -156,7 +174,10 @@ pub fn broken_call(e: &Expr, indent: usize) -> Option<String> {
             None => String::new(),
         };
         let one = format!("{head}{}", value(&a.value));
-        let text = if pad.len() + one.len() + 1 > super::WIDTH && a.value.at.is_none() && a.value.with.is_empty() {
+        let text = if pad.len() + one.len() + 1 > super::WIDTH
+            && a.value.at.is_none()
+            && a.value.with.is_empty()
+        {
             match broken_call(&a.value.expr, indent + 1) {
                 Some(b) => format!("{head}{b}"),
                 None => one,
@@ -182,9 +203,24 @@ pub fn broken_value(v: &Value, indent: usize) -> Option<String> {
         }
         let others: Vec<String> = v.with[..v.with.len() - 1]
             .iter()
-            .map(|o| format!("{} = {}", o.path.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join("."), expr(&o.value)))
+            .map(|o| {
+                format!(
+                    "{} = {}",
+                    o.path
+                        .iter()
+                        .map(|p| p.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join("."),
+                    expr(&o.value)
+                )
+            })
             .collect();
-        let path = last.path.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(".");
+        let path = last
+            .path
+            .iter()
+            .map(|p| p.name.as_str())
+            .collect::<Vec<_>>()
+            .join(".");
         let mut parts = others;
         parts.push(format!("{path} = {b}"));
         s.push_str(&format!(" with {}", parts.join(", ")));

@@ -30,8 +30,14 @@ pub fn format_source(name: &str, text: &str) -> Result<String, String> {
 /// Writes `text` to `path` through a temporary file and a rename, so that the
 /// file is never left half-written.
 pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.lgnc-tmp-{}", std::process::id()));
     std::fs::write(&tmp, text)?;
     std::fs::rename(&tmp, path).inspect_err(|_| {
@@ -123,7 +129,12 @@ impl Printer<'_> {
             }
             last_end = Some(c.end);
             // Keep one blank line before a comment that had one.
-            if c.own_line && self.had_blank_before(c.start) && !self.out.is_empty() && !self.out.ends_with("\n\n") && !self.out.ends_with("{\n") {
+            if c.own_line
+                && self.had_blank_before(c.start)
+                && !self.out.is_empty()
+                && !self.out.ends_with("\n\n")
+                && !self.out.ends_with("{\n")
+            {
                 self.out.push('\n');
             }
             for (i, l) in c.text.lines().enumerate() {
@@ -182,7 +193,11 @@ impl Printer<'_> {
         match &item.kind {
             ItemKind::Use(u) => {
                 let src = match &u.source {
-                    UseSource::Module(segs) => segs.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join("::"),
+                    UseSource::Module(segs) => segs
+                        .iter()
+                        .map(|s| s.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join("::"),
                     UseSource::File(s) => expr::string_lit(&s.value),
                 };
                 let names = match &u.names {
@@ -202,7 +217,10 @@ impl Printer<'_> {
                 self.line(&format!("use {src}{names};"));
             }
             ItemKind::Const(c) => {
-                let ty = c.ty.as_ref().map(|t| format!(": {}", expr::type_expr(t))).unwrap_or_default();
+                let ty =
+                    c.ty.as_ref()
+                        .map(|t| format!(": {}", expr::type_expr(t)))
+                        .unwrap_or_default();
                 let v = expr::value(&c.value);
                 self.line(&format!("const {}{ty} = {v};", c.name.name));
             }
@@ -218,7 +236,10 @@ impl Printer<'_> {
                         self.signature(&head, &n.params, &format!(" = {body};"), &long_tail);
                     }
                     NetworkBody::Netlist(nl) => {
-                        let tail = format!(" between {}, {} {{", nl.terminals[0].name, nl.terminals[1].name);
+                        let tail = format!(
+                            " between {}, {} {{",
+                            nl.terminals[0].name, nl.terminals[1].name
+                        );
                         self.signature(&head, &n.params, &tail, &tail);
                         self.indent += 1;
                         let mut prev: Option<Span> = None;
@@ -230,7 +251,12 @@ impl Printer<'_> {
                             }
                             self.comments_before(e.span.start as usize);
                             self.docs(&e.doc);
-                            let line = format!("{} from {} to {};", expr::expr(&e.element), node_ref(&e.from), node_ref(&e.to));
+                            let line = format!(
+                                "{} from {} to {};",
+                                expr::expr(&e.element),
+                                node_ref(&e.from),
+                                node_ref(&e.to)
+                            );
                             self.line(&line);
                             self.trailing(e.span.end as usize);
                             prev = Some(e.span);
@@ -248,12 +274,25 @@ impl Printer<'_> {
                 };
                 let body = expr::expr(&t.expr);
                 let head = format!("target {}", t.name.name);
-                self.signature(&head, &t.params, &format!(" = {kind} {body};"), &format!(" =\n    {kind} {body};"));
+                self.signature(
+                    &head,
+                    &t.params,
+                    &format!(" = {kind} {body};"),
+                    &format!(" =\n    {kind} {body};"),
+                );
             }
             ItemKind::Tyre(p) | ItemKind::Road(p) => {
-                let kw = if matches!(item.kind, ItemKind::Tyre(_)) { "tyre" } else { "road" };
+                let kw = if matches!(item.kind, ItemKind::Tyre(_)) {
+                    "tyre"
+                } else {
+                    "road"
+                };
                 match &p.body {
-                    PropBody::File(s) => self.line(&format!("{kw} {} = {};", p.name.name, expr::string_lit(&s.value))),
+                    PropBody::File(s) => self.line(&format!(
+                        "{kw} {} = {};",
+                        p.name.name,
+                        expr::string_lit(&s.value)
+                    )),
                     PropBody::Block(b) => {
                         self.line(&format!("{kw} {} {{", p.name.name));
                         self.block_body(b);
@@ -273,7 +312,11 @@ impl Printer<'_> {
     fn signature(&mut self, head: &str, params: &[Param], tail: &str, long_tail: &str) {
         let plist: Vec<String> = params.iter().map(expr::param).collect();
         let has_docs = params.iter().any(|p| !p.doc.is_empty());
-        let sig = if params.is_empty() { head.to_string() } else { format!("{head}({})", plist.join(", ")) };
+        let sig = if params.is_empty() {
+            head.to_string()
+        } else {
+            format!("{head}({})", plist.join(", "))
+        };
         let one = format!("{sig}{tail}");
         let pad = self.indent * 4;
         if !has_docs && !one.contains('\n') && pad + one.len() <= WIDTH {
@@ -347,14 +390,23 @@ impl Printer<'_> {
                 }
             }
             EntryKind::Block(b) => {
-                let name = b.name.as_ref().map(|n| format!(" {}", n.name)).unwrap_or_default();
+                let name = b
+                    .name
+                    .as_ref()
+                    .map(|n| format!(" {}", n.name))
+                    .unwrap_or_default();
                 self.line(&format!("{}{name} {{", b.kind.name));
                 self.block_body(&b.body);
                 self.line("}");
             }
             EntryKind::Vary(v) => {
                 let names: Vec<&str> = v.names.iter().map(|n| n.name.as_str()).collect();
-                let mut s = format!("vary {} in {} .. {}", names.join(", "), expr::expr(&v.lo), expr::expr(&v.hi));
+                let mut s = format!(
+                    "vary {} in {} .. {}",
+                    names.join(", "),
+                    expr::expr(&v.lo),
+                    expr::expr(&v.hi)
+                );
                 if let Some(st) = &v.start {
                     s.push_str(&format!(" start {}", expr::expr(st)));
                 }

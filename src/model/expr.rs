@@ -172,7 +172,10 @@ impl Metric {
 
     /// Finds a metric by name.
     pub fn by_name(name: &str) -> Option<(Metric, Dim)> {
-        Metric::ALL.iter().find(|(_, n, _)| *n == name).map(|(m, _, d)| (*m, *d))
+        Metric::ALL
+            .iter()
+            .find(|(_, n, _)| *n == name)
+            .map(|(m, _, d)| (*m, *d))
     }
 
     /// The metric's name.

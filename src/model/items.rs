@@ -24,7 +24,10 @@ pub struct TyreDef {
 #[derive(Debug, Clone)]
 pub enum RoadDef {
     /// Read from an `.rdf` file.
-    File { data: adams::Road, path: std::path::PathBuf },
+    File {
+        data: adams::Road,
+        path: std::path::PathBuf,
+    },
     /// An infinite flat road at height `z_m` with friction coefficient `mu`.
     Flat { z_m: f64, mu: f64 },
 }

@@ -58,7 +58,9 @@ impl Net {
             NetKind::Spring(_) | NetKind::Damper(_) | NetKind::Inerter(_) => false,
             NetKind::Lever { inner, .. } => inner.is_nonlinear(model),
             NetKind::Series(v) | NetKind::Parallel(v) => v.iter().any(|n| n.is_nonlinear(model)),
-            NetKind::Instance { network, .. } => model.network(*network).is_some_and(|n| n.body.is_nonlinear(model)),
+            NetKind::Instance { network, .. } => model
+                .network(*network)
+                .is_some_and(|n| n.body.is_nonlinear(model)),
             NetKind::Netlist(nl) => nl.edges.iter().any(|e| match &e.kind {
                 EdgeKind::Element(n, _, _) => n.is_nonlinear(model),
                 EdgeKind::Lever { .. } => false,

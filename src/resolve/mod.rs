@@ -67,7 +67,11 @@ impl Default for LoadOptions {
 #[derive(Debug, Clone)]
 pub enum RootSource {
     Path(PathBuf),
-    Text { name: String, path: Option<PathBuf>, text: String },
+    Text {
+        name: String,
+        path: Option<PathBuf>,
+        text: String,
+    },
 }
 
 struct Loader<'a> {
@@ -82,7 +86,12 @@ struct Loader<'a> {
 
 /// Loads the roots and everything they import. Returns the modules (roots
 /// first, in order) and the indices of the roots.
-pub fn load(sources: &mut SourceMap, roots: &[RootSource], opts: LoadOptions, sink: &mut Sink) -> (Vec<Loaded>, Vec<usize>) {
+pub fn load(
+    sources: &mut SourceMap,
+    roots: &[RootSource],
+    opts: LoadOptions,
+    sink: &mut Sink,
+) -> (Vec<Loaded>, Vec<usize>) {
     let root = opts.root.clone().unwrap_or_else(|| match roots.first() {
         Some(RootSource::Path(p)) => project_root(p),
         Some(RootSource::Text { path: Some(p), .. }) => project_root(p),
@@ -106,7 +115,15 @@ pub fn load(sources: &mut SourceMap, roots: &[RootSource], opts: LoadOptions, si
                     .as_ref()
                     .and_then(|p| p.parent().map(Path::to_path_buf))
                     .unwrap_or_else(|| std::env::current_dir().unwrap_or_default());
-                Some(loader.add_text(name.clone(), path.clone(), key, text.clone(), dir, false, name.clone()))
+                Some(loader.add_text(
+                    name.clone(),
+                    path.clone(),
+                    key,
+                    text.clone(),
+                    dir,
+                    false,
+                    name.clone(),
+                ))
             }
         };
         if let Some(i) = idx {
@@ -123,11 +140,24 @@ pub fn load(sources: &mut SourceMap, roots: &[RootSource], opts: LoadOptions, si
 
 impl Loader<'_> {
     #[allow(clippy::too_many_arguments)]
-    fn add_text(&mut self, name: String, path: Option<PathBuf>, key: Option<PathBuf>, text: String, dir: PathBuf, is_std: bool, module_name: String) -> usize {
+    fn add_text(
+        &mut self,
+        name: String,
+        path: Option<PathBuf>,
+        key: Option<PathBuf>,
+        text: String,
+        dir: PathBuf,
+        is_std: bool,
+        module_name: String,
+    ) -> usize {
         let file = self.sources.add(name, path, text);
         let text = self.sources.file(file).text.clone();
         let ast = syntax::parse(file, &text, self.sink);
-        let allowed_root = if is_std { self.opts.stdlib.clone().unwrap_or_default() } else { self.root.clone() };
+        let allowed_root = if is_std {
+            self.opts.stdlib.clone().unwrap_or_default()
+        } else {
+            self.root.clone()
+        };
         self.modules.push(Loaded {
             file,
             name: module_name,
@@ -142,7 +172,13 @@ impl Loader<'_> {
     }
 
     /// Loads a file (once), reporting I/O errors at `at`.
-    fn load_path(&mut self, path: &Path, is_std: bool, module_name: Option<String>, at: Option<Span>) -> Option<usize> {
+    fn load_path(
+        &mut self,
+        path: &Path,
+        is_std: bool,
+        module_name: Option<String>,
+        at: Option<Span>,
+    ) -> Option<usize> {
         let key = path.canonicalize().ok();
         if let Some(k) = &key {
             if let Some(i) = self.keys.iter().position(|x| x.as_ref() == Some(k)) {
@@ -154,8 +190,13 @@ impl Loader<'_> {
             Err(e) => {
                 let span = at.unwrap_or(Span::DETACHED);
                 self.sink.push(
-                    Diagnostic::error("E0500", "cannot read file", span, format!("cannot read `{}`", path.display()))
-                        .with_note(e.to_string()),
+                    Diagnostic::error(
+                        "E0500",
+                        "cannot read file",
+                        span,
+                        format!("cannot read `{}`", path.display()),
+                    )
+                    .with_note(e.to_string()),
                 );
                 return None;
             }
@@ -163,7 +204,15 @@ impl Loader<'_> {
         let name = display_name(path);
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let module_name = module_name.unwrap_or_else(|| name.clone());
-        Some(self.add_text(name, Some(path.to_path_buf()), key, text, dir, is_std, module_name))
+        Some(self.add_text(
+            name,
+            Some(path.to_path_buf()),
+            key,
+            text,
+            dir,
+            is_std,
+            module_name,
+        ))
     }
 
     fn resolve_imports(&mut self, index: usize) {
@@ -196,7 +245,11 @@ impl Loader<'_> {
         let dir = self.modules[from].dir.clone();
         let is_std = self.modules[from].is_std;
         let path = dir.join(&lit.value);
-        let allowed = if is_std { self.opts.stdlib.clone() } else { Some(self.root.clone()) };
+        let allowed = if is_std {
+            self.opts.stdlib.clone()
+        } else {
+            Some(self.root.clone())
+        };
         if !self.inside(&path, allowed.as_deref(), lit.span) {
             return None;
         }
@@ -214,27 +267,44 @@ impl Loader<'_> {
         }
     }
 
-    fn import_module(&mut self, segs: &[ast::Ident], names: &ast::UseNames, span: Span) -> Option<(usize, Option<ast::Ident>)> {
+    fn import_module(
+        &mut self,
+        segs: &[ast::Ident],
+        names: &ast::UseNames,
+        span: Span,
+    ) -> Option<(usize, Option<ast::Ident>)> {
         let first = segs.first()?;
         if first.name != "std" {
             let s = segs.iter().fold(first.span, |a, b| a.join(b.span));
             self.sink.push(
-                Diagnostic::error("E0103", "module not found", s, "module paths start with `std`")
-                    .with_hint("import a file of this project with `use \"path/file.lgn\";`"),
+                Diagnostic::error(
+                    "E0103",
+                    "module not found",
+                    s,
+                    "module paths start with `std`",
+                )
+                .with_hint("import a file of this project with `use \"path/file.lgn\";`"),
             );
             return None;
         }
         let Some(std_dir) = self.opts.stdlib.clone() else {
             self.sink.push(
-                Diagnostic::error("E0103", "module not found", first.span, "the stdlib directory was not found")
-                    .with_hint("set LGNC_STDLIB to the stdlib directory"),
+                Diagnostic::error(
+                    "E0103",
+                    "module not found",
+                    first.span,
+                    "the stdlib directory was not found",
+                )
+                .with_hint("set LGNC_STDLIB to the stdlib directory"),
             );
             return None;
         };
         let rest: Vec<&str> = segs[1..].iter().map(|s| s.name.as_str()).collect();
         if let Some(p) = module_file(&std_dir, &rest) {
             let name = module_name(&rest);
-            return self.load_path(&p, true, Some(name), Some(span)).map(|m| (m, None));
+            return self
+                .load_path(&p, true, Some(name), Some(span))
+                .map(|m| (m, None));
         }
         // `use std::layouts::L2;`: the last segment names an item of the parent module.
         if matches!(names, ast::UseNames::Path) && rest.len() >= 2 {
@@ -242,17 +312,31 @@ impl Loader<'_> {
             if let Some(p) = module_file(&std_dir, parent) {
                 let name = module_name(parent);
                 let single = segs.last().cloned();
-                return self.load_path(&p, true, Some(name), Some(span)).map(|m| (m, single));
+                return self
+                    .load_path(&p, true, Some(name), Some(span))
+                    .map(|m| (m, single));
             }
         }
         let s = segs.iter().fold(first.span, |a, b| a.join(b.span));
         let available = paths::stdlib_modules(&std_dir);
         let wanted = rest.join("::");
-        let mut d = Diagnostic::error("E0103", "module not found", s, format!("no module `std::{wanted}`"));
+        let mut d = Diagnostic::error(
+            "E0103",
+            "module not found",
+            s,
+            format!("no module `std::{wanted}`"),
+        );
         if let Some(m) = crate::diag::did_you_mean(&wanted, available.iter().map(String::as_str)) {
             d = d.with_hint(format!("did you mean `std::{m}`?"));
         } else if !available.is_empty() {
-            d = d.with_note(format!("the stdlib has: {}", available.iter().map(|m| format!("std::{m}")).collect::<Vec<_>>().join(", ")));
+            d = d.with_note(format!(
+                "the stdlib has: {}",
+                available
+                    .iter()
+                    .map(|m| format!("std::{m}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
         }
         self.sink.push(d);
         None
@@ -286,11 +370,21 @@ fn module_file(std_dir: &Path, segs: &[&str]) -> Option<PathBuf> {
 
 /// Checks that `path` exists and lies under `root` or the stdlib: E0103 when
 /// it does not exist, E0104 when it escapes.
-pub fn check_inside(path: &Path, root: Option<&Path>, stdlib: Option<&Path>, span: Span) -> Result<(), Box<Diagnostic>> {
+pub fn check_inside(
+    path: &Path,
+    root: Option<&Path>,
+    stdlib: Option<&Path>,
+    span: Span,
+) -> Result<(), Box<Diagnostic>> {
     let Ok(canon) = path.canonicalize() else {
         return Err(Box::new(
-            Diagnostic::error("E0103", "module not found", span, format!("no file `{}`", path.display()))
-                .with_hint("relative paths start from the directory of the file that names them"),
+            Diagnostic::error(
+                "E0103",
+                "module not found",
+                span,
+                format!("no file `{}`", path.display()),
+            )
+            .with_hint("relative paths start from the directory of the file that names them"),
         ));
     };
     let roots: Vec<PathBuf> = root
@@ -301,10 +395,17 @@ pub fn check_inside(path: &Path, root: Option<&Path>, stdlib: Option<&Path>, spa
     if roots.iter().any(|r| canon.starts_with(r)) {
         return Ok(());
     }
-    let mut d = Diagnostic::error("E0104", "import outside the project", span, "this file lies outside the project root")
-        .with_note(format!("the file is {}", canon.display()));
+    let mut d = Diagnostic::error(
+        "E0104",
+        "import outside the project",
+        span,
+        "this file lies outside the project root",
+    )
+    .with_note(format!("the file is {}", canon.display()));
     if let Some(r) = root {
         d = d.with_note(format!("the project root is {}", r.display()));
     }
-    Err(Box::new(d.with_hint("move the file into the project, or compile from a file in a parent directory")))
+    Err(Box::new(d.with_hint(
+        "move the file into the project, or compile from a file in a parent directory",
+    )))
 }

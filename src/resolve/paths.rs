@@ -18,7 +18,10 @@ pub fn project_root(file: &Path) -> PathBuf {
     let start = abs.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut dir = Some(start.as_path());
     while let Some(d) = dir {
-        if ["lgnc.toml", "Cargo.toml", ".git"].iter().any(|m| d.join(m).exists()) {
+        if ["lgnc.toml", "Cargo.toml", ".git"]
+            .iter()
+            .any(|m| d.join(m).exists())
+        {
             return d.to_path_buf();
         }
         dir = d.parent();
@@ -28,7 +31,9 @@ pub fn project_root(file: &Path) -> PathBuf {
 
 /// A path as shown in diagnostics: relative to the current directory when inside it.
 pub fn display_name(path: &Path) -> String {
-    let cwd = std::env::current_dir().ok().and_then(|c| c.canonicalize().ok());
+    let cwd = std::env::current_dir()
+        .ok()
+        .and_then(|c| c.canonicalize().ok());
     let abs = path.canonicalize().ok();
     if let (Some(cwd), Some(abs)) = (cwd, abs) {
         if let Ok(rel) = abs.strip_prefix(&cwd) {
@@ -41,13 +46,16 @@ pub fn display_name(path: &Path) -> String {
 /// Module names (`layouts`, `tyres`) available under the stdlib directory.
 pub fn stdlib_modules(std_dir: &Path) -> Vec<String> {
     let mut out = Vec::new();
-    let Ok(rd) = std::fs::read_dir(std_dir) else { return out };
+    let Ok(rd) = std::fs::read_dir(std_dir) else {
+        return out;
+    };
     for e in rd.flatten() {
         let p = e.path();
-        let Some(stem) = p.file_stem().and_then(|s| s.to_str()) else { continue };
-        if p.is_file() && p.extension().is_some_and(|x| x == "lgn") {
-            out.push(stem.to_string());
-        } else if p.is_dir() && p.join("mod.lgn").is_file() {
+        let Some(stem) = p.file_stem().and_then(|s| s.to_str()) else {
+            continue;
+        };
+        let module_file = p.is_file() && p.extension().is_some_and(|x| x == "lgn");
+        if module_file || (p.is_dir() && p.join("mod.lgn").is_file()) {
             out.push(stem.to_string());
         }
     }

@@ -18,7 +18,9 @@ pub fn describe_rule(rule: Rule) -> Option<&'static str> {
         Rule::unit_power => "an integer power",
         Rule::string | Rule::string_inner => "a string",
         Rule::boolean => "`true` or `false`",
-        Rule::expr | Rule::value | Rule::call | Rule::tuple | Rule::paren | Rule::list => "an expression",
+        Rule::expr | Rule::value | Rule::call | Rule::tuple | Rule::paren | Rule::list => {
+            "an expression"
+        }
         Rule::op_le
         | Rule::op_ge
         | Rule::op_lt
@@ -90,7 +92,7 @@ pub fn syntax_error(file: FileId, text: &str, offset: usize, err: &Error<Rule>) 
             .chars()
             .next()
             .is_some_and(|c| c.is_alphanumeric() || c == '_');
-        !(word_continuation && !next_is_word)
+        !word_continuation || next_is_word
     });
     if let Some(attempts) = useful {
         if attempts.max_position >= pos {
@@ -103,7 +105,11 @@ pub fn syntax_error(file: FileId, text: &str, offset: usize, err: &Error<Rule>) 
             }
             for tok in attempts.expected_tokens() {
                 let t = tok.to_string();
-                let noise = t == "BUILTIN_RULE" || t.trim().is_empty() || t == "\u{FEFF}" || t.starts_with("//") || t.starts_with("/*");
+                let noise = t == "BUILTIN_RULE"
+                    || t.trim().is_empty()
+                    || t == "\u{FEFF}"
+                    || t.starts_with("//")
+                    || t.starts_with("/*");
                 if noise || is_char_range(&t) || t == "_" {
                     continue;
                 }
@@ -113,13 +119,24 @@ pub fn syntax_error(file: FileId, text: &str, offset: usize, err: &Error<Rule>) 
     }
     if expected.is_empty() {
         if let ErrorVariant::ParsingError { positives, .. } = &err.variant {
-            expected.extend(positives.iter().filter_map(|r| describe_rule(*r)).map(str::to_string));
+            expected.extend(
+                positives
+                    .iter()
+                    .filter_map(|r| describe_rule(*r))
+                    .map(str::to_string),
+            );
         }
     }
     expected.sort();
     expected.dedup();
     if expected.iter().any(|e| e == "an expression") {
-        let operand = ["a name", "a number", "a string", "an imaginary number", "`true` or `false`"];
+        let operand = [
+            "a name",
+            "a number",
+            "a string",
+            "an imaginary number",
+            "`true` or `false`",
+        ];
         expected.retain(|e| !operand.contains(&e.as_str()));
     }
     let abs = (offset + pos).min(text.len());
@@ -147,7 +164,8 @@ fn found_token(text: &str, pos: usize) -> (String, usize) {
         return ("the end of the file".to_string(), pos);
     };
     let len = if c.is_alphanumeric() || c == '_' {
-        rest.find(|ch: char| !(ch.is_alphanumeric() || ch == '_' || ch == '.')).unwrap_or(rest.len())
+        rest.find(|ch: char| !(ch.is_alphanumeric() || ch == '_' || ch == '.'))
+            .unwrap_or(rest.len())
     } else if c == '\n' || c == '\r' {
         return ("the end of the line".to_string(), pos);
     } else {
@@ -161,7 +179,11 @@ fn join_alternatives(items: &[String]) -> String {
         0 => String::new(),
         1 => items[0].clone(),
         n if n <= 8 => format!("{} or {}", items[..n - 1].join(", "), items[n - 1]),
-        _ => format!("{}, ... ({} alternatives)", items[..6].join(", "), items.len()),
+        _ => format!(
+            "{}, ... ({} alternatives)",
+            items[..6].join(", "),
+            items.len()
+        ),
     }
 }
 

@@ -73,7 +73,10 @@ impl Lowerer {
 
     fn doc_line(pair: &Pair<'_, Rule>) -> String {
         let text = pair.as_str().trim_start_matches("///");
-        text.strip_prefix(' ').unwrap_or(text).trim_end().to_string()
+        text.strip_prefix(' ')
+            .unwrap_or(text)
+            .trim_end()
+            .to_string()
     }
 
     /// One top-level item.
@@ -120,7 +123,12 @@ impl Lowerer {
     }
 
     fn internal(&self, pair: &Pair<'_, Rule>, rule: Rule) -> Diagnostic {
-        Diagnostic::error("E0001", "syntax error", self.span(pair), format!("unexpected {rule:?}"))
+        Diagnostic::error(
+            "E0001",
+            "syntax error",
+            self.span(pair),
+            format!("unexpected {rule:?}"),
+        )
     }
 
     fn string_lit(&self, pair: Pair<'_, Rule>) -> StringLit {
@@ -138,7 +146,9 @@ impl Lowerer {
         for p in pair.into_inner() {
             match p.as_rule() {
                 Rule::string => source = UseSource::File(self.string_lit(p)),
-                Rule::module_path => source = UseSource::Module(p.into_inner().map(|i| self.ident(i)).collect()),
+                Rule::module_path => {
+                    source = UseSource::Module(p.into_inner().map(|i| self.ident(i)).collect())
+                }
                 Rule::use_glob => names = UseNames::Glob(self.span(&p)),
                 Rule::use_list => {
                     names = UseNames::List(
@@ -253,7 +263,11 @@ impl Lowerer {
                         Some(pw) => self.power(&pw)?,
                         None => 1,
                     };
-                    factors.push(TypeFactor { name, power, divide });
+                    factors.push(TypeFactor {
+                        name,
+                        power,
+                        divide,
+                    });
                 }
                 _ => {}
             }
@@ -270,7 +284,9 @@ impl Lowerer {
                 self.span(pair),
                 "this power is too large",
             )
-            .with_note("powers of units and kinds must be integers between -12 and 12")]),
+            .with_note(
+                "powers of units and kinds must be integers between -12 and 12",
+            )]),
         }
     }
 
@@ -291,7 +307,11 @@ impl Lowerer {
             }
         }
         let out = match <[Ident; 2]>::try_from(terminals) {
-            Ok(terminals) => Some(Netlist { terminals, edges, span }),
+            Ok(terminals) => Some(Netlist {
+                terminals,
+                edges,
+                span,
+            }),
             Err(_) => None,
         };
         errs.finish(out)
@@ -319,7 +339,12 @@ impl Lowerer {
                 to,
                 span,
             }),
-            _ => Err(vec![Diagnostic::error("E0001", "syntax error", span, "incomplete netlist element")]),
+            _ => Err(vec![Diagnostic::error(
+                "E0001",
+                "syntax error",
+                span,
+                "incomplete netlist element",
+            )]),
         }
     }
 
@@ -460,7 +485,11 @@ impl Lowerer {
                         }
                     }
                     if let (Some(k), Some(body)) = (kind_ident, body) {
-                        kind = Some(EntryKind::Block(SubBlock { kind: k, name, body }));
+                        kind = Some(EntryKind::Block(SubBlock {
+                            kind: k,
+                            name,
+                            body,
+                        }));
                     }
                 }
                 Rule::vary => kind = Some(EntryKind::Vary(self.vary(p)?)),
@@ -503,8 +532,12 @@ impl Lowerer {
                         bounds.push(e);
                     }
                 }
-                Rule::vary_start => start = p.into_inner().next().and_then(|e| errs.take(self.expr(e))),
-                Rule::vary_points => points = p.into_inner().next().and_then(|e| errs.take(self.expr(e))),
+                Rule::vary_start => {
+                    start = p.into_inner().next().and_then(|e| errs.take(self.expr(e)))
+                }
+                Rule::vary_points => {
+                    points = p.into_inner().next().and_then(|e| errs.take(self.expr(e)))
+                }
                 Rule::vary_log => log = Some(self.span(&p)),
                 _ => {}
             }
@@ -566,7 +599,12 @@ impl Lowerer {
                 _ => {}
             }
         }
-        let out = expr.map(|expr| Value { expr, at, with, span });
+        let out = expr.map(|expr| Value {
+            expr,
+            at,
+            with,
+            span,
+        });
         errs.finish(out)
     }
 
@@ -577,7 +615,11 @@ impl Lowerer {
             .map_prefix(|op, rhs| {
                 let rhs = rhs?;
                 let span = self.span(&op).join(rhs.span);
-                let op = if op.as_rule() == Rule::op_neg { UnOp::Neg } else { UnOp::Pos };
+                let op = if op.as_rule() == Rule::op_neg {
+                    UnOp::Neg
+                } else {
+                    UnOp::Pos
+                };
                 Ok(Expr {
                     kind: ExprKind::Unary(op, Box::new(rhs)),
                     span,
@@ -613,7 +655,16 @@ impl Lowerer {
                     ops.push(cmp);
                     ExprKind::Compare(operands, ops)
                 }
-                other => ExprKind::Compare(vec![Expr { kind: other, span: lhs.span }, rhs], vec![cmp]),
+                other => ExprKind::Compare(
+                    vec![
+                        Expr {
+                            kind: other,
+                            span: lhs.span,
+                        },
+                        rhs,
+                    ],
+                    vec![cmp],
+                ),
             };
             return Ok(Expr { kind, span });
         }
@@ -627,7 +678,11 @@ impl Lowerer {
             _ => BinOp::Pow,
         };
         if matches!(bin, BinOp::Parallel | BinOp::Series) {
-            let other = if bin == BinOp::Parallel { BinOp::Series } else { BinOp::Parallel };
+            let other = if bin == BinOp::Parallel {
+                BinOp::Series
+            } else {
+                BinOp::Parallel
+            };
             for side in [&lhs, &rhs] {
                 if let ExprKind::Binary(o, _, _) = &side.kind {
                     if *o == other {
@@ -638,7 +693,9 @@ impl Lowerer {
                             format!("`{}` here", bin.symbol()),
                         )
                         .with_secondary(side.span, format!("joined with `{}`", other.symbol()))
-                        .with_note("`||` and `--` have the same precedence, so the grouping is ambiguous")
+                        .with_note(
+                            "`||` and `--` have the same precedence, so the grouping is ambiguous",
+                        )
                         .with_hint("add parentheses, e.g. `a || (b -- c)`")]);
                     }
                 }
@@ -673,7 +730,9 @@ impl Lowerer {
                 let mut errs = Errors::default();
                 let mut args = Vec::new();
                 for a in it {
-                    let Some(inner) = a.into_inner().next() else { continue };
+                    let Some(inner) = a.into_inner().next() else {
+                        continue;
+                    };
                     match inner.as_rule() {
                         Rule::named_arg => {
                             let mut q = inner.into_inner();
@@ -697,7 +756,10 @@ impl Lowerer {
             }
             Rule::tuple => {
                 let mut errs = Errors::default();
-                let items: Vec<Expr> = pair.into_inner().filter_map(|e| errs.take(self.expr(e))).collect();
+                let items: Vec<Expr> = pair
+                    .into_inner()
+                    .filter_map(|e| errs.take(self.expr(e)))
+                    .collect();
                 return errs.finish(Some(Expr {
                     kind: ExprKind::Tuple(items),
                     span,
@@ -709,7 +771,10 @@ impl Lowerer {
             },
             Rule::list => {
                 let mut errs = Errors::default();
-                let items: Vec<Value> = pair.into_inner().filter_map(|v| errs.take(self.value(v))).collect();
+                let items: Vec<Value> = pair
+                    .into_inner()
+                    .filter_map(|v| errs.take(self.value(v)))
+                    .collect();
                 return errs.finish(Some(Expr {
                     kind: ExprKind::List(items),
                     span,
@@ -736,7 +801,9 @@ impl Lowerer {
                             self.span(&p),
                             "this number is out of range",
                         )
-                        .with_note("numbers must be finite 64-bit floating-point values (|x| < 1.8e308)")]);
+                        .with_note(
+                            "numbers must be finite 64-bit floating-point values (|x| < 1.8e308)",
+                        )]);
                     }
                     number = Some(Number { text, value });
                 }
@@ -760,7 +827,10 @@ impl Lowerer {
                 Rule::unit_factor => {
                     let fspan = self.span(&p);
                     let mut it = p.into_inner();
-                    let name = it.next().map(|n| n.as_str().to_string()).unwrap_or_default();
+                    let name = it
+                        .next()
+                        .map(|n| n.as_str().to_string())
+                        .unwrap_or_default();
                     let power = match it.next() {
                         Some(pw) => self.power(&pw)?,
                         None => 1,

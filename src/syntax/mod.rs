@@ -31,7 +31,8 @@ pub const MAX_NESTING: usize = 64;
 pub const MAX_SOURCE_BYTES: usize = 16 << 20;
 
 const ITEM_KEYWORDS: &[&str] = &[
-    "use", "const", "network", "target", "tyre", "road", "airframe", "gear", "aircraft", "landing", "study",
+    "use", "const", "network", "target", "tyre", "road", "airframe", "gear", "aircraft", "landing",
+    "study",
 ];
 
 fn configure_pest() {
@@ -130,15 +131,28 @@ pub fn parse_set(file: FileId, text: &str) -> Result<(ast::Ident, ast::Expr), Ve
 }
 
 fn empty_input(file: FileId) -> Diagnostic {
-    Diagnostic::error("E0001", "syntax error", Span::new(file, 0, 0), "expected an expression")
+    Diagnostic::error(
+        "E0001",
+        "syntax error",
+        Span::new(file, 0, 0),
+        "expected an expression",
+    )
 }
 
 /// Refuses input that is too large or nests too deeply to parse safely.
 fn check_limits(file: FileId, text: &str, sink: &mut Sink) -> bool {
     if text.len() > MAX_SOURCE_BYTES {
         sink.push(
-            Diagnostic::error("E0002", "file too large", Span::new(file, 0, 0), "this file is refused")
-                .with_note(format!("{} bytes; the limit is {MAX_SOURCE_BYTES}", text.len())),
+            Diagnostic::error(
+                "E0002",
+                "file too large",
+                Span::new(file, 0, 0),
+                "this file is refused",
+            )
+            .with_note(format!(
+                "{} bytes; the limit is {MAX_SOURCE_BYTES}",
+                text.len()
+            )),
         );
         return false;
     }
@@ -166,9 +180,14 @@ fn check_limits(file: FileId, text: &str, sink: &mut Sink) -> bool {
                 depth += 1;
                 if depth > MAX_NESTING {
                     sink.push(
-                        Diagnostic::error("E0002", "nesting too deep", Span::new(file, i, i + 1), "this bracket is too deep")
-                            .with_note(format!("brackets may nest at most {MAX_NESTING} levels"))
-                            .with_hint("split the expression into named networks or constants"),
+                        Diagnostic::error(
+                            "E0002",
+                            "nesting too deep",
+                            Span::new(file, i, i + 1),
+                            "this bracket is too deep",
+                        )
+                        .with_note(format!("brackets may nest at most {MAX_NESTING} levels"))
+                        .with_hint("split the expression into named networks or constants"),
                     );
                     return false;
                 }
@@ -193,7 +212,8 @@ pub(crate) fn skip_trivia(text: &str, mut pos: usize) -> usize {
             continue;
         }
         let rest = &text[pos..];
-        if rest.starts_with("//") && !(rest.starts_with("///") && !rest.starts_with("////")) {
+        let is_doc = rest.starts_with("///") && !rest.starts_with("////");
+        if rest.starts_with("//") && !is_doc {
             while pos < bytes.len() && bytes[pos] != b'\n' {
                 pos += 1;
             }
@@ -233,7 +253,9 @@ fn next_item_start(text: &str, pos: usize) -> Option<usize> {
     let mut line_start = text[pos..].find('\n').map(|i| pos + i + 1)?;
     while line_start < text.len() {
         let line = &text[line_start..];
-        let word_end = line.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(line.len());
+        let word_end = line
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .unwrap_or(line.len());
         if line.starts_with("///") || ITEM_KEYWORDS.contains(&&line[..word_end]) {
             return Some(line_start);
         }

@@ -42,8 +42,18 @@ pub const KINDS: &[Kind] = &[
     k("damping", Dim::DAMPING, "N*s/m", true),
     k("admittance", Dim::ADMITTANCE, "N*s/m", false),
     k("impedance", Dim::IMPEDANCE, "m/(N*s)", true),
-    k("quadratic_damping", Dim::QUADRATIC_DAMPING, "N*s^2/m^2", true),
-    k("rotational_stiffness", Dim::ROTATIONAL_STIFFNESS, "N*m/rad", true),
+    k(
+        "quadratic_damping",
+        Dim::QUADRATIC_DAMPING,
+        "N*s^2/m^2",
+        true,
+    ),
+    k(
+        "rotational_stiffness",
+        Dim::ROTATIONAL_STIFFNESS,
+        "N*m/rad",
+        true,
+    ),
     k("torque", Dim::ROTATIONAL_STIFFNESS, "N*m", false),
     k("energy", Dim::ENERGY, "J", false),
     k("moment_of_inertia", Dim::INERTIA, "kg*m^2", true),
@@ -63,5 +73,8 @@ pub fn kind_by_name(name: &str) -> Option<&'static Kind> {
 
 /// The primary kind name of a dimension, if it has one.
 pub fn kind_name(dim: Dim) -> Option<&'static str> {
-    KINDS.iter().find(|k| k.dim == dim && k.primary).map(|k| k.name)
+    KINDS
+        .iter()
+        .find(|k| k.dim == dim && k.primary)
+        .map(|k| k.name)
 }

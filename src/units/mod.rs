@@ -51,7 +51,7 @@ impl Dim {
     }
 
     /// Product of two dimensions (`None` on exponent overflow).
-    pub fn mul(self, o: Dim) -> Option<Dim> {
+    pub fn times(self, o: Dim) -> Option<Dim> {
         Some(Dim {
             m: self.m.checked_add(o.m)?,
             l: self.l.checked_add(o.l)?,
@@ -60,8 +60,8 @@ impl Dim {
     }
 
     /// Quotient of two dimensions (`None` on exponent overflow).
-    pub fn div(self, o: Dim) -> Option<Dim> {
-        self.mul(o.powi(-1)?)
+    pub fn per(self, o: Dim) -> Option<Dim> {
+        self.times(o.powi(-1)?)
     }
 
     /// Integer power (`None` on exponent overflow or a power outside ±12).
@@ -106,7 +106,11 @@ impl fmt::Display for Dim {
                 e => den.push(power(sym, -e)),
             }
         }
-        let num = if num.is_empty() { "1".to_string() } else { num.join("·") };
+        let num = if num.is_empty() {
+            "1".to_string()
+        } else {
+            num.join("·")
+        };
         if den.is_empty() {
             write!(f, "{num}")
         } else {
@@ -151,7 +155,9 @@ pub enum UnitError {
 }
 
 /// Resolves a product/quotient of named units with powers to an SI scale.
-pub fn resolve_factors<'a>(factors: impl IntoIterator<Item = (&'a str, i32, bool)>) -> Result<Scale, UnitError> {
+pub fn resolve_factors<'a>(
+    factors: impl IntoIterator<Item = (&'a str, i32, bool)>,
+) -> Result<Scale, UnitError> {
     let mut scale = Scale {
         factor: 1.0,
         dim: Dim::ONE,
@@ -160,7 +166,7 @@ pub fn resolve_factors<'a>(factors: impl IntoIterator<Item = (&'a str, i32, bool
         let unit = lookup_unit(name).ok_or(UnitError::Unknown(i))?;
         let p = if divide { -power } else { power };
         let d = unit.dim.powi(p).ok_or(UnitError::Overflow(i))?;
-        scale.dim = scale.dim.mul(d).ok_or(UnitError::Overflow(i))?;
+        scale.dim = scale.dim.times(d).ok_or(UnitError::Overflow(i))?;
         scale.factor *= unit.factor.powi(p);
     }
     Ok(scale)
@@ -178,7 +184,10 @@ mod tests {
     fn exact_conversions() {
         assert_eq!(si(&[("lbf", 1, false)]).factor, 4.4482216152605);
         assert_eq!(si(&[("in", 1, false)]).factor, 0.0254);
-        assert_eq!(si(&[("deg", 1, false)]).factor, std::f64::consts::PI / 180.0);
+        assert_eq!(
+            si(&[("deg", 1, false)]).factor,
+            std::f64::consts::PI / 180.0
+        );
         assert_eq!(si(&[("lbm", 1, false)]).factor, 0.45359237);
         assert_eq!(si(&[("ft", 1, false)]).factor, 0.3048);
         assert_eq!(si(&[("g0", 1, false)]).factor, 9.80665);

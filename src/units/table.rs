@@ -13,7 +13,13 @@ pub struct UnitDef {
     pub description: &'static str,
 }
 
-const fn u(name: &'static str, factor: f64, dim: Dim, prefixable: bool, description: &'static str) -> UnitDef {
+const fn u(
+    name: &'static str,
+    factor: f64,
+    dim: Dim,
+    prefixable: bool,
+    description: &'static str,
+) -> UnitDef {
     UnitDef {
         name,
         factor,
@@ -39,7 +45,13 @@ pub const UNITS: &[UnitDef] = &[
     u("rad", 1.0, Dim::ONE, true, "radian"),
     u("deg", PI / 180.0, Dim::ONE, false, "degree of angle"),
     u("rev", 2.0 * PI, Dim::ONE, false, "revolution"),
-    u("rpm", 2.0 * PI / 60.0, Dim::RATE, false, "revolution per minute (as an angular rate)"),
+    u(
+        "rpm",
+        2.0 * PI / 60.0,
+        Dim::RATE,
+        false,
+        "revolution per minute (as an angular rate)",
+    ),
     u("min", 60.0, Dim::TIME, false, "minute"),
     u("h", 3600.0, Dim::TIME, false, "hour"),
     u("L", 1e-3, Dim::new(0, 3, 0), true, "litre"),
@@ -49,7 +61,13 @@ pub const UNITS: &[UnitDef] = &[
     u("ft", 0.3048, Dim::LENGTH, false, "foot"),
     u("lbm", 0.45359237, Dim::MASS, false, "pound mass"),
     u("lbf", 4.4482216152605, Dim::FORCE, false, "pound force"),
-    u("psi", 4.4482216152605 / (0.0254 * 0.0254), Dim::PRESSURE, false, "pound force per square inch"),
+    u(
+        "psi",
+        4.4482216152605 / (0.0254 * 0.0254),
+        Dim::PRESSURE,
+        false,
+        "pound force per square inch",
+    ),
     u("kt", 1852.0 / 3600.0, Dim::VELOCITY, false, "knot"),
     u("g0", 9.80665, Dim::ACCELERATION, false, "standard gravity"),
 ];
