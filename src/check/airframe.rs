@@ -99,7 +99,7 @@ impl Checker<'_> {
         };
         f.finish(self);
         let modal = modal?;
-        if beams.is_empty() && modal.is_none() {
+        if beam_blocks.is_empty() && modal_blocks.is_empty() {
             self.report(
                 Diagnostic::error("E0121", "missing field", b.name.span, format!("airframe `{}` has neither beams nor a modal block", b.name.name))
                     .with_hint("describe a stick model with `beam NAME { ... }` blocks, or give `modal { ... }`"),

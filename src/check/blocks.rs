@@ -19,7 +19,7 @@ impl Checker<'_> {
         let root = loaded.allowed_root.clone();
         let stdlib = crate::resolve::stdlib_dir();
         if let Err(d) =
-            crate::resolve::check_inside(&path, Some(&root), stdlib.as_deref(), lit.span)
+            crate::resolve::check_inside(&path, Some(&root), stdlib.as_deref(), lit.span, "E0500")
         {
             self.report(*d);
             return None;
@@ -204,10 +204,11 @@ impl Checker<'_> {
                         Diagnostic::error(
                             "E0203",
                             "value out of range",
-                            p.name.span,
+                            field_span(b, "umin").unwrap_or(p.name.span),
                             "`umin` exceeds `umax`",
                         )
-                        .with_note(format!("umin = {}, umax = {}", t.umin, t.umax)),
+                        .with_secondary(field_span(b, "umax").unwrap_or(p.name.span), "`umax` is given here")
+                        .with_note(format!("umin = {}, umax = {}: friction falls from umax at no slip to umin at full slip", t.umin, t.umax)),
                     );
                     ok = false;
                 }
@@ -605,6 +606,34 @@ impl Checker<'_> {
                 Some(x) => c.quantity_value(&x.value, dim, &format!("`{key}`"), module),
                 None => Some(0.0),
             };
+        for key in ["pitch", "roll", "yaw"] {
+            let field = b.body.entries.iter().find_map(|e| match &e.kind {
+                ast::EntryKind::Field(x) if x.key.name == key => Some(x),
+                _ => None,
+            });
+            if let Some(x) = field {
+                if let ast::ExprKind::Quantity(n, None) = &x.value.expr.kind {
+                    if n.value != 0.0 {
+                        self.report(
+                            Diagnostic::warning(
+                                "W0002",
+                                "angle without unit",
+                                x.value.span,
+                                format!(
+                                    "read as {} rad = {:.1} deg",
+                                    n.value,
+                                    n.value.to_degrees()
+                                ),
+                            )
+                            .with_hint(format!(
+                                "write `{} deg`, or `{} rad` if radians are meant",
+                                n.text, n.text
+                            )),
+                        );
+                    }
+                }
+            }
+        }
         let lateral = opt(self, &mut f, "lateral", Dim::VELOCITY);
         let pitch = opt(self, &mut f, "pitch", Dim::ONE);
         let roll = opt(self, &mut f, "roll", Dim::ONE);
@@ -646,4 +675,12 @@ fn empty_tyre(name: &str) -> adams::Tyre {
         rr_defl_factor: 0.0,
         air_curve: Vec::new(),
     }
+}
+
+/// The span of a field's value in a block, if the field is there.
+fn field_span(b: &ast::Block, key: &str) -> Option<Span> {
+    b.entries.iter().find_map(|e| match &e.kind {
+        ast::EntryKind::Field(f) if f.key.name == key => Some(f.value.span),
+        _ => None,
+    })
 }

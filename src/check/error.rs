@@ -50,7 +50,7 @@ pub fn expected(what: &str, want: Dim, found: Dim, at: Span, context: Span) -> D
     )
     .with_note(format!("{what} must be {}", describe(want)));
     if context != at && !context.is_detached() {
-        d = d.with_secondary(context, format!("{what} is required here"));
+        d = d.with_secondary(context, "expected because of this");
     }
     d.with_hint(format!("write the value in {}", unit_hint(want)))
 }

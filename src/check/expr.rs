@@ -296,9 +296,31 @@ impl Checker<'_> {
                     format!("`{}` is not a unit", f.name),
                 );
                 if self.name_exists(&f.name, scope) {
+                    let before: Vec<String> = unit.factors[..i]
+                        .iter()
+                        .enumerate()
+                        .map(|(j, g)| {
+                            let op = if j == 0 {
+                                ""
+                            } else if g.divide {
+                                "/"
+                            } else {
+                                "*"
+                            };
+                            let pw = if g.power == 1 {
+                                String::new()
+                            } else {
+                                format!("^{}", g.power)
+                            };
+                            format!("{op}{}{pw}", g.name)
+                        })
+                        .collect();
+                    let op = if f.divide { "/" } else { "*" };
                     d = d.with_hint(format!(
-                        "`{}` is a name; to multiply by it, write `*` with spaces, e.g. `2 * {}`",
-                        f.name, f.name
+                        "`{}` is a name; a unit is written without spaces, an operator with them: `{value} {} {op} {}`",
+                        f.name,
+                        before.concat(),
+                        f.name
                     ));
                 } else if let Some(s) = did_you_mean(&f.name, units::UNITS.iter().map(|u| u.name)) {
                     d = d.with_hint(format!("did you mean `{s}`?"));

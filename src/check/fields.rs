@@ -59,7 +59,11 @@ impl<'a> Fields<'a> {
         example: &str,
     ) -> Option<&'a ast::Field> {
         let f = self.take(c, key);
-        if f.is_none() {
+        let misspelt = self.block.entries.iter().enumerate().any(|(i, e)| {
+            !self.used[i]
+                && matches!(&e.kind, ast::EntryKind::Field(x) if did_you_mean(&x.key.name, [key]).is_some())
+        });
+        if f.is_none() && !misspelt {
             c.report(
                 Diagnostic::error(
                     "E0121",
@@ -171,6 +175,7 @@ impl Checker<'_> {
             let range = match max {
                 Some(m) => format!("between {min} and {m}"),
                 None if min == 0.0 => "at least 0".to_string(),
+                None if min == f64::MIN_POSITIVE => "positive".to_string(),
                 None => format!("at least {min}"),
             };
             self.report(
@@ -178,12 +183,9 @@ impl Checker<'_> {
                     "E0203",
                     "value out of range",
                     v.span,
-                    format!("{what} is {x} (SI)"),
+                    format!("{what} is {x} {}", crate::units::si_unit(dim)),
                 )
-                .with_note(format!(
-                    "{what} must be {range} in SI units ({})",
-                    describe(dim)
-                )),
+                .with_note(format!("{what} must be {range} ({})", describe(dim))),
             );
             return None;
         }
@@ -369,7 +371,7 @@ impl Checker<'_> {
                 module,
                 ctx: Ctx::Const,
             };
-            self.unknown_name(ident, &scope, kind.keyword());
+            self.unknown_name(ident, &scope, kind.noun());
             return None;
         };
         let item = self.model.item(id);
@@ -382,8 +384,8 @@ impl Checker<'_> {
                     ident.span,
                     format!(
                         "expected a {}, found {} `{}`",
-                        kind.keyword(),
-                        found.keyword(),
+                        kind.noun(),
+                        found.noun(),
                         ident.name
                     ),
                 )

@@ -209,6 +209,7 @@ impl Checker<'_> {
         scope: &Scope<'_>,
     ) -> Option<Vec<Expr>> {
         let mut bound: Vec<Option<Expr>> = vec![None; params.len()];
+        let mut given_at: Vec<Option<Span>> = vec![None; params.len()];
         let mut ok = true;
         let mut positional = 0;
         for a in args {
@@ -266,16 +267,20 @@ impl Checker<'_> {
                     i
                 }
             };
-            if bound[index].is_some() {
-                self.report(Diagnostic::error(
-                    "E0111",
-                    "unknown argument",
-                    a.value.span,
-                    format!("parameter `{}` is given twice", params[index].name),
-                ));
+            if let Some(first) = given_at[index] {
+                self.report(
+                    Diagnostic::error(
+                        "E0111",
+                        "argument given twice",
+                        a.value.span,
+                        format!("parameter `{}` is given again here", params[index].name),
+                    )
+                    .with_secondary(first, "first given here"),
+                );
                 ok = false;
                 continue;
             }
+            given_at[index] = Some(a.value.span);
             let p = &params[index];
             let what = if p.span.is_detached() {
                 format!("the {} argument of `{callee}`", p.name)

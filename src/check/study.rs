@@ -18,7 +18,24 @@ impl Checker<'_> {
         let mut vars: Vec<DesignVar> = Vec::new();
         for e in &statements {
             if let ast::EntryKind::Vary(v) = &e.kind {
-                ok &= self.vary(v, module, &mut vars).is_some();
+                if self.vary(v, module, &mut vars).is_none() {
+                    ok = false;
+                    // Declare the names anyway, so that later uses are not reported as unknown.
+                    for n in &v.names {
+                        if !vars.iter().any(|x| x.name == n.name) {
+                            vars.push(DesignVar {
+                                name: n.name.clone(),
+                                span: n.span,
+                                dim: None,
+                                lo: 0.0,
+                                hi: 1.0,
+                                start: None,
+                                points: None,
+                                log: false,
+                            });
+                        }
+                    }
+                }
             }
         }
         let vscope = Scope {
@@ -103,6 +120,9 @@ impl Checker<'_> {
         let tolerance = opt(self, &mut f, "tolerance", Dim::ONE);
         let duration = opt(self, &mut f, "duration", Dim::TIME);
         f.finish(self);
+        if let Some(a) = &aircraft {
+            self.warn_unused_vars(&vars, a, &constraints, objective.as_ref());
+        }
         let method = method?;
         if let Some(m) = &method_field {
             ok &= self
@@ -125,6 +145,37 @@ impl Checker<'_> {
             tolerance: tolerance?,
             duration_s: duration?,
         })
+    }
+
+    fn warn_unused_vars(
+        &mut self,
+        vars: &[DesignVar],
+        a: &AircraftRef,
+        constraints: &[Constraint],
+        objective: Option<&Expr>,
+    ) {
+        for (i, v) in vars.iter().enumerate() {
+            let is_v = |k: &ExprKind| matches!(k, ExprKind::Var(Var::Design(j)) if *j == i);
+            let used = a.overrides.iter().any(|o| net_uses(&o.strut, &is_v))
+                || constraints
+                    .iter()
+                    .any(|c| c.operands.iter().any(|e| e.uses(&is_v)))
+                || objective.is_some_and(|e| e.uses(&is_v));
+            if !used {
+                self.report(
+                    Diagnostic::warning(
+                        "W0001",
+                        "unused design variable",
+                        v.span,
+                        format!("`{}` is varied but never used", v.name),
+                    )
+                    .with_hint(format!(
+                        "pass `{}` to the strut in `with ...`, or remove it",
+                        v.name
+                    )),
+                );
+            }
+        }
     }
 
     fn vary(&mut self, v: &ast::Vary, module: ModuleId, vars: &mut Vec<DesignVar>) -> Option<()> {
@@ -298,7 +349,7 @@ impl Checker<'_> {
             return None;
         };
         let gears = def.gears.clone();
-        let mut overrides = Vec::new();
+        let mut overrides: Vec<GearOverride> = Vec::new();
         let mut ok = true;
         for o in &v.with {
             let names: Vec<&str> = gears
@@ -346,6 +397,19 @@ impl Checker<'_> {
                     ok = false;
                     continue;
                 }
+            }
+            if let Some(prev) = overrides.iter().find(|x| x.gear == gear) {
+                self.report(
+                    Diagnostic::error(
+                        "E0123",
+                        "invalid override",
+                        o.span,
+                        "this strut is overridden twice",
+                    )
+                    .with_secondary(prev.span, "first overridden here"),
+                );
+                ok = false;
+                continue;
             }
             match self.net(&o.value, scope) {
                 Some(strut) => overrides.push(GearOverride {
@@ -587,5 +651,24 @@ impl Checker<'_> {
                 return None;
             }
         })
+    }
+}
+
+/// Whether any expression of a network satisfies `pred`.
+fn net_uses(net: &Net, pred: &dyn Fn(&ExprKind) -> bool) -> bool {
+    match &net.kind {
+        NetKind::Spring(e) | NetKind::Damper(e) | NetKind::Inerter(e) | NetKind::Orifice(e) => {
+            e.uses(pred)
+        }
+        NetKind::GasSpring { f0, gamma, stroke } => {
+            f0.uses(pred) || gamma.uses(pred) || stroke.uses(pred)
+        }
+        NetKind::Lever { ratio, inner } => ratio.uses(pred) || net_uses(inner, pred),
+        NetKind::Series(v) | NetKind::Parallel(v) => v.iter().any(|n| net_uses(n, pred)),
+        NetKind::Instance { args, .. } => args.iter().any(|e| e.uses(pred)),
+        NetKind::Netlist(nl) => nl.edges.iter().any(|e| match &e.kind {
+            EdgeKind::Element(n, _, _) => net_uses(n, pred),
+            EdgeKind::Lever { ratio, .. } => ratio.uses(pred),
+        }),
     }
 }

@@ -54,15 +54,10 @@ impl Checker<'_> {
         self.rational_only(&x)?;
         match x.dim {
             Some(d) if d != want && !(d.is_one() && has_free_number(&x)) => {
-                let what = if kind == TargetKind::Admittance {
-                    "an admittance"
-                } else {
-                    "an impedance"
-                };
                 self.report(
                     Diagnostic::error("E0200", "dimension mismatch", e.span, format!("this is {}", describe(d)))
-                        .with_note(format!("{what} F/V must be {}", describe(want)))
-                        .with_hint("give the coefficients units, or write every number without a unit to have it read in SI"),
+                        .with_note(format!("the target is declared {}", target_text(kind)))
+                        .with_hint("check the units of the coefficients; numbers written without a unit are read in SI"),
                 );
                 None
             }
@@ -186,8 +181,9 @@ impl Checker<'_> {
                                 "with {} more poles than zeros the gain must be {} for the target to be {}",
                                 excess,
                                 describe(x),
-                                describe(want)
-                            )),
+                                if want == Dim::ADMITTANCE { "an admittance (N*s/m)" } else { "an impedance (m/(N*s))" }
+                            ))
+                            .with_hint(format!("write the gain in {}", super::error::unit_hint(x))),
                     );
                     return None;
                 }
@@ -269,5 +265,13 @@ fn has_free_number(e: &Expr) -> bool {
         ExprKind::Binary(_, a, b) => has_free_number(a) || has_free_number(b),
         ExprKind::Call(_, args) => args.iter().any(has_free_number),
         _ => false,
+    }
+}
+
+/// "an admittance (N*s/m)" or "an impedance (m/(N*s))".
+fn target_text(kind: TargetKind) -> &'static str {
+    match kind {
+        TargetKind::Admittance => "an admittance F/V, in N*s/m (kg/s)",
+        TargetKind::Impedance => "an impedance V/F, in m/(N*s) (s/kg)",
     }
 }

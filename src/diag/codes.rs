@@ -52,9 +52,11 @@ codes! {
         "A `use` names a module that does not exist. `use std::x` reads `stdlib/x.lgn` (or \
          `stdlib/x/mod.lgn`); `use \"path.lgn\"` reads a file relative to the importing file.";
     "E0104", "import outside the project",
-        "Relative imports may not leave the directory tree of the file that starts the \
-         compilation (the project root) or the stdlib, so that a model cannot silently read \
-         arbitrary files. Move the file into the project, or start lgnc from a parent file.";
+        "Relative paths (imports, tyre and road files) may not leave the project root or the \
+         stdlib, so that a model cannot silently read arbitrary files. The project root is the \
+         nearest directory above the file that starts the compilation holding `lgnc.toml`, \
+         `Cargo.toml` or `.git`, else that file's own directory. Move the file into the \
+         project, or add an `lgnc.toml` to a parent directory to widen the root.";
     "E0105", "cyclic definition",
         "A network (or constant) refers to itself, directly or through others, so it has no \
          finite definition. Break the cycle.";
@@ -124,6 +126,13 @@ codes! {
     "E0500", "cannot read file",
         "A source or property file could not be read. The note gives the operating system's \
          reason.";
+    "W0001", "unused design variable",
+        "A `vary` statement declares a design variable that no override, constraint or \
+         objective of the study uses, so varying it changes nothing. Remove it, or use it, \
+         e.g. in `with mlg.strut = L2(c1, b1)`.";
+    "W0002", "angle without unit",
+        "An angle was written without a unit, so it is read in radians (SI). `pitch = 11.3` \
+         is 11.3 rad = 647 deg. Write `11.3 deg` (or `0.197 rad` to make radians explicit).";
 }
 
 /// The code's entry, if it exists.

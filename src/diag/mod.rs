@@ -89,7 +89,10 @@ impl Diagnostic {
 
     /// Adds a secondary label.
     pub fn with_secondary(mut self, span: Span, message: impl Into<String>) -> Diagnostic {
-        self.secondary.push(Label::new(span, message));
+        // Built-ins and synthesised items have no place to point at.
+        if !span.is_detached() {
+            self.secondary.push(Label::new(span, message));
+        }
         self
     }
 

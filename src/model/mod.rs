@@ -95,6 +95,15 @@ pub enum ItemKindName {
 }
 
 impl ItemKindName {
+    /// How the kind is named in messages ("landing case").
+    pub fn noun(self) -> &'static str {
+        match self {
+            ItemKindName::Const => "constant",
+            ItemKindName::Landing => "landing case",
+            k => k.keyword(),
+        }
+    }
+
     /// The keyword that defines such an item.
     pub fn keyword(self) -> &'static str {
         match self {

@@ -258,7 +258,7 @@ impl Loader<'_> {
 
     /// Checks that `path` lies under `root` (or the stdlib), reporting E0104.
     fn inside(&mut self, path: &Path, root: Option<&Path>, span: Span) -> bool {
-        match check_inside(path, root, self.opts.stdlib.as_deref(), span) {
+        match check_inside(path, root, self.opts.stdlib.as_deref(), span, "E0103") {
             Ok(()) => true,
             Err(d) => {
                 self.sink.push(*d);
@@ -368,44 +368,87 @@ fn module_file(std_dir: &Path, segs: &[&str]) -> Option<PathBuf> {
     m.is_file().then_some(m)
 }
 
-/// Checks that `path` exists and lies under `root` or the stdlib: E0103 when
-/// it does not exist, E0104 when it escapes.
+/// Checks that `path` lies under `root` or the stdlib (E0104 otherwise) and
+/// that it exists (E0103, or E0500 with `missing_code = "E0500"`). The check is
+/// lexical first, so that nothing outside the roots is probed.
 pub fn check_inside(
     path: &Path,
     root: Option<&Path>,
     stdlib: Option<&Path>,
     span: Span,
+    missing_code: &'static str,
 ) -> Result<(), Box<Diagnostic>> {
-    let Ok(canon) = path.canonicalize() else {
-        return Err(Box::new(
-            Diagnostic::error(
-                "E0103",
-                "module not found",
-                span,
-                format!("no file `{}`", path.display()),
-            )
-            .with_hint("relative paths start from the directory of the file that names them"),
-        ));
-    };
+    let lexical = lexical_absolute(path);
     let roots: Vec<PathBuf> = root
         .into_iter()
         .chain(stdlib)
-        .filter_map(|r| r.canonicalize().ok())
+        .map(lexical_absolute)
         .collect();
-    if roots.iter().any(|r| canon.starts_with(r)) {
-        return Ok(());
+    let canon_roots: Vec<PathBuf> = roots.iter().filter_map(|r| r.canonicalize().ok()).collect();
+    let inside = |p: &Path| roots.iter().chain(&canon_roots).any(|r| p.starts_with(r));
+    if !inside(&lexical) && !path.canonicalize().is_ok_and(|c| inside(&c)) {
+        let mut d = Diagnostic::error(
+            "E0104",
+            "import outside the project",
+            span,
+            "this path leads outside the project root",
+        );
+        if let Some(r) = root {
+            let shown = display_name(r);
+            let shown = if shown.is_empty() {
+                ".".to_string()
+            } else {
+                shown
+            };
+            d = d.with_note(format!(
+                "files may be read only under the project root `{shown}` and the stdlib"
+            ));
+        }
+        return Err(Box::new(d.with_hint(
+            "move the file into the project, or compile from a file in a parent directory",
+        )));
     }
-    let mut d = Diagnostic::error(
-        "E0104",
-        "import outside the project",
-        span,
-        "this file lies outside the project root",
-    )
-    .with_note(format!("the file is {}", canon.display()));
-    if let Some(r) = root {
-        d = d.with_note(format!("the project root is {}", r.display()));
+    if !path.is_file() {
+        let (title, hint) = if missing_code == "E0500" {
+            (
+                "cannot read file",
+                "paths are relative to the directory of the file that names them",
+            )
+        } else {
+            (
+                "module not found",
+                "relative imports start from the directory of the importing file",
+            )
+        };
+        return Err(Box::new(
+            Diagnostic::error(
+                missing_code,
+                title,
+                span,
+                format!("no file `{}`", display_name(path)),
+            )
+            .with_hint(hint),
+        ));
     }
-    Err(Box::new(d.with_hint(
-        "move the file into the project, or compile from a file in a parent directory",
-    )))
+    Ok(())
+}
+
+/// An absolute path with `.` and `..` resolved without touching the file system.
+fn lexical_absolute(path: &Path) -> PathBuf {
+    let abs = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir().unwrap_or_default().join(path)
+    };
+    let mut out = PathBuf::new();
+    for c in abs.components() {
+        match c {
+            std::path::Component::ParentDir => {
+                out.pop();
+            }
+            std::path::Component::CurDir => {}
+            other => out.push(other),
+        }
+    }
+    out
 }

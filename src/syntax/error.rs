@@ -129,6 +129,15 @@ pub fn syntax_error(file: FileId, text: &str, offset: usize, err: &Error<Rule>) 
     }
     expected.sort();
     expected.dedup();
+    let operand_tokens = ["`(`", "`[`", "`\"`", "`+`", "`-`", "`.`"];
+    if expected
+        .iter()
+        .filter(|e| operand_tokens.contains(&e.as_str()))
+        .count()
+        >= 2
+    {
+        expected.push("an expression".to_string());
+    }
     if expected.iter().any(|e| e == "an expression") {
         let operand = [
             "a name",
@@ -136,11 +145,25 @@ pub fn syntax_error(file: FileId, text: &str, offset: usize, err: &Error<Rule>) 
             "a string",
             "an imaginary number",
             "`true` or `false`",
+            "`true`",
+            "`false`",
         ];
-        expected.retain(|e| !operand.contains(&e.as_str()));
+        expected
+            .retain(|e| !operand.contains(&e.as_str()) && !operand_tokens.contains(&e.as_str()));
+        expected.sort();
+        expected.dedup();
     }
-    let abs = (offset + pos).min(text.len());
-    let (found, end) = found_token(text, abs);
+    let mut abs = (offset + pos).min(text.len());
+    let (found, mut end) = found_token(text, abs);
+    // A missing `;` belongs right after the previous token, not on the next line.
+    if expected.iter().any(|e| e == "`;`") {
+        let prev = previous_token_end(text, abs);
+        if prev < abs && text[prev..abs].contains('\n') {
+            expected = vec!["`;`".to_string()];
+            abs = prev;
+            end = prev;
+        }
+    }
     let wanted = join_alternatives(&expected);
     let label = if wanted.is_empty() {
         format!("unexpected {found}")
@@ -191,11 +214,13 @@ fn join_alternatives(items: &[String]) -> String {
 fn hint_for(text: &str, pos: usize, expected: &[String]) -> Option<String> {
     let before = text[..pos].trim_end();
     let rest = &text[pos..];
+    if rest.starts_with("==") || (rest.starts_with('=') && before.ends_with('=')) {
+        return Some(
+            "constraints compare with `<=`, `<`, `>=` or `>`; there is no `==`".to_string(),
+        );
+    }
     if expected.iter().any(|e| e == "`;`") {
         return Some("end the item or field with `;`".to_string());
-    }
-    if rest.starts_with("==") {
-        return Some("use `<=` or `>=` for constraints; `=` assigns".to_string());
     }
     if before.ends_with("||") || before.ends_with("--") {
         return Some("`||` and `--` join two networks, e.g. `spring(k) || damper(c)`".to_string());
@@ -207,4 +232,34 @@ fn hint_for(text: &str, pos: usize, expected: &[String]) -> Option<String> {
 fn is_char_range(t: &str) -> bool {
     let chars: Vec<char> = t.chars().collect();
     chars.len() == 4 && chars[1] == '.' && chars[2] == '.'
+}
+
+/// The end of the last token before `pos`, skipping whitespace and line comments backwards.
+fn previous_token_end(text: &str, pos: usize) -> usize {
+    let mut end = pos;
+    loop {
+        end = text[..end].trim_end().len();
+        let line_start = text[..end].rfind('\n').map(|i| i + 1).unwrap_or(0);
+        match find_line_comment(&text[line_start..end]) {
+            Some(i) => end = line_start + i,
+            None => return end,
+        }
+    }
+}
+
+/// Where a `//` comment starts in a line, outside strings.
+fn find_line_comment(line: &str) -> Option<usize> {
+    let b = line.as_bytes();
+    let mut in_string = false;
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'"' => in_string = !in_string,
+            b'\\' if in_string => i += 1,
+            b'/' if !in_string && b.get(i + 1) == Some(&b'/') => return Some(i),
+            _ => {}
+        }
+        i += 1;
+    }
+    None
 }

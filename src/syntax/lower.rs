@@ -60,7 +60,13 @@ impl Errors {
 impl Lowerer {
     fn span(&self, pair: &Pair<'_, Rule>) -> Span {
         let s = pair.as_span();
-        Span::new(self.file, self.offset + s.start(), self.offset + s.end())
+        // Rules ending in an optional repetition keep the whitespace they skipped.
+        let len = pair.as_str().trim_end().len();
+        Span::new(
+            self.file,
+            self.offset + s.start(),
+            self.offset + s.start() + len,
+        )
     }
 
     /// A name.

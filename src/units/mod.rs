@@ -138,6 +138,17 @@ pub fn describe(dim: Dim) -> String {
     }
 }
 
+/// The SI unit a dimension is written in, for messages (`N/m`, `kg`, or `kg·m/s^2`).
+pub fn si_unit(dim: Dim) -> String {
+    if dim.is_one() {
+        return String::new();
+    }
+    match kinds::KINDS.iter().find(|k| k.dim == dim) {
+        Some(k) => k.unit.to_string(),
+        None => dim.to_string(),
+    }
+}
+
 /// A unit expression's scale to SI and dimension.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Scale {

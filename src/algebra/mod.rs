@@ -1,0 +1,16 @@
+//! Polynomials and rational functions with real coefficients, in floating
+//! point ([`Poly`], [`Rational`]) and in exact rational arithmetic
+//! ([`exact::QPoly`]) for decisions that must not depend on rounding
+//! (positive-realness). No spans here: this stage knows nothing of sources.
+
+pub mod exact;
+mod poly;
+mod rational;
+mod roots;
+
+pub use poly::Poly;
+pub use rational::{PartialFractions, Rational};
+pub use roots::{cluster_roots, roots};
+
+/// Complex numbers (faer's `c64` is the same type).
+pub type C64 = num_complex::Complex<f64>;
