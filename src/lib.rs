@@ -22,6 +22,8 @@ pub mod cli;
 pub mod diag;
 pub mod fmt;
 pub mod model;
+pub mod network;
+pub mod pr;
 pub mod resolve;
 pub mod source;
 pub mod syntax;
@@ -71,10 +73,50 @@ pub fn compile(roots: &[RootSource], opts: LoadOptions) -> Compilation {
     let mut sink = Sink::new();
     let (loaded, root_ids) = resolve::load(&mut sources, roots, opts, &mut sink);
     let model = check::check(&mut sources, &loaded, &root_ids, &mut sink);
+    if !sink.has_errors() {
+        certify_targets(&model, &mut sink);
+    }
     Compilation {
         sources,
         model,
         diagnostics: sink.into_sorted(),
+    }
+}
+
+/// Checks that every target whose parameters all have values is positive-real
+/// (E0300 at the target's expression otherwise).
+pub fn certify_targets(model: &Model, sink: &mut Sink) {
+    for item in &model.items {
+        let model::ItemDef::Target(t) = &item.def else {
+            continue;
+        };
+        let Ok(q) = network::target_rational(t, &[]) else {
+            continue;
+        };
+        if let Err(e) = pr::certify(&q) {
+            let (label, note) = pr::describe(&e);
+            let hint = match e {
+                pr::PrError::NegativeRealPart { .. } => {
+                    "a passive network dissipates energy at every frequency; raise the damping terms or move the zeros"
+                }
+                pr::PrError::DegreeDifference { .. } => {
+                    "springs, dampers and inerters give admittances whose degrees differ by at most one"
+                }
+                _ => "a passive admittance has no poles or zeros in the right half-plane, and simple jω-axis poles with positive residues",
+            };
+            let mut d =
+                Diagnostic::error("E0300", "target is not positive-real", t.expr_span, label);
+            if item.name_span != t.expr_span {
+                d = d.with_secondary(item.name_span, format!("target `{}`", item.name));
+            }
+            d = d.with_note(note);
+            if matches!(e, pr::PrError::NegativeRealPart { .. }) {
+                if let Some(cause) = pr::structural_cause(&q) {
+                    d = d.with_note(pr::describe(&cause).1);
+                }
+            }
+            sink.push(d.with_hint(hint));
+        }
     }
 }
 
@@ -174,6 +216,9 @@ pub fn compile_expr(
         Err(diags) => sink.extend(diags),
     }
     let model = check::check(&mut sources, &loaded, &root_ids, &mut sink);
+    if !sink.has_errors() {
+        certify_targets(&model, &mut sink);
+    }
     Compilation {
         sources,
         model,
@@ -183,15 +228,23 @@ pub fn compile_expr(
 
 /// Whether an expression is written as a network (elements, `||`, `--`, levers).
 fn looks_like_network(e: &ast::Expr) -> bool {
-    match &e.kind {
-        ast::ExprKind::Binary(ast::BinOp::Parallel | ast::BinOp::Series, _, _) => true,
-        ast::ExprKind::Call(c, _) => {
-            matches!(
-                c.name.as_str(),
-                "spring" | "damper" | "inerter" | "lever" | "orifice" | "gas_spring"
-            ) || c.name.chars().next().is_some_and(char::is_uppercase)
+    fn mentions_s(e: &ast::Expr) -> bool {
+        match &e.kind {
+            ast::ExprKind::Path(p) => p.len() == 1 && p[0].name == "s",
+            ast::ExprKind::Paren(a) | ast::ExprKind::Unary(_, a) => mentions_s(a),
+            ast::ExprKind::Binary(_, a, b) => mentions_s(a) || mentions_s(b),
+            ast::ExprKind::Call(_, args) => args.iter().any(|a| mentions_s(&a.value.expr)),
+            _ => false,
         }
+    }
+    // Networks are calls (not of functions such as exp), names, `||` and `--`,
+    // and never mention the Laplace variable `s`.
+    let shaped = match &e.kind {
+        ast::ExprKind::Binary(ast::BinOp::Parallel | ast::BinOp::Series, _, _) => true,
+        ast::ExprKind::Call(c, _) => model::Func::by_name(&c.name).is_none(),
+        ast::ExprKind::Path(p) => p.len() == 1,
         ast::ExprKind::Paren(inner) => looks_like_network(inner),
         _ => false,
-    }
+    };
+    shaped && !mentions_s(e)
 }

@@ -137,13 +137,18 @@ impl Rational {
     /// Removes zero–pole pairs that coincide within [`CANCEL_TOL`] (relative),
     /// by deflating both polynomials; returns the reduced function.
     pub fn cancel(&self) -> Rational {
+        self.cancel_within(CANCEL_TOL)
+    }
+
+    /// [`Rational::cancel`] with another relative tolerance.
+    pub fn cancel_within(&self, tol: f64) -> Rational {
         let mut r = self.clone().reduce_s();
         loop {
             let zs = r.zeros();
             let ps = r.poles();
             let hit = zs.iter().find_map(|z| {
                 ps.iter()
-                    .find(|p| (*z - **p).norm() <= CANCEL_TOL * z.norm().max(p.norm()).max(1e-300))
+                    .find(|p| (*z - **p).norm() <= tol * z.norm().max(p.norm()).max(1e-300))
                     .map(|p| (z + p) * 0.5)
             });
             let Some(c) = hit else { return r };

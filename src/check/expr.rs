@@ -475,6 +475,14 @@ impl Checker<'_> {
 
     /// The common dimension of two operands of `+`, `-` or a comparison.
     pub fn unify(&mut self, op: &str, x: &Expr, y: &Expr) -> Option<Option<Dim>> {
+        // `s^2 + s + 1` has implicit unit-less coefficients: a side made only of
+        // `s` and unit-less numbers adapts like a number without unit.
+        match (is_pure_s(x), is_pure_s(y)) {
+            (true, true) => return Some(x.dim),
+            (true, false) => return Some(y.dim),
+            (false, true) => return Some(x.dim),
+            (false, false) => {}
+        }
         match (x.dim, y.dim) {
             (Some(a), Some(b)) if a != b => {
                 self.report(mismatch(op, (x.span, a), (y.span, b)));
@@ -715,4 +723,23 @@ impl Checker<'_> {
             span,
         })
     }
+}
+
+/// Whether an expression is built only from `s` and numbers without units.
+pub(crate) fn is_pure_s(e: &Expr) -> bool {
+    fn walk(e: &Expr, seen_s: &mut bool) -> bool {
+        match &e.kind {
+            ExprKind::Var(Var::S) => {
+                *seen_s = true;
+                true
+            }
+            ExprKind::Number(_) => e.dim.is_none(),
+            ExprKind::Neg(a) => walk(a, seen_s),
+            ExprKind::Binary(_, a, b) => walk(a, seen_s) && walk(b, seen_s),
+            ExprKind::Pow(a, b) => walk(a, seen_s) && b.dim.is_none_or(|d| d.is_one()),
+            _ => false,
+        }
+    }
+    let mut seen_s = false;
+    walk(e, &mut seen_s) && seen_s
 }

@@ -377,7 +377,7 @@ impl Checker<'_> {
                             "E0203",
                             "value out of range",
                             v.span,
-                            format!("{} must be positive", b.params[0].2),
+                            format!("{} must not be negative", b.params[0].2),
                         )
                         .with_note(format!("`{}` is {c}", callee.name))
                         .with_hint("passive elements have non-negative values"),

@@ -53,7 +53,11 @@ impl Checker<'_> {
         let x = self.expr(e, scope)?;
         self.rational_only(&x)?;
         match x.dim {
-            Some(d) if d != want && !(d.is_one() && has_free_number(&x)) => {
+            Some(d)
+                if d != want
+                    && !(d.is_one() && has_free_number(&x))
+                    && !super::expr::is_pure_s(&x) =>
+            {
                 self.report(
                     Diagnostic::error("E0200", "dimension mismatch", e.span, format!("this is {}", describe(d)))
                         .with_note(format!("the target is declared {}", target_text(kind)))

@@ -13,7 +13,7 @@ pub struct CheckArgs {
     /// Check an expression instead: a network (`spring(1e5 N/m) || damper(2e3 N*s/m)`)
     /// or a target admittance in `s` (`(s + 1)*(s + 3)/(s*(s + 2))`). With a FILE,
     /// the expression sees that file's names.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub expr: Option<String>,
     /// Values for names in --expr: `--set a=2,b=3.5N/m` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]

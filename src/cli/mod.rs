@@ -3,11 +3,12 @@
 //! Exit codes: 0 success, 1 the input has errors, 2 usage or I/O error,
 //! 3 numerical failure.
 
+mod admittance;
 mod check;
 mod explain;
 mod format;
 mod output;
-mod sets;
+pub mod sets;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -52,6 +53,16 @@ pub struct CompileArgs {
     pub color: ColourChoice,
 }
 
+/// How results are printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum OutputFormat {
+    /// A table for people.
+    #[default]
+    Text,
+    /// One JSON document on stdout (SI units).
+    Json,
+}
+
 /// Colour choice for human diagnostics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ColourChoice {
@@ -65,6 +76,8 @@ pub enum ColourChoice {
 pub enum Command {
     /// Parse, resolve and check files: units, dimensions, names, schemas.
     Check(check::CheckArgs),
+    /// The rational admittance of a network or target: poles, zeros, PR verdict.
+    Admittance(admittance::AdmittanceArgs),
     /// Format files canonically (in place, or report with --check).
     Fmt(format::FmtArgs),
     /// Explain an error code, e.g. `lgnc explain E0200`.
@@ -75,6 +88,7 @@ pub enum Command {
 pub fn run(cli: Cli) -> u8 {
     match cli.command {
         Command::Check(a) => check::run(a),
+        Command::Admittance(a) => admittance::run(a),
         Command::Fmt(a) => format::run(a),
         Command::Explain(a) => explain::run(a),
     }

@@ -59,6 +59,70 @@ pub fn parse_sets(
     }
 }
 
+/// The SI value and dimension of a constant `--set` expression (numbers with
+/// units, `pi`, `+ - * / ^` and parentheses).
+pub fn constant_value(e: &ast::Expr) -> Result<(f64, Option<crate::units::Dim>), String> {
+    use crate::units::{resolve_factors, Dim};
+    fn both(
+        a: Option<Dim>,
+        b: Option<Dim>,
+        f: impl Fn(Dim, Dim) -> Option<Dim>,
+    ) -> Result<Option<Dim>, String> {
+        Ok(match (a, b) {
+            (None, None) => None,
+            (a, b) => Some(
+                f(a.unwrap_or(Dim::ONE), b.unwrap_or(Dim::ONE)).ok_or("unit power out of range")?,
+            ),
+        })
+    }
+    match &e.kind {
+        ast::ExprKind::Quantity(n, None) => Ok((n.value, None)),
+        ast::ExprKind::Quantity(n, Some(u)) => {
+            let s = resolve_factors(
+                u.factors
+                    .iter()
+                    .map(|f| (f.name.as_str(), f.power, f.divide)),
+            )
+            .map_err(|_| format!("unknown unit in `{}`", n.text))?;
+            Ok((n.value * s.factor, Some(s.dim)))
+        }
+        ast::ExprKind::Path(p) if p.len() == 1 && p[0].name == "pi" => {
+            Ok((std::f64::consts::PI, None))
+        }
+        ast::ExprKind::Paren(x) | ast::ExprKind::Unary(ast::UnOp::Pos, x) => constant_value(x),
+        ast::ExprKind::Unary(ast::UnOp::Neg, x) => constant_value(x).map(|(v, d)| (-v, d)),
+        ast::ExprKind::Binary(op, a, b) => {
+            let ((x, dx), (y, dy)) = (constant_value(a)?, constant_value(b)?);
+            match op {
+                ast::BinOp::Add | ast::BinOp::Sub => {
+                    if let (Some(p), Some(q)) = (dx, dy) {
+                        if p != q {
+                            return Err("adds quantities of different dimensions".into());
+                        }
+                    }
+                    let v = if *op == ast::BinOp::Add { x + y } else { x - y };
+                    Ok((v, dx.or(dy)))
+                }
+                ast::BinOp::Mul => Ok((x * y, both(dx, dy, |p, q| p.times(q))?)),
+                ast::BinOp::Div => Ok((x / y, both(dx, dy, |p, q| p.per(q))?)),
+                ast::BinOp::Pow => {
+                    let d = match dx {
+                        Some(d) if !d.is_one() => Some(
+                            d.powi(y as i32)
+                                .filter(|_| y.fract() == 0.0)
+                                .ok_or("a dimensioned value needs an integer power")?,
+                        ),
+                        d => d,
+                    };
+                    Ok((x.powf(y), d))
+                }
+                _ => Err("networks are not values".into()),
+            }
+        }
+        _ => Err("expected a number with an optional unit".into()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

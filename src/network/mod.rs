@@ -1,0 +1,184 @@
+//! Networks and targets → rational admittance Q(s) = F(s)/V(s) at given
+//! parameter values. Spring k → k/s, damper c → c, inerter b → b s;
+//! parallel adds admittances, series adds impedances, a lever of ratio n
+//! scales by n²; netlists are solved by modified nodal analysis.
+//!
+//! Input is the checked model (no spans are read); errors say which element
+//! could not be analysed, by its index in the model, and the driver attaches
+//! the location.
+
+mod netlist;
+
+use crate::algebra::{Poly, Rational};
+use crate::model::*;
+use crate::source::Span;
+
+/// Why a network has no rational admittance.
+#[derive(Debug, Clone, PartialEq)]
+pub enum NetError {
+    /// An orifice or gas spring: the force law is nonlinear.
+    Nonlinear { span: Span },
+    /// A parameter without a value.
+    Unbound { name: String },
+    /// A value evaluated to NaN or infinity.
+    NotFinite { span: Span },
+    /// A netlist whose terminals are not connected, or whose equations are singular.
+    Singular { span: Span },
+    /// An item that is not a valid network (it had errors).
+    Invalid,
+}
+
+/// Parameter values of the network or target being analysed.
+struct Values<'a>(&'a [f64]);
+
+impl Env for Values<'_> {
+    fn param(&self, i: usize) -> Option<f64> {
+        self.0.get(i).copied()
+    }
+}
+
+fn value(e: &Expr, env: &Values<'_>) -> Result<f64, NetError> {
+    match e.eval(env) {
+        Some(v) if v.is_finite() => Ok(v),
+        Some(_) => Err(NetError::NotFinite { span: e.span }),
+        None => Err(NetError::Unbound {
+            name: "a parameter".into(),
+        }),
+    }
+}
+
+/// The admittance of a network item with its parameters bound to `values`
+/// (SI, in parameter order; missing trailing values take the defaults).
+pub fn network_admittance(
+    model: &Model,
+    id: ItemId,
+    values: &[Option<f64>],
+) -> Result<Rational, NetError> {
+    let def = model.network(id).ok_or(NetError::Invalid)?;
+    let bound = bind(&def.params, values)?;
+    admittance(model, &def.body, &bound)
+}
+
+/// Binds values (or defaults) to parameters.
+pub fn bind(params: &[ParamDef], values: &[Option<f64>]) -> Result<Vec<f64>, NetError> {
+    params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            values
+                .get(i)
+                .copied()
+                .flatten()
+                .or(p.default)
+                .ok_or_else(|| NetError::Unbound {
+                    name: p.name.clone(),
+                })
+        })
+        .collect()
+}
+
+/// The admittance of a network expression whose parameters have `values`.
+pub fn admittance(model: &Model, net: &Net, values: &[f64]) -> Result<Rational, NetError> {
+    let env = Values(values);
+    Ok(match &net.kind {
+        NetKind::Spring(k) => Rational::new(Poly::constant(value(k, &env)?), Poly::s()),
+        NetKind::Damper(c) => Rational::constant(value(c, &env)?),
+        NetKind::Inerter(b) => Rational::poly(Poly::monomial(value(b, &env)?, 1)),
+        NetKind::Orifice(_) | NetKind::GasSpring { .. } => {
+            return Err(NetError::Nonlinear { span: net.span })
+        }
+        NetKind::Lever { ratio, inner } => {
+            let n = value(ratio, &env)?;
+            let q = admittance(model, inner, values)?;
+            Rational::new(q.num.scale(n * n), q.den)
+        }
+        NetKind::Parallel(parts) => {
+            let mut q = Rational::constant(0.0);
+            for p in parts {
+                q = q.add(&admittance(model, p, values)?);
+            }
+            q
+        }
+        NetKind::Series(parts) => {
+            // Impedances add; any open element (Q = 0) opens the chain.
+            let mut z = Rational::constant(0.0);
+            for p in parts {
+                let q = admittance(model, p, values)?;
+                match q.inv() {
+                    Some(zi) => z = z.add(&zi),
+                    None => return Ok(Rational::constant(0.0)),
+                }
+            }
+            z.inv().unwrap_or_else(|| Rational::constant(0.0))
+        }
+        NetKind::Instance { network, args } => {
+            let vals: Vec<Option<f64>> = args
+                .iter()
+                .map(|a| value(a, &env).map(Some))
+                .collect::<Result<_, _>>()?;
+            network_admittance(model, *network, &vals)?
+        }
+        NetKind::Netlist(nl) => netlist::admittance(model, nl, values, net.span)?,
+    })
+}
+
+/// The rational function of a target with its parameters bound to `values`.
+pub fn target_rational(target: &TargetDef, values: &[Option<f64>]) -> Result<Rational, NetError> {
+    let bound = bind(&target.params, values)?;
+    let env = Values(&bound);
+    let q = match &target.body {
+        TargetBody::Rational(e) => rational_of(e, &env)?,
+        TargetBody::Zpk { zeros, poles, gain } => {
+            let factor = |(re, im): &(Expr, Expr)| -> Result<Poly, NetError> {
+                let (a, b) = (value(re, &env)?, value(im, &env)?);
+                Ok(if b == 0.0 {
+                    Poly::new(vec![-a, 1.0])
+                } else {
+                    Poly::new(vec![a * a + b * b, -2.0 * a, 1.0])
+                })
+            };
+            let mut num = Poly::constant(value(gain, &env)?);
+            for z in zeros {
+                num = &num * &factor(z)?;
+            }
+            let mut den = Poly::constant(1.0);
+            for p in poles {
+                den = &den * &factor(p)?;
+            }
+            Rational::new(num, den)
+        }
+    };
+    Ok(match target.kind {
+        TargetKind::Admittance => q,
+        TargetKind::Impedance => q.inv().ok_or(NetError::Singular {
+            span: target.expr_span,
+        })?,
+    })
+}
+
+/// Evaluates an expression in `s` as a rational function.
+fn rational_of(e: &Expr, env: &Values<'_>) -> Result<Rational, NetError> {
+    if !e.uses(&|k| matches!(k, ExprKind::Var(Var::S))) {
+        return Ok(Rational::constant(value(e, env)?));
+    }
+    Ok(match &e.kind {
+        ExprKind::Var(Var::S) => Rational::poly(Poly::s()),
+        ExprKind::Neg(a) => rational_of(a, env)?.neg(),
+        ExprKind::Binary(op, a, b) => {
+            let (x, y) = (rational_of(a, env)?, rational_of(b, env)?);
+            match op {
+                ArithOp::Add => x.add(&y),
+                ArithOp::Sub => x.sub(&y),
+                ArithOp::Mul => x.mul(&y),
+                ArithOp::Div => x.div(&y).ok_or(NetError::Singular { span: e.span })?,
+            }
+        }
+        ExprKind::Pow(a, n) => {
+            let n = value(n, env)?;
+            rational_of(a, env)?
+                .powi(n as i32)
+                .ok_or(NetError::Singular { span: e.span })?
+        }
+        _ => return Err(NetError::NotFinite { span: e.span }),
+    })
+}

@@ -1,0 +1,236 @@
+//! Network admittances against the reference formulas of
+//! `../shared/reference/admittances.toml` (Eq. 5.3a–h, 5.32, with the
+//! thesis's typos corrected there): for every layout of `std::layouts`, at 20
+//! random parameter sets, Q(jω) from the network's topology equals the
+//! formula at 50 frequencies to 1e-10 relative.
+
+use std::path::Path;
+
+use lgnc::algebra::C64;
+use lgnc::model::ItemDef;
+
+/// A tiny deterministic generator (SplitMix64), so runs are reproducible.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.next()).exp()
+    }
+}
+
+fn reference() -> Option<toml::Table> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/admittances.toml");
+    let text = std::fs::read_to_string(p).ok()?;
+    text.parse().ok()
+}
+
+/// Evaluates a sympy-syntax formula (`+ - * / **`, parentheses, names) at complex s.
+fn eval_formula(f: &str, vars: &dyn Fn(&str) -> C64) -> C64 {
+    struct P<'a> {
+        t: &'a [u8],
+        i: usize,
+        vars: &'a dyn Fn(&str) -> C64,
+    }
+    impl P<'_> {
+        fn ws(&mut self) {
+            while self.i < self.t.len() && self.t[self.i] == b' ' {
+                self.i += 1;
+            }
+        }
+        fn expr(&mut self) -> C64 {
+            let mut v = self.term();
+            loop {
+                self.ws();
+                match self.t.get(self.i) {
+                    Some(b'+') => {
+                        self.i += 1;
+                        v += self.term();
+                    }
+                    Some(b'-') => {
+                        self.i += 1;
+                        v -= self.term();
+                    }
+                    _ => return v,
+                }
+            }
+        }
+        fn term(&mut self) -> C64 {
+            let mut v = self.power();
+            loop {
+                self.ws();
+                if self.t.get(self.i) == Some(&b'*') && self.t.get(self.i + 1) != Some(&b'*') {
+                    self.i += 1;
+                    v *= self.power();
+                } else if self.t.get(self.i) == Some(&b'/') {
+                    self.i += 1;
+                    v /= self.power();
+                } else {
+                    return v;
+                }
+            }
+        }
+        fn power(&mut self) -> C64 {
+            let b = self.atom();
+            self.ws();
+            if self.t.get(self.i) == Some(&b'*') && self.t.get(self.i + 1) == Some(&b'*') {
+                self.i += 2;
+                let e = self.atom();
+                return b.powi(e.re as i32);
+            }
+            b
+        }
+        fn atom(&mut self) -> C64 {
+            self.ws();
+            let c = self.t[self.i];
+            if c == b'(' {
+                self.i += 1;
+                let v = self.expr();
+                self.ws();
+                self.i += 1; // ')'
+                return v;
+            }
+            if c == b'-' {
+                self.i += 1;
+                return -self.atom();
+            }
+            let start = self.i;
+            while self.i < self.t.len()
+                && (self.t[self.i].is_ascii_alphanumeric()
+                    || self.t[self.i] == b'_'
+                    || self.t[self.i] == b'.')
+            {
+                self.i += 1;
+            }
+            let word = std::str::from_utf8(&self.t[start..self.i]).expect("ascii");
+            match word.parse::<f64>() {
+                Ok(v) => C64::new(v, 0.0),
+                Err(_) => (self.vars)(word),
+            }
+        }
+    }
+    let mut p = P {
+        t: f.as_bytes(),
+        i: 0,
+        vars,
+    };
+    p.expr()
+}
+
+#[test]
+fn layouts_match_the_reference_formulas() {
+    let Some(reference) = reference() else {
+        eprintln!("SKIPPED: ../shared/reference/admittances.toml not found");
+        assert!(
+            std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
+            "reference data required"
+        );
+        return;
+    };
+    let layouts = reference["layouts"].as_table().expect("layouts table");
+    let c =
+        lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/layouts.lgn")]);
+    assert!(c.diagnostics.is_empty());
+    let mut rng = Rng(20201);
+    let mut checked = 0;
+    for (key, entry) in layouts {
+        let name = key.replace('-', "_");
+        let id = c
+            .model
+            .find(&name)
+            .unwrap_or_else(|| panic!("std::layouts has no {name}"));
+        let ItemDef::Network(net) = &c.model.item(id).def else {
+            panic!("{name} is a network")
+        };
+        let formula = entry["formula"].as_str().expect("formula");
+        for _ in 0..20 {
+            let values: Vec<f64> = net
+                .params
+                .iter()
+                .map(|p| match &p.name[..1] {
+                    "k" => rng.log_uniform(1e4, 1e9),
+                    "c" => rng.log_uniform(1e1, 1e7),
+                    _ => rng.log_uniform(1e0, 1e4),
+                })
+                .collect();
+            let q = lgnc::network::network_admittance(
+                &c.model,
+                id,
+                &values.iter().map(|v| Some(*v)).collect::<Vec<_>>(),
+            )
+            .expect("linear network");
+            for k in 0..50 {
+                let omega = 10f64.powf(-2.0 + 6.0 * k as f64 / 49.0);
+                let s = C64::new(0.0, omega);
+                let vars = |v: &str| -> C64 {
+                    if v == "s" {
+                        return s;
+                    }
+                    let i = net
+                        .params
+                        .iter()
+                        .position(|p| p.name == v)
+                        .unwrap_or_else(|| panic!("{name}: unknown symbol {v}"));
+                    C64::new(values[i], 0.0)
+                };
+                let want = eval_formula(formula, &vars);
+                let got = q.eval_c(s);
+                let err = (got - want).norm() / want.norm();
+                assert!(
+                    err < 1e-10,
+                    "{name} at ω = {omega}: {got} vs {want} (rel. error {err:e})"
+                );
+            }
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 9, "every layout (L1–L7, L6-2, Syn1) was checked");
+}
+
+#[test]
+fn every_layout_is_positive_real_for_positive_parameters() {
+    let c =
+        lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/layouts.lgn")]);
+    let mut rng = Rng(7);
+    for (id, item) in c.model.root_items() {
+        let ItemDef::Network(net) = &item.def else {
+            continue;
+        };
+        for _ in 0..20 {
+            let values: Vec<Option<f64>> = net
+                .params
+                .iter()
+                .map(|_| Some(rng.log_uniform(1e1, 1e7)))
+                .collect();
+            let q = lgnc::network::network_admittance(&c.model, id, &values).expect("linear");
+            let r = lgnc::pr::certify(&q);
+            assert!(r.is_ok(), "{} with {values:?} is not PR: {r:?}", item.name);
+        }
+    }
+}
+
+#[test]
+fn l6_2_at_table_6_2_has_a_zero_pair_near_2_hz() {
+    let c =
+        lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/layouts.lgn")]);
+    let id = c.model.find("L6_2").expect("L6_2");
+    let q = lgnc::network::network_admittance(
+        &c.model,
+        id,
+        &[Some(411.0), Some(7.631e4), Some(4963.0)],
+    )
+    .expect("linear");
+    let pair = q
+        .zeros()
+        .into_iter()
+        .find(|z| z.im > 0.0)
+        .expect("a complex zero pair");
+    let hz = pair.norm() / (2.0 * std::f64::consts::PI);
+    // Section 5.2.3: the L6-2 optimum places a lightly damped zero pair near 2 Hz.
+    assert!((1.5..2.5).contains(&hz), "zero pair at {hz} Hz");
+}
