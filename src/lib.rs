@@ -17,10 +17,13 @@
 pub mod adams;
 pub mod algebra;
 pub mod ast;
+pub mod bode;
 pub mod check;
 pub mod cli;
 pub mod diag;
+pub mod export;
 pub mod fmt;
+pub mod lower;
 pub mod model;
 pub mod network;
 pub mod pr;

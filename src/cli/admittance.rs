@@ -148,7 +148,7 @@ pub fn run(args: AdmittanceArgs) -> u8 {
 }
 
 /// Matches `--set` assignments to parameters (values in SI, dimensions checked).
-fn bind_sets(params: &[ParamDef], sets: &[String]) -> Result<Vec<Option<f64>>, String> {
+pub(crate) fn bind_sets(params: &[ParamDef], sets: &[String]) -> Result<Vec<Option<f64>>, String> {
     let mut sources = crate::source::SourceMap::new();
     let assignments = super::parse_sets(&mut sources, sets).map_err(|d| {
         d.first()

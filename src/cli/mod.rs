@@ -4,9 +4,12 @@
 //! 3 numerical failure.
 
 mod admittance;
+mod bode;
 mod check;
 mod explain;
+mod export;
 mod format;
+mod lower;
 mod output;
 pub mod sets;
 
@@ -78,10 +81,16 @@ pub enum Command {
     Check(check::CheckArgs),
     /// The rational admittance of a network or target: poles, zeros, PR verdict.
     Admittance(admittance::AdmittanceArgs),
+    /// Bode diagrams (dB of kg/s and degrees over Hz) of networks and targets: SVG, CSV, JSON.
+    Bode(bode::BodeArgs),
+    /// The simulation form of a network: b∞, d0 and a state space, or a force law.
+    Lower(lower::LowerArgs),
     /// Format files canonically (in place, or report with --check).
     Fmt(format::FmtArgs),
     /// Explain an error code, e.g. `lgnc explain E0200`.
     Explain(explain::ExplainArgs),
+    /// Export a network: SPICE netlist of its electrical analogue
+    Export(export::ExportArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -89,7 +98,10 @@ pub fn run(cli: Cli) -> u8 {
     match cli.command {
         Command::Check(a) => check::run(a),
         Command::Admittance(a) => admittance::run(a),
+        Command::Bode(a) => bode::run(a),
+        Command::Lower(a) => lower::run(a),
         Command::Fmt(a) => format::run(a),
         Command::Explain(a) => explain::run(a),
+        Command::Export(a) => export::run(a),
     }
 }
