@@ -234,3 +234,102 @@ fn l6_2_at_table_6_2_has_a_zero_pair_near_2_hz() {
     // Section 5.2.3: the L6-2 optimum places a lightly damped zero pair near 2 Hz.
     assert!((1.5..2.5).contains(&hz), "zero pair at {hz} Hz");
 }
+
+#[test]
+fn symbolic_forms_equal_the_reference_formulas() {
+    let Some(reference) = reference() else {
+        eprintln!("SKIPPED: ../shared/reference/admittances.toml not found");
+        assert!(
+            std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
+            "reference data required"
+        );
+        return;
+    };
+    let layouts = reference["layouts"].as_table().expect("layouts table");
+    let c =
+        lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/layouts.lgn")]);
+    let mut rng = Rng(5150);
+    for (key, entry) in layouts {
+        let name = key.replace('-', "_");
+        let id = c.model.find(&name).expect("layout");
+        let sym = lgnc::network::symbolic_admittance(&c.model, id)
+            .unwrap_or_else(|| panic!("{name} has a symbolic form"));
+        let formula = entry["formula"].as_str().expect("formula");
+        // Identity by evaluation at random points (Schwartz–Zippel): 50 points
+        // in the parameters and s, each to 1e-12.
+        for _ in 0..50 {
+            let x: Vec<f64> = sym
+                .names
+                .iter()
+                .map(|_| rng.log_uniform(0.1, 10.0))
+                .collect();
+            let s = C64::new(rng.next() - 0.5, 3.0 * rng.next());
+            let vars = |v: &str| -> C64 {
+                if v == "s" {
+                    return s;
+                }
+                C64::new(
+                    x[sym.names.iter().position(|n| n == v).expect("known symbol")],
+                    0.0,
+                )
+            };
+            let want = eval_formula(formula, &vars);
+            let got = sym.eval(&x, s);
+            assert!(
+                (got - want).norm() <= 1e-12 * want.norm(),
+                "{name}: {} vs {formula}",
+                sym.text()
+            );
+        }
+    }
+    // The printed form of Eq. 5.3g (L6-2), expanded.
+    let id = c.model.find("L6_2").expect("L6_2");
+    let text = lgnc::network::symbolic_admittance(&c.model, id)
+        .expect("symbolic")
+        .text();
+    assert_eq!(
+        text,
+        "(c2*b1*s^2 + (c1*c2 + b1*ka)*s + c1*ka + c2*ka) / (s*(b1*s + c1 + c2))"
+    );
+}
+
+#[test]
+fn the_printed_typos_of_the_thesis_are_detected() {
+    // admittances.toml keeps the printed (typo) forms of Eq. 5.3e, 5.3h and 5.32;
+    // the symbolic forms lgnc derives differ from them.
+    let Some(reference) = reference() else { return };
+    let layouts = reference["layouts"].as_table().expect("layouts table");
+    let c =
+        lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/layouts.lgn")]);
+    for key in ["L5", "L7"] {
+        let entry = &layouts[key];
+        assert_eq!(entry["printed_matches"].as_bool(), Some(false));
+        let printed = entry["printed"]
+            .as_str()
+            .expect("printed")
+            .replace("b*(", "b1*(");
+        let id = c.model.find(key).expect("layout");
+        let sym = lgnc::network::symbolic_admittance(&c.model, id).expect("symbolic");
+        let x: Vec<f64> = sym
+            .names
+            .iter()
+            .enumerate()
+            .map(|(i, _)| 1.3 + i as f64)
+            .collect();
+        let s = C64::new(0.2, 1.7);
+        let vars = |v: &str| -> C64 {
+            if v == "s" {
+                return s;
+            }
+            match sym.names.iter().position(|n| n == v) {
+                Some(i) => C64::new(x[i], 0.0),
+                None => C64::new(2.5, 0.0), // the printed k2 of Eq. 5.3e, absent from L5
+            }
+        };
+        let printed_value = eval_formula(&printed, &vars);
+        assert!(
+            (sym.eval(&x, s) - printed_value).norm() > 1e-6 * printed_value.norm(),
+            "{key}: the printed formula should differ"
+        );
+    }
+}

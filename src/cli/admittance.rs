@@ -47,7 +47,8 @@ pub struct AdmittanceReport {
     pub reasons: Vec<String>,
     /// Frequencies (rad/s) where Re Q(jω) touches zero.
     pub brune_points_rad_s: Vec<f64>,
-    /// The symbolic form in the parameters (not yet computed: null).
+    /// The admittance in the network's parameters (null for targets,
+    /// parameterless networks, netlists and nonlinear networks).
     pub symbolic: Option<String>,
 }
 
@@ -133,7 +134,10 @@ pub fn run(args: AdmittanceArgs) -> u8 {
         }
     };
     let bound = network::bind(params, &values).unwrap_or_default();
-    let report = build_report(&name, params, &bound, &q);
+    let mut report = build_report(&name, params, &bound, &q);
+    if matches!(model.item(id).def, ItemDef::Network(_)) && !params.is_empty() {
+        report.symbolic = network::symbolic_admittance(model, id).map(|s| s.text());
+    }
     match args.format {
         OutputFormat::Json => match serde_json::to_string_pretty(&report) {
             Ok(s) => println!("{s}"),
@@ -282,6 +286,9 @@ fn render_text(r: &AdmittanceReport, q: &Rational) -> String {
         s.push_str(&format!(" with {} (SI)", p.join(", ")));
     }
     s.push_str("\n\n");
+    if let Some(sym) = &r.symbolic {
+        s.push_str(&format!("Q(s) = {sym}\n\n"));
+    }
     s.push_str(&format!(
         "Q(s) = N(s) / D(s)  [N·s/m]\n  N(s) = {}\n  D(s) = {}\n",
         poly_text(&q.num),

@@ -8,6 +8,9 @@
 //! the location.
 
 mod netlist;
+mod symbolic;
+
+pub use symbolic::{symbolic_admittance, MPoly, SPoly, SymbolicAdmittance};
 
 use crate::algebra::{Poly, Rational};
 use crate::model::*;
