@@ -159,8 +159,9 @@ impl QPoly {
                 Some((_, r)) => r,
                 None => break,
             };
+            // Monic remainders keep the rationals from growing without bound.
             a = b;
-            b = r;
+            b = r.monic();
         }
         a.monic()
     }
@@ -311,7 +312,9 @@ fn sturm_chain(p: &QPoly) -> Vec<QPoly> {
         if r.is_zero() {
             break;
         }
-        chain.push(r.scale(&q(-1)));
+        // −r scaled by a positive number: signs (all Sturm needs) are kept.
+        let lead = r.lead().abs();
+        chain.push(r.scale(&(-lead.recip())));
     }
     chain
 }
