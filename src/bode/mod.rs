@@ -110,13 +110,11 @@ pub fn phase_unwrapped(q: &Rational, freqs: &[f64]) -> Vec<f64> {
         })
         .collect();
     if let Some(&first) = out.first() {
-        let shift = 360.0 * ((first + 180.0) / 360.0).ceil() - 360.0;
-        // `shift` moves `first` into (−180, 180].
-        let shift = if first - shift <= -180.0 {
-            shift - 360.0
-        } else {
-            shift
-        };
+        // Moves `first` into (−180°, 180°].
+        let mut shift = 360.0 * (first / 360.0).round();
+        if first - shift <= -180.0 {
+            shift -= 360.0;
+        }
         for v in &mut out {
             *v -= shift;
         }
@@ -194,9 +192,10 @@ pub fn auto_range<'a>(rationals: impl IntoIterator<Item = &'a Rational>) -> (f64
     if !lo.is_finite() || hi <= 0.0 {
         return DEFAULT_RANGE_HZ;
     }
+    // The slack keeps a root at exactly 10ⁿ Hz from widening the range.
     (
-        10f64.powf((lo / 10.0).log10().floor()),
-        10f64.powf((hi * 10.0).log10().ceil()),
+        10f64.powf(((lo / 10.0).log10() + 1e-9).floor()),
+        10f64.powf(((hi * 10.0).log10() - 1e-9).ceil()),
     )
 }
 

@@ -96,8 +96,9 @@ fn ranges(bode: &Bode) -> ((f64, f64), (f64, f64)) {
             (a.min(*v), b.max(*v))
         });
     let phase = if lo.is_finite() {
-        let bottom = ((lo - 1e-9) / 45.0).floor() * 45.0;
-        let top = ((hi + 1e-9) / 45.0).ceil() * 45.0;
+        // The slack keeps −90.000000001° from widening the range by 45°.
+        let bottom = ((lo + 1e-6) / 45.0).floor() * 45.0;
+        let top = ((hi - 1e-6) / 45.0).ceil() * 45.0;
         let (bottom, top) = if top - bottom < 90.0 {
             let mid = (top + bottom) / 2.0;
             (mid - 45.0, mid + 45.0)

@@ -477,11 +477,12 @@ impl Checker<'_> {
     pub fn unify(&mut self, op: &str, x: &Expr, y: &Expr) -> Option<Option<Dim>> {
         // `s^2 + s + 1` has implicit unit-less coefficients: a side made only of
         // `s` and unit-less numbers adapts like a number without unit.
+        let time_power = |d: Option<Dim>| d.is_none_or(|d| d.m == 0 && d.l == 0);
         match (is_pure_s(x), is_pure_s(y)) {
             (true, true) => return Some(x.dim),
-            (true, false) => return Some(y.dim),
-            (false, true) => return Some(x.dim),
-            (false, false) => {}
+            (true, false) if time_power(y.dim) => return Some(y.dim),
+            (false, true) if time_power(x.dim) => return Some(x.dim),
+            _ => {}
         }
         match (x.dim, y.dim) {
             (Some(a), Some(b)) if a != b => {
@@ -545,11 +546,12 @@ impl Checker<'_> {
             }
             Ctx::Const => {}
         }
-        if name == "pi" {
+        let found = self.model.module(scope.module).lookup(name);
+        if name == "pi" && found.is_none() {
             // π is a pure number: like a number written without a unit.
             return Some(Expr::number(std::f64::consts::PI, None, span));
         }
-        if let Some(id) = self.model.module(scope.module).lookup(name) {
+        if let Some(id) = found {
             return match self.model.item(id).def.kind() {
                 ItemKindName::Const => {
                     let (v, dim) = self.const_value(id)?;

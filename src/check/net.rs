@@ -501,6 +501,19 @@ impl Checker<'_> {
                         ok = false;
                         continue;
                     }
+                    if ratio.constant().is_some_and(|r| r <= 0.0) {
+                        self.report(
+                            Diagnostic::error(
+                                "E0203",
+                                "value out of range",
+                                ratio.span,
+                                "a lever ratio must be positive",
+                            )
+                            .with_hint("swap the primary and secondary pairs to reverse the lever"),
+                        );
+                        ok = false;
+                        continue;
+                    }
                     let primary = [node(a1, &mut nodes), node(a2, &mut nodes)];
                     let secondary = [node(b1, &mut nodes), node(b2, &mut nodes)];
                     edges.push(Edge {
@@ -566,6 +579,53 @@ impl Checker<'_> {
                     .with_hint("check the spelling of the node names"),
                 );
                 ok = false;
+            }
+        }
+        // Every node must be reachable from the first terminal (a lever couples its four nodes).
+        if ok {
+            let mut parent: Vec<usize> = (0..nodes.len()).collect();
+            fn root(p: &mut [usize], mut i: usize) -> usize {
+                while p[i] != i {
+                    p[i] = p[p[i]];
+                    i = p[i];
+                }
+                i
+            }
+            let join = |a: NodeId, b: NodeId, p: &mut Vec<usize>| {
+                let (ra, rb) = (root(p, a.0 as usize), root(p, b.0 as usize));
+                p[ra] = rb;
+            };
+            for e in &edges {
+                match &e.kind {
+                    EdgeKind::Element(_, a, b) => join(*a, *b, &mut parent),
+                    EdgeKind::Lever {
+                        primary, secondary, ..
+                    } => {
+                        join(primary[0], primary[1], &mut parent);
+                        join(primary[0], secondary[0], &mut parent);
+                        join(secondary[0], secondary[1], &mut parent);
+                    }
+                }
+            }
+            let home = root(&mut parent, terminals[0].0 as usize);
+            for (i, (name, span)) in nodes.iter().enumerate() {
+                if root(&mut parent, i) != home {
+                    self.report(
+                        Diagnostic::error(
+                            "E0124",
+                            "invalid network",
+                            *span,
+                            format!(
+                                "node `{name}` is not connected to terminal `{}`",
+                                nodes[terminals[0].0 as usize].0
+                            ),
+                        )
+                        .with_note("a netlist must be one connected two-terminal network")
+                        .with_hint("connect the separate part, or remove it"),
+                    );
+                    ok = false;
+                    break;
+                }
             }
         }
         ok.then_some(Netlist {

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use super::{CompileArgs, OutputFormat, Reporter, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
 use crate::algebra::Rational;
 use crate::bode::{self, Bode};
-use crate::model::{ItemDef, Model, ParamDef};
+use crate::model::{ItemDef, ItemId, Model, ParamDef};
 use crate::{compile_paths, network};
 
 /// Arguments of `lgnc bode`.
@@ -100,20 +100,38 @@ fn execute(args: &BodeArgs) -> Result<(), u8> {
     }
     let model = &compilation.model;
     let sets = split_sets(&args.sets);
-    let mut used = vec![false; sets.len()];
-    let mut items: Vec<(String, Rational)> = Vec::new();
+    let mut found = Vec::new();
     for name in &args.names {
-        let q = admittance_of(model, name, &sets, &mut used)?;
-        items.push((name.clone(), q));
+        found.push(lookup(model, name)?);
     }
-    if let Some(i) = used.iter().position(|u| !u) {
+    let has = |params: &[ParamDef], set: &str| params.iter().any(|p| p.name == set_name(set));
+    if let Some(set) = sets
+        .iter()
+        .find(|set| !found.iter().any(|(_, params)| has(params, set)))
+    {
+        let mut names: Vec<&str> = found
+            .iter()
+            .flat_map(|(_, params)| params.iter().map(|p| p.name.as_str()))
+            .collect();
+        names.sort_unstable();
+        names.dedup();
         return Err(fail(
             EXIT_INPUT,
             format!(
-                "--set {}: none of the named items has such a parameter",
-                set_name(&sets[i])
+                "--set {}: none of the named items has such a parameter (parameters: {})",
+                set_name(set),
+                if names.is_empty() {
+                    "none".to_string()
+                } else {
+                    names.join(", ")
+                }
             ),
         ));
+    }
+    let mut items: Vec<(String, Rational)> = Vec::new();
+    for (name, (id, params)) in args.names.iter().zip(&found) {
+        let mine: Vec<String> = sets.iter().filter(|s| has(params, s)).cloned().collect();
+        items.push((name.clone(), rational(model, name, *id, params, &mine)?));
     }
     let (from, to) = if args.auto {
         bode::auto_range(items.iter().map(|(_, q)| q))
@@ -184,14 +202,8 @@ fn write(path: &Path, text: &str) -> Result<(), u8> {
     })
 }
 
-/// The rational function of one named network or target, with the `--set`
-/// assignments that name its parameters.
-fn admittance_of(
-    model: &Model,
-    name: &str,
-    sets: &[String],
-    used: &mut [bool],
-) -> Result<Rational, u8> {
+/// The item called `name` and its parameters, if it is a network or target.
+fn lookup<'m>(model: &'m Model, name: &str) -> Result<(ItemId, &'m [ParamDef]), u8> {
     let Some(id) = model.find(name) else {
         return Err(fail(
             EXIT_INPUT,
@@ -211,16 +223,19 @@ fn admittance_of(
             ))
         }
     };
-    let mine: Vec<String> = sets
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| params.iter().any(|p| p.name == set_name(s)))
-        .map(|(i, s)| {
-            used[i] = true;
-            s.clone()
-        })
-        .collect();
-    let values = super::admittance::bind_sets(params, &mine)
+    Ok((id, params))
+}
+
+/// The rational function of one network or target with the `--set`
+/// assignments that name its parameters.
+fn rational(
+    model: &Model,
+    name: &str,
+    id: ItemId,
+    params: &[ParamDef],
+    mine: &[String],
+) -> Result<Rational, u8> {
+    let values = super::admittance::bind_sets(params, mine)
         .map_err(|m| fail(EXIT_INPUT, format!("{m} (for `{name}`)")))?;
     let q = match &model.item(id).def {
         ItemDef::Network(_) => network::network_admittance(model, id, &values),
@@ -329,7 +344,7 @@ fn summary(b: &Bode) -> String {
     let f = &b.frequency_hz;
     let (f0, f1) = (f[0], f[f.len() - 1]);
     let mut s = format!(
-        "Bode diagram, {} to {} Hz, {} points (magnitude in dB of kg/s, phase in deg)\n\
+        "Bode diagram, {} to {} Hz, {} points; each cell is magnitude (dB of kg/s) / phase (deg)\n\
          write the plot with -o FILE.svg, the curves with --csv FILE.csv\n\n",
         fmt_hz(f0),
         fmt_hz(f1),
@@ -348,7 +363,7 @@ fn summary(b: &Bode) -> String {
         .max()
         .unwrap_or(4)
         .max(7);
-    s.push_str(&format!("{:width$}", "network"));
+    s.push_str(&format!("{:width$}", "name"));
     for d in &decades {
         s.push_str(&format!("  {:>15}", format!("{} Hz", fmt_hz(*d))));
     }

@@ -31,6 +31,11 @@ pub struct ExportArgs {
     /// Parameter values: `--set c1=411,b1=4963kg` (bare numbers are SI).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub sets: Vec<String>,
+    /// SPICE: the plain analogue (L = 1/k, R = 1/c, C = b) even when the
+    /// admittance is large enough that the netlist would be scaled by a power
+    /// of ten for accuracy (see the netlist header).
+    #[arg(long)]
+    pub no_scale: bool,
     /// Write to this file (whole or not at all) instead of stdout.
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,
@@ -88,6 +93,9 @@ pub fn run(args: ExportArgs) -> u8 {
         ExportFormat::Spice => export::flatten(model, id, &values).and_then(|graph| {
             let mut opts = spice::options(model, id, &values)?;
             opts.source = Some(args.file.display().to_string());
+            if args.no_scale {
+                opts.scale_exponent = 0;
+            }
             Ok(spice::render(&graph, &opts))
         }),
         ExportFormat::Json => export::flatten(model, id, &values).map(|g| g.to_json() + "\n"),

@@ -16,7 +16,15 @@
 //!
 //! The port is driven by `V1 in 0 AC 1` (1 V ↔ 1 m/s); the admittance is
 //! Q(jω) = −I(V1)/V(in), since SPICE counts a source's current from its +
-//! node through the source to its − node. Elements of value zero are open
+//! node through the source to its − node.
+//!
+//! Admittances of 1e5–1e10 N·s/m (landing-gear springs at low frequency)
+//! make branch currents dwarf node voltages, and ngspice's matrix loses up to
+//! 1e-6 of relative accuracy (measured: Syn1 with k = 1e9 N/m, b = 1e4 kg at
+//! 10 µHz). [`options`] then scales every admittance by a power of ten
+//! α ≤ 1 (L = 1/(α k), R = 1/(α c), C = α b; levers are unchanged), which
+//! changes no ratio, and the `.control` block divides by α again: the vector
+//! `q_adm` is Q in N·s/m either way. Elements of value zero are open
 //! circuits and left out; a part of the circuit that reaches the rest only
 //! through levers (a floating transformer side) is tied to ground by a 1 Ω
 //! resistor, which carries no current but makes the node voltages unique.
@@ -42,6 +50,9 @@ pub struct SpiceOptions {
     pub stop_hz: f64,
     /// Points per decade of the sweep.
     pub points_per_decade: u32,
+    /// The admittance scale α = 10^−n as n: every element admittance is
+    /// multiplied by α (0: the plain analogue).
+    pub scale_exponent: i32,
     /// The file the `.control` block writes the AC result to (relative to
     /// the directory ngspice runs in).
     pub data_file: String,
@@ -58,6 +69,7 @@ impl SpiceOptions {
             start_hz: 1e-2,
             stop_hz: 1e3,
             points_per_decade: 50,
+            scale_exponent: 0,
             data_file: format!("{name}_ac.data"),
         }
     }
@@ -85,6 +97,35 @@ pub fn frequency_range(q: &Rational) -> Option<(f64, f64)> {
     Some((start, stop))
 }
 
+/// Largest |Q| (N·s/m) up to which the netlist is not scaled.
+pub const UNSCALED_MAX: f64 = 1e4;
+
+/// The admittance-scale exponent n (α = 10^−n) that brings the largest |Q|
+/// over the sweep to at most 1, when it exceeds [`UNSCALED_MAX`]; else 0.
+pub fn scale_exponent(q: &Rational, start_hz: f64, stop_hz: f64, per_decade: u32) -> i32 {
+    let tau = 2.0 * std::f64::consts::PI;
+    let decades = (stop_hz / start_hz).log10().max(0.0);
+    let n = (decades * f64::from(per_decade.max(1))).ceil() as usize;
+    let mut max: f64 = 0.0;
+    for i in 0..=n.min(100_000) {
+        let f = start_hz * 10f64.powf(i as f64 / f64::from(per_decade.max(1)));
+        let m = q.eval_jw(tau * f).norm();
+        if m.is_finite() {
+            max = max.max(m);
+        }
+    }
+    if max <= UNSCALED_MAX {
+        0
+    } else {
+        (max.log10().ceil() as i32).clamp(0, 300)
+    }
+}
+
+/// 10^k, correctly rounded.
+fn pow10(k: i32) -> f64 {
+    format!("1e{k}").parse().unwrap_or(1.0)
+}
+
 /// Exports a network item at `values` (SI, parameter order; missing values
 /// take the defaults) with the options of [`options`].
 pub fn export(model: &Model, id: ItemId, values: &[Option<f64>]) -> Result<String, NetError> {
@@ -93,8 +134,9 @@ pub fn export(model: &Model, id: ItemId, values: &[Option<f64>]) -> Result<Strin
 }
 
 /// The default options for a network item at `values`: its name, its
-/// parameter values, and the sweep chosen from its poles and zeros (10 mHz
-/// to 1 kHz when it has none, or its admittance cannot be formed).
+/// parameter values, the sweep chosen from its poles and zeros (10 mHz to
+/// 1 kHz when it has none, or its admittance cannot be formed), and the
+/// admittance scale of [`scale_exponent`].
 pub fn options(
     model: &Model,
     id: ItemId,
@@ -110,12 +152,14 @@ pub fn options(
         .zip(bound)
         .map(|(p, v)| (p.name.clone(), v, crate::units::si_unit(p.dim)))
         .collect();
-    if let Some((a, b)) = network::network_admittance(model, id, values)
-        .ok()
-        .and_then(|q| frequency_range(&q.cancel()))
-    {
-        opts.start_hz = a;
-        opts.stop_hz = b;
+    if let Ok(q) = network::network_admittance(model, id, values) {
+        let q = q.cancel();
+        if let Some((a, b)) = frequency_range(&q) {
+            opts.start_hz = a;
+            opts.stop_hz = b;
+        }
+        opts.scale_exponent =
+            scale_exponent(&q, opts.start_hz, opts.stop_hz, opts.points_per_decade);
     }
     Ok(opts)
 }
@@ -252,7 +296,18 @@ pub fn render(graph: &Graph, opts: &SpiceOptions) -> String {
         ascii(&graph.terminals[0]),
         ascii(&graph.terminals[1])
     ));
-    line("* admittance: Q(jw) = -I(V1)/V(in) [S <-> N*s/m] (vector q_adm)");
+    let n = opts.scale_exponent;
+    let alpha = pow10(-n);
+    if n == 0 {
+        line("* admittance: Q(jw) = -I(V1)/V(in) [S <-> N*s/m] (vector q_adm)");
+    } else {
+        line(&format!(
+            "* admittance scale: alpha = {} (every element admittance times alpha, for a well-scaled matrix):",
+            number(alpha)
+        ));
+        line("*   L = 1/(alpha k), R = 1/(alpha c), C = alpha b, levers unchanged;");
+        line("*   Q(jw) = -I(V1)/(alpha V(in)) [N*s/m] (vector q_adm)");
+    }
     line("");
     line("V1 in 0 AC 1");
     let mut comps = Components::default();
@@ -268,12 +323,12 @@ pub fn render(graph: &Graph, opts: &SpiceOptions) -> String {
             | Edge::Damper { value, from, to }
             | Edge::Inerter { value, from, to } => {
                 let (kind, unit, letter, x) = match e {
-                    Edge::Spring { .. } => ("spring k", "N/m", 'L', 1.0 / value),
-                    Edge::Damper { .. } => ("damper c", "N*s/m", 'R', 1.0 / value),
-                    _ => ("inerter b", "kg", 'C', *value),
+                    Edge::Spring { .. } => ("spring k", "N/m", 'L', 1.0 / (alpha * value)),
+                    Edge::Damper { .. } => ("damper c", "N*s/m", 'R', 1.0 / (alpha * value)),
+                    _ => ("inerter b", "kg", 'C', alpha * value),
                 };
                 let (a, b) = (names.get(from), names.get(to));
-                let open = *value == 0.0 || !x.is_finite();
+                let open = *value == 0.0 || x == 0.0 || !x.is_finite();
                 line(&format!(
                     "* {kind} = {} {unit} from {} to {}{}",
                     number(*value),
@@ -348,7 +403,11 @@ pub fn render(graph: &Graph, opts: &SpiceOptions) -> String {
     line("set wr_vecnames");
     line("option numdgt=15");
     line("run");
-    line("let q_adm = -i(v1)/v(in)");
+    if n == 0 {
+        line("let q_adm = -i(v1)/v(in)");
+    } else {
+        line(&format!("let q_adm = -i(v1)/v(in)*{}", number(pow10(n))));
+    }
     line(&format!(
         "wrdata {} v(in) i(v1) q_adm",
         ascii(&opts.data_file)

@@ -111,7 +111,9 @@ impl fmt::Display for Dim {
         } else {
             num.join("·")
         };
-        if den.is_empty() {
+        if den.len() > 1 {
+            write!(f, "{num}/({})", den.join("·"))
+        } else if den.is_empty() {
             write!(f, "{num}")
         } else {
             write!(f, "{num}/{}", den.join("·"))
@@ -131,6 +133,9 @@ fn power(sym: &str, e: i8) -> String {
 pub fn describe(dim: Dim) -> String {
     if dim.is_one() {
         return "dimensionless".to_string();
+    }
+    if dim == Dim::ENERGY {
+        return format!("energy, torque or rotational stiffness ({dim})");
     }
     match kinds::KINDS.iter().find(|k| k.dim == dim && k.primary) {
         Some(k) => format!("{} ({dim})", k.name.replace('_', " ")),
