@@ -106,7 +106,8 @@ impl Checker<'_> {
 
     /// The dimension of a parameter type: a kind name or a unit expression.
     pub fn type_dim(&mut self, ty: &ast::TypeExpr) -> Option<(Dim, String)> {
-        let text = self.sources.snippet(ty.span).to_string();
+        // The canonical text (as `lgnc fmt` writes it), not the source text.
+        let text = crate::fmt::type_text(ty);
         if let [f] = ty.factors.as_slice() {
             if f.power == 1 && !f.divide {
                 if let Some(k) = kind_by_name(&f.name.name) {
@@ -480,8 +481,8 @@ impl Checker<'_> {
         let time_power = |d: Option<Dim>| d.is_none_or(|d| d.m == 0 && d.l == 0);
         match (is_pure_s(x), is_pure_s(y)) {
             (true, true) => return Some(x.dim),
-            (true, false) if time_power(y.dim) => return Some(y.dim),
-            (false, true) if time_power(x.dim) => return Some(x.dim),
+            (true, false) if time_power(y.dim) => return Some(y.dim.or(x.dim)),
+            (false, true) if time_power(x.dim) => return Some(x.dim.or(y.dim)),
             _ => {}
         }
         match (x.dim, y.dim) {

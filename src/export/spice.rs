@@ -53,6 +53,8 @@ pub struct SpiceOptions {
     /// The admittance scale α = 10^−n as n: every element admittance is
     /// multiplied by α (0: the plain analogue).
     pub scale_exponent: i32,
+    /// How the sweep was chosen, for the header.
+    pub sweep_note: Option<String>,
     /// The file the `.control` block writes the AC result to (relative to
     /// the directory ngspice runs in).
     pub data_file: String,
@@ -70,6 +72,7 @@ impl SpiceOptions {
             stop_hz: 1e3,
             points_per_decade: 50,
             scale_exponent: 0,
+            sweep_note: None,
             data_file: format!("{name}_ac.data"),
         }
     }
@@ -79,16 +82,25 @@ impl SpiceOptions {
 /// to spare on each side, on decade boundaries; `None` when `q` has no
 /// finite nonzero pole or zero.
 pub fn frequency_range(q: &Rational) -> Option<(f64, f64)> {
-    let tau = 2.0 * std::f64::consts::PI;
     let mags: Vec<f64> = q
         .poles()
         .iter()
         .chain(q.zeros().iter())
-        .map(|z| z.norm() / tau)
-        .filter(|m| m.is_finite() && *m > 0.0)
+        .map(|z| z.norm())
         .collect();
-    let lo = mags.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = mags.iter().copied().fold(0.0, f64::max);
+    range_around(&mags)
+}
+
+/// The sweep (Hz) two decades beyond the decades holding the angular
+/// frequencies `omegas` (rad/s); `None` when none is finite and positive.
+pub fn range_around(omegas: &[f64]) -> Option<(f64, f64)> {
+    let tau = 2.0 * std::f64::consts::PI;
+    let hz = omegas
+        .iter()
+        .map(|w| w / tau)
+        .filter(|m| m.is_finite() && *m > 0.0);
+    let lo = hz.clone().fold(f64::INFINITY, f64::min);
+    let hi = hz.fold(0.0, f64::max);
     if !lo.is_finite() || hi <= 0.0 {
         return None;
     }
@@ -97,33 +109,56 @@ pub fn frequency_range(q: &Rational) -> Option<(f64, f64)> {
     Some((start, stop))
 }
 
+/// The frequencies (Hz) of a `.ac dec` sweep.
+pub fn sweep_points(start_hz: f64, stop_hz: f64, per_decade: u32) -> Vec<f64> {
+    let per = f64::from(per_decade.max(1));
+    let decades = (stop_hz / start_hz).log10().max(0.0);
+    let n = ((decades * per).round() as usize).min(1_000_000);
+    (0..=n)
+        .map(|i| start_hz * 10f64.powf(i as f64 / per))
+        .collect()
+}
+
 /// Largest |Q| (N·s/m) up to which the netlist is not scaled.
 pub const UNSCALED_MAX: f64 = 1e4;
 
-/// The admittance-scale exponent n (α = 10^−n) that brings the largest |Q|
-/// over the sweep to at most 1, when it exceeds [`UNSCALED_MAX`]; else 0.
-pub fn scale_exponent(q: &Rational, start_hz: f64, stop_hz: f64, per_decade: u32) -> i32 {
-    let tau = 2.0 * std::f64::consts::PI;
-    let decades = (stop_hz / start_hz).log10().max(0.0);
-    let n = (decades * f64::from(per_decade.max(1))).ceil() as usize;
-    let mut max: f64 = 0.0;
-    for i in 0..=n.min(100_000) {
-        let f = start_hz * 10f64.powf(i as f64 / f64::from(per_decade.max(1)));
-        let m = q.eval_jw(tau * f).norm();
-        if m.is_finite() {
-            max = max.max(m);
-        }
-    }
-    if max <= UNSCALED_MAX {
+/// The admittance-scale exponent n (α = 10^−n) that brings `max_abs_q`, the
+/// largest |Q| over the sweep, to at most 1 when it exceeds
+/// [`UNSCALED_MAX`]; else 0.
+pub fn scale_exponent(max_abs_q: f64) -> i32 {
+    if !max_abs_q.is_finite() || max_abs_q <= UNSCALED_MAX {
         0
     } else {
-        (max.log10().ceil() as i32).clamp(0, 300)
+        (max_abs_q.log10().ceil() as i32).clamp(0, 300)
     }
 }
 
 /// 10^k, correctly rounded.
 fn pow10(k: i32) -> f64 {
     format!("1e{k}").parse().unwrap_or(1.0)
+}
+
+/// Whether a rational admittance is fit to choose the sweep from: finite
+/// coefficients, no pole or zero in the right half-plane, and equal to the
+/// graph's direct admittance at its corner frequencies.
+fn trustworthy(q: &Rational, graph: &Graph, corners: &[f64]) -> bool {
+    let finite = |c: &[f64]| c.iter().all(|x| x.is_finite());
+    if !finite(q.num.coeffs()) || !finite(q.den.coeffs()) {
+        return false;
+    }
+    let lhp = |z: &crate::algebra::C64| z.re <= 1e-6 * z.norm();
+    if !q.poles().iter().all(lhp) || !q.zeros().iter().all(lhp) {
+        return false;
+    }
+    let step = (corners.len() / 16).max(1);
+    corners
+        .iter()
+        .step_by(step)
+        .chain(std::iter::once(&1.0))
+        .all(|&w| match graph.admittance_jw(w) {
+            Some(d) => (q.eval_jw(w) - d).norm() <= 1e-6 * d.norm(),
+            None => true,
+        })
 }
 
 /// Exports a network item at `values` (SI, parameter order; missing values
@@ -134,9 +169,13 @@ pub fn export(model: &Model, id: ItemId, values: &[Option<f64>]) -> Result<Strin
 }
 
 /// The default options for a network item at `values`: its name, its
-/// parameter values, the sweep chosen from its poles and zeros (10 mHz to
-/// 1 kHz when it has none, or its admittance cannot be formed), and the
-/// admittance scale of [`scale_exponent`].
+/// parameter values, the sweep, and the admittance scale of
+/// [`scale_exponent`] from the graph's direct admittance over the sweep.
+///
+/// The sweep lies two decades beyond the poles and zeros of the rational
+/// admittance when that is trustworthy (see `trustworthy`), else beyond the
+/// element corner frequencies ([`Graph::corner_frequencies`]), else from
+/// 10 mHz to 1 kHz; the netlist header says which.
 pub fn options(
     model: &Model,
     id: ItemId,
@@ -144,6 +183,7 @@ pub fn options(
 ) -> Result<SpiceOptions, NetError> {
     let item = model.item(id);
     let def = model.network(id).ok_or(NetError::Invalid)?;
+    let graph = flatten(model, id, values)?;
     let mut opts = SpiceOptions::new(&item.name);
     let bound = network::bind(&def.params, values)?;
     opts.parameters = def
@@ -152,15 +192,32 @@ pub fn options(
         .zip(bound)
         .map(|(p, v)| (p.name.clone(), v, crate::units::si_unit(p.dim)))
         .collect();
-    if let Ok(q) = network::network_admittance(model, id, values) {
-        let q = q.cancel();
-        if let Some((a, b)) = frequency_range(&q) {
-            opts.start_hz = a;
-            opts.stop_hz = b;
-        }
-        opts.scale_exponent =
-            scale_exponent(&q, opts.start_hz, opts.stop_hz, opts.points_per_decade);
+    let corners = graph.corner_frequencies();
+    let rational = network::network_admittance(model, id, values)
+        .ok()
+        .map(|q| q.cancel())
+        .filter(|q| trustworthy(q, &graph, &corners));
+    let (range, note) = match rational.as_ref().and_then(frequency_range) {
+        Some(r) => (Some(r), "two decades beyond the poles and zeros"),
+        None => match range_around(&corners) {
+            Some(r) => (
+                Some(r),
+                "two decades beyond the element corner frequencies k/c, c/b, sqrt(k/b)",
+            ),
+            None => (None, "default range (no poles or zeros to cover)"),
+        },
+    };
+    if let Some((a, b)) = range {
+        opts.start_hz = a;
+        opts.stop_hz = b;
     }
+    opts.sweep_note = Some(note.to_string());
+    let max = sweep_points(opts.start_hz, opts.stop_hz, opts.points_per_decade)
+        .iter()
+        .filter_map(|f| graph.admittance_jw(2.0 * std::f64::consts::PI * f))
+        .map(|q| q.norm())
+        .fold(0.0, f64::max);
+    opts.scale_exponent = scale_exponent(max);
     Ok(opts)
 }
 
@@ -391,6 +448,9 @@ pub fn render(graph: &Graph, opts: &SpiceOptions) -> String {
     line("");
     line("* linear circuit: no operating point is needed before the AC analysis");
     line(".options noopac");
+    if let Some(note) = &opts.sweep_note {
+        line(&format!("* sweep: {}", ascii(note)));
+    }
     line(&format!(
         ".ac dec {} {} {}",
         opts.points_per_decade,

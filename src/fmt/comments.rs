@@ -58,7 +58,12 @@ pub fn scan(text: &str) -> Vec<Comment> {
                         i += 1;
                     }
                 }
-                let end = i.min(bytes.len());
+                // An unterminated comment runs to the end of the file.
+                let end = if depth > 0 {
+                    bytes.len()
+                } else {
+                    i.min(bytes.len())
+                };
                 out.push(Comment {
                     start,
                     end,

@@ -31,7 +31,14 @@ pub fn expr(e: &Expr) -> String {
         }
         ExprKind::Binary(op, a, b) => {
             if *op == BinOp::Pow {
-                format!("{}^{}", expr(a), expr(b))
+                // `(2 m)^2`: without parentheses `2 m^2` would read as the unit m².
+                let base = match &a.kind {
+                    ExprKind::Quantity(_, Some(_)) | ExprKind::Imaginary(..) => {
+                        format!("({})", expr(a))
+                    }
+                    _ => expr(a),
+                };
+                format!("{base}^{}", expr(b))
             } else {
                 format!("{} {} {}", expr(a), op.symbol(), expr(b))
             }

@@ -12,6 +12,11 @@ use crate::diag::{render_human, RenderStyle, Sink};
 use crate::source::{SourceMap, Span};
 use comments::Comment;
 
+/// A parameter type as canonical text (`N*s^2/m^2`).
+pub fn type_text(t: &TypeExpr) -> String {
+    expr::type_expr(t)
+}
+
 /// Lines longer than this are broken where the printer knows how.
 pub const WIDTH: usize = 100;
 
@@ -62,7 +67,8 @@ pub fn format_file(file: &File, text: &str) -> String {
                 p.out.push('\n');
             }
         }
-        p.comments_before(item.span.start as usize);
+        // Comments inside a one-line item move to the line before it.
+        p.comments_before(item_head(item));
         p.item(item);
         p.trailing(item.span.end as usize);
         prev = Some(item);
@@ -74,6 +80,23 @@ pub fn format_file(file: &File, text: &str) -> String {
         return String::new();
     }
     out
+}
+
+/// Where an item's own text ends: its body's `{` for block items, else its end.
+fn item_head(item: &Item) -> usize {
+    let pos = match &item.kind {
+        ItemKind::Block(b) => b.body.span.start,
+        ItemKind::Tyre(p) | ItemKind::Road(p) => match &p.body {
+            PropBody::Block(b) => b.span.start,
+            PropBody::File(_) => item.span.end,
+        },
+        ItemKind::Network(n) => match &n.body {
+            NetworkBody::Netlist(nl) => nl.span.start,
+            NetworkBody::Expr(_) => item.span.end,
+        },
+        _ => item.span.end,
+    };
+    pos as usize
 }
 
 fn is_one_liner(item: &Item) -> bool {
@@ -110,9 +133,12 @@ impl Printer<'_> {
         if a >= b {
             return false;
         }
-        let between = &self.text[a..b];
-        // A blank line counts only outside comments; comments keep their own spacing.
-        between.lines().skip(1).any(|l| l.trim().is_empty()) && between.matches('\n').count() >= 2
+        // A blank line is a whole line of whitespace between two newlines.
+        let segments: Vec<&str> = self.text[a..b].split('\n').collect();
+        segments.len() > 2
+            && segments[1..segments.len() - 1]
+                .iter()
+                .any(|l| l.trim().is_empty())
     }
 
     /// Emits, on their own lines, the comments that start before `pos`.
@@ -164,7 +190,16 @@ impl Printer<'_> {
     fn trailing(&mut self, end: usize) {
         while let Some(c) = self.comments.get(self.next) {
             let between = self.text.get(end.min(c.start)..c.start).unwrap_or("\n");
-            if c.own_line || between.contains('\n') || c.text.contains('\n') {
+            // Only separators may stand between a node and its trailing comment.
+            let separators_only = between
+                .chars()
+                .all(|ch| ch.is_whitespace() || ch == ',' || ch == ';');
+            if c.start < end
+                || c.own_line
+                || !separators_only
+                || between.contains('\n')
+                || c.text.contains('\n')
+            {
                 break;
             }
             let c = c.clone();
@@ -249,7 +284,7 @@ impl Printer<'_> {
                                     self.out.push('\n');
                                 }
                             }
-                            self.comments_before(e.span.start as usize);
+                            self.comments_before(e.span.end as usize);
                             self.docs(&e.doc);
                             let line = format!(
                                 "{} from {} to {};",
@@ -332,7 +367,7 @@ impl Printer<'_> {
         self.line(&format!("{head}("));
         self.indent += 1;
         for p in params {
-            self.comments_before(p.span.start as usize);
+            self.comments_before(p.span.end as usize);
             self.docs(&p.doc);
             self.line(&format!("{},", expr::param(p)));
             self.trailing(p.span.end as usize);
@@ -357,7 +392,11 @@ impl Printer<'_> {
                     self.out.push('\n');
                 }
             }
-            self.comments_before(e.span.start as usize);
+            let head = match &e.kind {
+                EntryKind::Block(b) => b.body.span.start,
+                _ => e.span.end,
+            };
+            self.comments_before(head as usize);
             self.docs(&e.doc);
             self.entry(e);
             self.trailing(e.span.end as usize);

@@ -18,7 +18,7 @@ pub fn describe_rule(rule: Rule) -> Option<&'static str> {
         Rule::unit_power => "an integer power",
         Rule::string | Rule::string_inner => "a string",
         Rule::boolean => "`true` or `false`",
-        Rule::expr | Rule::value | Rule::call | Rule::tuple | Rule::paren | Rule::list => {
+        Rule::expr | Rule::value | Rule::call | Rule::group | Rule::tuple_comma | Rule::list => {
             "an expression"
         }
         Rule::op_le

@@ -760,21 +760,32 @@ impl Lowerer {
                     span,
                 }));
             }
-            Rule::tuple => {
+            Rule::group => {
                 let mut errs = Errors::default();
-                let items: Vec<Expr> = pair
-                    .into_inner()
-                    .filter_map(|e| errs.take(self.expr(e)))
-                    .collect();
+                let mut trailing_comma = false;
+                let mut items: Vec<Expr> = Vec::new();
+                for p in pair.into_inner() {
+                    if p.as_rule() == Rule::tuple_comma {
+                        trailing_comma = true;
+                    } else if let Some(e) = errs.take(self.expr(p)) {
+                        items.push(e);
+                    }
+                }
+                if items.len() == 1 && !trailing_comma && errs.0.is_empty() {
+                    let inner = items.pop().map(Box::new);
+                    return match inner {
+                        Some(e) => Ok(Expr {
+                            kind: ExprKind::Paren(e),
+                            span,
+                        }),
+                        None => Err(vec![]),
+                    };
+                }
                 return errs.finish(Some(Expr {
                     kind: ExprKind::Tuple(items),
                     span,
                 }));
             }
-            Rule::paren => match pair.into_inner().next() {
-                Some(e) => ExprKind::Paren(Box::new(self.expr(e)?)),
-                None => return Err(vec![]),
-            },
             Rule::list => {
                 let mut errs = Errors::default();
                 let items: Vec<Value> = pair

@@ -52,6 +52,18 @@ pub fn parse(file: FileId, text: &str, sink: &mut Sink) -> ast::File {
     if !check_limits(file, text, sink) {
         return ast::File { items };
     }
+    if let Some(start) = unterminated_comment(text) {
+        sink.push(
+            Diagnostic::error(
+                "E0001",
+                "syntax error",
+                Span::new(file, start, start + 2),
+                "this block comment is never closed",
+            )
+            .with_note("everything after it is part of the comment")
+            .with_hint("close it with `*/`"),
+        );
+    }
     let mut pos = 0;
     loop {
         pos = skip_trivia(text, pos);
@@ -263,6 +275,37 @@ fn next_item_start(text: &str, pos: usize) -> Option<usize> {
             Some(i) => line_start + i + 1,
             None => return None,
         };
+    }
+    None
+}
+
+/// The start of a `/*` comment (outside strings and line comments) that is never closed.
+fn unterminated_comment(text: &str) -> Option<usize> {
+    let bytes = text.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'"' => {
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' && bytes[i] != b'\n' {
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+                i += 1;
+            }
+            b'/' if bytes.get(i + 1) == Some(&b'/') => {
+                while i < bytes.len() && bytes[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            b'/' if bytes.get(i + 1) == Some(&b'*') => {
+                let end = skip_block_comment(text, i);
+                if !text[i..end].ends_with("*/") || end - i < 4 {
+                    return Some(i);
+                }
+                i = end;
+            }
+            _ => i += 1,
+        }
     }
     None
 }
