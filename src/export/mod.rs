@@ -197,17 +197,18 @@ impl Graph {
             }
             a.swap(col, p);
             rhs.swap(col, p);
-            for r in col + 1..size {
-                let f = a[r][col] / a[col][col];
+            let (top, rest) = a.split_at_mut(col + 1);
+            let pivot_row = &top[col];
+            for (k, row) in rest.iter_mut().enumerate() {
+                let f = row[col] / pivot_row[col];
                 if f.norm() == 0.0 {
                     continue;
                 }
-                for c in col..size {
-                    let t = f * a[col][c];
-                    a[r][c] -= t;
+                for (x, p) in row[col..].iter_mut().zip(&pivot_row[col..]) {
+                    *x -= f * p;
                 }
                 let t = f * rhs[col];
-                rhs[r] -= t;
+                rhs[col + 1 + k] -= t;
             }
         }
         let mut x = vec![zero; size];

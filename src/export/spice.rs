@@ -140,7 +140,7 @@ fn pow10(k: i32) -> f64 {
 
 /// Whether a rational admittance is fit to choose the sweep from: finite
 /// coefficients, no pole or zero in the right half-plane, and equal to the
-/// graph's direct admittance at its corner frequencies.
+/// graph's direct admittance (to 1e-6) near its corner frequencies.
 fn trustworthy(q: &Rational, graph: &Graph, corners: &[f64]) -> bool {
     let finite = |c: &[f64]| c.iter().all(|x| x.is_finite());
     if !finite(q.num.coeffs()) || !finite(q.den.coeffs()) {
@@ -150,12 +150,14 @@ fn trustworthy(q: &Rational, graph: &Graph, corners: &[f64]) -> bool {
     if !q.poles().iter().all(lhp) || !q.zeros().iter().all(lhp) {
         return false;
     }
+    // Off the corners themselves, where Q may have a zero on the jω axis.
     let step = (corners.len() / 16).max(1);
     corners
         .iter()
         .step_by(step)
-        .chain(std::iter::once(&1.0))
-        .all(|&w| match graph.admittance_jw(w) {
+        .map(|w| w * 1.37)
+        .chain(std::iter::once(1.0))
+        .all(|w| match graph.admittance_jw(w) {
             Some(d) => (q.eval_jw(w) - d).norm() <= 1e-6 * d.norm(),
             None => true,
         })
@@ -331,11 +333,7 @@ pub fn render(graph: &Graph, opts: &SpiceOptions) -> String {
         line("* parameters (SI):");
         for (n, v, unit) in &opts.parameters {
             let unit = ascii(&unit.replace('·', "*"));
-            line(
-                &format!("*   {n} = {} {unit}", number(*v))
-                    .trim_end()
-                    .to_string(),
-            );
+            line(format!("*   {n} = {} {unit}", number(*v)).trim_end());
         }
     }
     for l in [
@@ -355,6 +353,8 @@ pub fn render(graph: &Graph, opts: &SpiceOptions) -> String {
     ));
     let n = opts.scale_exponent;
     let alpha = pow10(-n);
+    // 1/alpha = 10^n exactly: one rounding per element value.
+    let inv_alpha = pow10(n);
     if n == 0 {
         line("* admittance: Q(jw) = -I(V1)/V(in) [S <-> N*s/m] (vector q_adm)");
     } else {
@@ -380,9 +380,9 @@ pub fn render(graph: &Graph, opts: &SpiceOptions) -> String {
             | Edge::Damper { value, from, to }
             | Edge::Inerter { value, from, to } => {
                 let (kind, unit, letter, x) = match e {
-                    Edge::Spring { .. } => ("spring k", "N/m", 'L', 1.0 / (alpha * value)),
-                    Edge::Damper { .. } => ("damper c", "N*s/m", 'R', 1.0 / (alpha * value)),
-                    _ => ("inerter b", "kg", 'C', alpha * value),
+                    Edge::Spring { .. } => ("spring k", "N/m", 'L', inv_alpha / value),
+                    Edge::Damper { .. } => ("damper c", "N*s/m", 'R', inv_alpha / value),
+                    _ => ("inerter b", "kg", 'C', value / inv_alpha),
                 };
                 let (a, b) = (names.get(from), names.get(to));
                 let open = *value == 0.0 || x == 0.0 || !x.is_finite();
