@@ -590,14 +590,10 @@ fn extreme_values_levers_and_nested_netlists_match_ngspice() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// lgnc's rational admittance of netlists against ngspice. Ignored while
-/// `network::netlist` loses these (right-half-plane poles for the bridge,
-/// NaN coefficients for the Brune-cycle shape): the elimination over
-/// rational functions fails to cancel common factors (`Rational::cancel_within`
-/// divides a real double root by a conjugate-pair quadratic), degrees grow
-/// and coefficients overflow. Run with `cargo test --test spice -- --ignored`.
+/// lgnc's rational admittance of netlists (exact nodal analysis) against
+/// ngspice: bridges, a Brune-cycle shape with a lever, instances inside a
+/// netlist, and a lever whose secondary side floats.
 #[test]
-#[ignore = "network_admittance is wrong for these netlists; see the doc comment"]
 fn netlist_admittances_match_ngspice() {
     if !ngspice_available() {
         return;

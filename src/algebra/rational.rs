@@ -152,7 +152,8 @@ impl Rational {
                     .map(|p| (z + p) * 0.5)
             });
             let Some(c) = hit else { return r };
-            let factor = if c.im == 0.0 {
+            // A real root computed with a tiny imaginary part is one real factor.
+            let factor = if c.im.abs() <= tol * c.norm() {
                 Poly::new(vec![-c.re, 1.0])
             } else {
                 Poly::new(vec![c.norm_sqr(), -2.0 * c.re, 1.0])
