@@ -223,6 +223,26 @@ impl Checker<'_> {
                 self.sink.push(error::duplicate(name, span, prev_span));
             }
             if !explicit {
+                if prev != id {
+                    // Two globs bring different items of one name: the first is kept.
+                    let (a, b) = (self.model.item(prev), self.model.item(id));
+                    let (ma, mb) = (
+                        self.model.module(a.module).name.clone(),
+                        self.model.module(b.module).name.clone(),
+                    );
+                    self.sink.push(
+                        Diagnostic::warning(
+                            "W0003",
+                            "ambiguous glob import",
+                            span,
+                            format!("`{name}` is also in `{mb}`"),
+                        )
+                        .with_secondary(prev_span, format!("`{name}` from `{ma}` is the one used"))
+                        .with_hint(format!(
+                            "import it by name, e.g. `use {mb}::{{{name} as {name}_2}};`"
+                        )),
+                    );
+                }
                 return;
             }
         }

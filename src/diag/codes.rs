@@ -133,6 +133,10 @@ codes! {
     "W0002", "angle without unit",
         "An angle was written without a unit, so it is read in radians (SI). `pitch = 11.3` \
          is 11.3 rad = 647 deg. Write `11.3 deg` (or `0.197 rad` to make radians explicit).";
+    "W0003", "ambiguous glob import",
+        "Two `use ...::*` imports bring different items with the same name. The first \
+         import wins; the warning points at both. Import the one you mean by name \
+         (`use std::tyres::{nlg as nlg_tyre};`) or drop one glob.";
 }
 
 /// The code's entry, if it exists.

@@ -99,43 +99,45 @@ pub fn parse(file: FileId, text: &str, sink: &mut Sink) -> ast::File {
 
 /// Parses a command-line expression (`--expr`).
 pub fn parse_expr(file: FileId, text: &str) -> Result<ast::Expr, Vec<Diagnostic>> {
-    configure_pest();
-    let mut sink = Sink::new();
-    if !check_limits(file, text, &mut sink) {
-        return Err(sink.into_sorted());
-    }
-    match LgnParser::parse(Rule::expr_input, text) {
-        Ok(mut pairs) => {
-            let lowerer = lower::Lowerer { file, offset: 0 };
-            let Some(input) = pairs.next() else {
-                return Err(vec![empty_input(file)]);
-            };
-            match input.into_inner().find(|p| p.as_rule() == Rule::expr) {
-                Some(e) => lowerer.expr(e),
-                None => Err(vec![empty_input(file)]),
-            }
-        }
-        Err(err) => Err(vec![error::syntax_error(file, text, 0, &err)]),
-    }
+    parse_input(
+        file,
+        text,
+        Rule::expr_input,
+        |lowerer, mut inner| match inner.find(|p| p.as_rule() == Rule::expr) {
+            Some(e) => lowerer.expr(e),
+            None => Err(vec![empty_input(file)]),
+        },
+    )
 }
 
 /// Parses a `--set name=value` assignment.
 pub fn parse_set(file: FileId, text: &str) -> Result<(ast::Ident, ast::Expr), Vec<Diagnostic>> {
+    parse_input(file, text, Rule::set_input, |lowerer, mut inner| {
+        match (inner.next(), inner.next()) {
+            (Some(name), Some(value)) => Ok((lowerer.ident(name), lowerer.expr(value)?)),
+            _ => Err(vec![empty_input(file)]),
+        }
+    })
+}
+
+/// Parses a whole command-line input with `rule` and lowers its parts with `lower`.
+fn parse_input<T>(
+    file: FileId,
+    text: &str,
+    rule: Rule,
+    lower: impl FnOnce(&lower::Lowerer, pest::iterators::Pairs<'_, Rule>) -> Result<T, Vec<Diagnostic>>,
+) -> Result<T, Vec<Diagnostic>> {
     configure_pest();
     let mut sink = Sink::new();
     if !check_limits(file, text, &mut sink) {
         return Err(sink.into_sorted());
     }
-    match LgnParser::parse(Rule::set_input, text) {
+    match LgnParser::parse(rule, text) {
         Ok(mut pairs) => {
             let lowerer = lower::Lowerer { file, offset: 0 };
-            let Some(input) = pairs.next() else {
-                return Err(vec![empty_input(file)]);
-            };
-            let mut inner = input.into_inner();
-            match (inner.next(), inner.next()) {
-                (Some(name), Some(value)) => Ok((lowerer.ident(name), lowerer.expr(value)?)),
-                _ => Err(vec![empty_input(file)]),
+            match pairs.next() {
+                Some(input) => lower(&lowerer, input.into_inner()),
+                None => Err(vec![empty_input(file)]),
             }
         }
         Err(err) => Err(vec![error::syntax_error(file, text, 0, &err)]),
