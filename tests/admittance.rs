@@ -4,25 +4,12 @@
 //! random parameter sets, Q(jω) from the network's topology equals the
 //! formula at 50 frequencies to 1e-10 relative.
 
+mod common;
+use common::Rng;
 use std::path::Path;
 
 use lgnc::algebra::C64;
 use lgnc::model::ItemDef;
-
-/// A tiny deterministic generator (SplitMix64), so runs are reproducible.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + (hi.ln() - lo.ln()) * self.next()).exp()
-    }
-}
 
 fn reference() -> Option<toml::Table> {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/admittances.toml");

@@ -5,25 +5,13 @@
 //! |Q| over the band: the split Q = b∞ s + d0 + Q_sp cancels where |Q| ≪ |d0|,
 //! and 120 dB below the peak the coefficients' own rounding dominates).
 
+mod common;
+use common::Rng;
 use std::path::Path;
 
 use lgnc::algebra::{Poly, Rational, C64};
 use lgnc::lower::state_space;
 use lgnc::model::ItemDef;
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + (hi.ln() - lo.ln()) * self.next()).exp()
-    }
-}
 
 fn rel(a: C64, b: C64) -> f64 {
     (a - b).norm() / b.norm().max(1e-300)

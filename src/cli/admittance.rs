@@ -78,12 +78,7 @@ pub fn run(args: AdmittanceArgs) -> u8 {
         }
     };
     // A target that is not positive-real is what this command reports on, not an input error.
-    let blocking: Vec<_> = compilation
-        .diagnostics
-        .iter()
-        .filter(|d| d.is_error() && d.code != "E0300")
-        .cloned()
-        .collect();
+    let blocking = super::output::errors_except_pr(&compilation);
     if !blocking.is_empty() {
         reporter.emit(&blocking, &compilation.sources);
         return EXIT_INPUT;

@@ -52,12 +52,7 @@ pub fn run(args: ExportArgs) -> u8 {
     }
     let compilation = crate::compile_paths(std::slice::from_ref(&args.file));
     // E0300 concerns targets, which are not exported.
-    let blocking: Vec<_> = compilation
-        .diagnostics
-        .iter()
-        .filter(|d| d.is_error() && d.code != "E0300")
-        .cloned()
-        .collect();
+    let blocking = super::output::errors_except_pr(&compilation);
     if !blocking.is_empty() {
         reporter.emit(&blocking, &compilation.sources);
         return EXIT_INPUT;

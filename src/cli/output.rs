@@ -70,3 +70,13 @@ fn summary(errors: usize, warnings: usize) -> String {
         ),
     }
 }
+
+/// The errors of a compilation other than E0300 (a target that is not
+/// positive-real), which analysis commands report on rather than refuse.
+pub fn errors_except_pr(c: &crate::Compilation) -> Vec<Diagnostic> {
+    c.diagnostics
+        .iter()
+        .filter(|d| d.is_error() && d.code != "E0300")
+        .cloned()
+        .collect()
+}
