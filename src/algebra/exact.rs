@@ -151,8 +151,37 @@ impl QPoly {
         self.scale(&l)
     }
 
-    /// The monic greatest common divisor.
+    /// The polynomial times the lcm of its denominators: integer coefficients.
+    fn to_integer(&self) -> super::integer::IPoly {
+        let l = self.c.iter().fold(BigInt::from(1), |l, x| {
+            num_integer::Integer::lcm(&l, x.denom())
+        });
+        super::integer::IPoly::new(
+            self.c
+                .iter()
+                .map(|x| (x * BigRational::from_integer(l.clone())).to_integer())
+                .collect(),
+        )
+    }
+
+    fn from_integer(p: &super::integer::IPoly) -> QPoly {
+        QPoly::new(
+            p.0.iter()
+                .map(|x| BigRational::from_integer(x.clone()))
+                .collect(),
+        )
+    }
+
+    /// The monic greatest common divisor (primitive integer remainder sequence).
     pub fn gcd(&self, o: &QPoly) -> QPoly {
+        if self.is_zero() || o.is_zero() {
+            return self.gcd_rational(o);
+        }
+        QPoly::from_integer(&self.to_integer().gcd(&o.to_integer())).monic()
+    }
+
+    /// The monic gcd by Euclid over the rationals (slow; for the zero cases).
+    fn gcd_rational(&self, o: &QPoly) -> QPoly {
         let (mut a, mut b) = (self.clone(), o.clone());
         while !b.is_zero() {
             let r = match a.div_rem(&b) {
@@ -176,6 +205,13 @@ impl QPoly {
     /// Square-free factorisation (Yun): `p = c · ∏ f_i^i`; returns `f_1, f_2, …`
     /// (monic, pairwise coprime; some may be 1).
     pub fn square_free(&self) -> Vec<QPoly> {
+        if let Some(f) = self.to_integer().square_free() {
+            return f.iter().map(|p| QPoly::from_integer(p).monic()).collect();
+        }
+        self.square_free_rational()
+    }
+
+    fn square_free_rational(&self) -> Vec<QPoly> {
         let mut out = Vec::new();
         if self.degree().is_none_or(|d| d == 0) {
             return out;
@@ -211,6 +247,11 @@ impl QPoly {
 
     /// The number of distinct real roots in the open interval (0, ∞).
     pub fn count_positive_roots(&self) -> usize {
+        self.to_integer().count_positive_roots()
+    }
+
+    /// [`QPoly::count_positive_roots`] over the rationals (reference implementation).
+    pub fn count_positive_roots_rational(&self) -> usize {
         let Some(first) = self.c.iter().position(|x| !x.is_zero()) else {
             return 0;
         };
@@ -352,5 +393,42 @@ mod tests {
         let p = qp(&[0.0, 6.0, -5.0, -2.0, 1.0]);
         assert_eq!(p.count_positive_roots(), 2);
         assert_eq!(qp(&[1.0, 0.0, 1.0]).count_positive_roots(), 0);
+    }
+
+    #[test]
+    fn integer_and_rational_paths_agree() {
+        // Products of (x − r)^m for small integer and half-integer r, with and without repeats.
+        let mut seed = 7u64;
+        let mut rnd = |n: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % n
+        };
+        for _ in 0..200 {
+            let mut p = qp(&[1.0]);
+            for _ in 0..1 + rnd(4) {
+                let r = rnd(9) as f64 * 0.5 - 2.0;
+                let m = 1 + rnd(3) as usize;
+                for _ in 0..m {
+                    p = p.mul(&qp(&[-r, 1.0]));
+                }
+            }
+            p = p.mul(&qp(&[1.0 + rnd(3) as f64, 0.0, 1.0]));
+            assert_eq!(
+                p.count_positive_roots(),
+                p.count_positive_roots_rational(),
+                "{:?}",
+                p.to_poly()
+            );
+            assert_eq!(
+                p.square_free(),
+                p.square_free_rational(),
+                "{:?}",
+                p.to_poly()
+            );
+            let q = p.derivative();
+            assert_eq!(p.gcd(&q), p.gcd_rational(&q));
+        }
     }
 }

@@ -4,6 +4,7 @@
 //! (positive-realness). No spans here: this stage knows nothing of sources.
 
 pub mod exact;
+mod integer;
 mod poly;
 mod rational;
 mod roots;
