@@ -2,7 +2,6 @@
 //! formatting formatted text changes nothing. Comments are kept; a comment
 //! inside an expression moves to the line before the statement.
 
-mod comments;
 mod expr;
 
 use std::path::Path;
@@ -10,7 +9,7 @@ use std::path::Path;
 use crate::ast::*;
 use crate::diag::{render_human, RenderStyle, Sink};
 use crate::source::{SourceMap, Span};
-use comments::Comment;
+use crate::syntax::comments::{self, Comment};
 
 /// A parameter type as canonical text (`N*s^2/m^2`).
 pub fn type_text(t: &TypeExpr) -> String {

@@ -5,6 +5,7 @@
 //! Invariant: every node of the returned tree has a span into `file`, and the
 //! returned tree holds exactly the items that parsed without error.
 
+pub(crate) mod comments;
 mod error;
 mod lower;
 
@@ -283,31 +284,8 @@ fn next_item_start(text: &str, pos: usize) -> Option<usize> {
 
 /// The start of a `/*` comment (outside strings and line comments) that is never closed.
 fn unterminated_comment(text: &str) -> Option<usize> {
-    let bytes = text.as_bytes();
-    let mut i = 0;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'"' => {
-                i += 1;
-                while i < bytes.len() && bytes[i] != b'"' && bytes[i] != b'\n' {
-                    i += if bytes[i] == b'\\' { 2 } else { 1 };
-                }
-                i += 1;
-            }
-            b'/' if bytes.get(i + 1) == Some(&b'/') => {
-                while i < bytes.len() && bytes[i] != b'\n' {
-                    i += 1;
-                }
-            }
-            b'/' if bytes.get(i + 1) == Some(&b'*') => {
-                let end = skip_block_comment(text, i);
-                if !text[i..end].ends_with("*/") || end - i < 4 {
-                    return Some(i);
-                }
-                i = end;
-            }
-            _ => i += 1,
-        }
-    }
-    None
+    comments::scan(text)
+        .into_iter()
+        .find(|c| !c.closed)
+        .map(|c| c.start)
 }

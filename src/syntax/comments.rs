@@ -1,5 +1,6 @@
-//! Finds the plain comments of a file (doc comments are in the syntax tree),
-//! so the printer can put each back before the node it preceded.
+//! Finds the plain comments of a file (doc comments are in the syntax tree):
+//! the formatter puts each back before the node it preceded, and the parser
+//! reports a block comment that is never closed.
 
 /// One `//` or `/* */` comment.
 #[derive(Debug, Clone, PartialEq)]
@@ -9,6 +10,8 @@ pub struct Comment {
     pub text: String,
     /// Whether only whitespace precedes it on its line.
     pub own_line: bool,
+    /// False for a block comment that runs to the end of the file unclosed.
+    pub closed: bool,
 }
 
 /// Every plain comment, in order, skipping strings and doc comments.
@@ -38,6 +41,7 @@ pub fn scan(text: &str) -> Vec<Comment> {
                         end: i,
                         text: body.trim_end().to_string(),
                         own_line: own_line(text, start),
+                        closed: true,
                     });
                 }
             }
@@ -69,6 +73,7 @@ pub fn scan(text: &str) -> Vec<Comment> {
                     end,
                     text: text[start..end].to_string(),
                     own_line: own_line(text, start),
+                    closed: depth == 0,
                 });
             }
             _ => i += 1,
