@@ -284,7 +284,14 @@ fn symbolic_forms_equal_the_reference_formulas() {
 fn the_printed_typos_of_the_thesis_are_detected() {
     // admittances.toml keeps the printed (typo) forms of Eq. 5.3e, 5.3h and 5.32;
     // the symbolic forms lgnc derives differ from them.
-    let Some(reference) = reference() else { return };
+    let Some(reference) = reference() else {
+        eprintln!("SKIPPED: ../shared/reference/admittances.toml not found");
+        assert!(
+            std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
+            "reference data required"
+        );
+        return;
+    };
     let layouts = reference["layouts"].as_table().expect("layouts table");
     let c =
         lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/layouts.lgn")]);

@@ -3,6 +3,9 @@
 //! converged networks of Table 6.2, and the shape claims of Stachiw (2020)
 //! Sections 5.2.3 and 6.2.2 (Figures 5.5 and 6.1).
 
+mod common;
+use common::lgnc;
+
 use std::f64::consts::PI;
 use std::path::PathBuf;
 use std::process::Command;
@@ -15,20 +18,6 @@ use lgnc::bode::{self, Bode};
 const LAYOUTS: [&str; 9] = [
     "L1_opt", "L2_opt", "L3_opt", "L4_opt", "L5_opt", "L6_opt", "L6_2_opt", "L7_opt", "Syn1_opt",
 ];
-
-fn lgnc(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lgnc"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("lgnc runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn temp_dir(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("lgnc-bode-{}-{tag}", std::process::id()));

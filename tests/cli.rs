@@ -1,22 +1,10 @@
 //! The `lgnc` binary: exit codes, human and JSON diagnostics, `--expr`,
 //! `--set`, `fmt --check` and `explain`.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
+use common::lgnc;
 
-fn lgnc(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lgnc"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("lgnc runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use std::path::Path;
 
 fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("lgnc-cli-{}", std::process::id()));

@@ -11,6 +11,9 @@
 //! Without ngspice on PATH the oracle tests print `SKIPPED` and pass, unless
 //! `LGNC_REQUIRE_ORACLES` is set (CI), when they fail.
 
+mod common;
+use common::lgnc;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -22,20 +25,6 @@ const TOLERANCE: f64 = 1e-6;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn lgnc(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lgnc"))
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("lgnc runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 fn temp_dir(tag: &str) -> PathBuf {

@@ -102,6 +102,10 @@ fn cases_match_table_3_18() {
     );
     let Ok(tables) = tables else {
         eprintln!("SKIPPED: ../shared/reference/thesis-tables.toml not found");
+        assert!(
+            std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
+            "reference data required"
+        );
         return;
     };
     for case in 1..=6 {

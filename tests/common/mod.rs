@@ -1,7 +1,9 @@
 //! Helpers shared by the integration tests.
 
 /// A small deterministic generator (SplitMix64), so that runs are reproducible.
+#[allow(dead_code)] // not every test binary draws random numbers
 pub struct Rng(pub u64);
+#[allow(dead_code)]
 impl Rng {
     pub fn next(&mut self) -> f64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -13,4 +15,20 @@ impl Rng {
     pub fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
         (lo.ln() + (hi.ln() - lo.ln()) * self.next()).exp()
     }
+}
+
+/// Runs the `lgnc` binary in the crate root without colour: (exit code, stdout, stderr).
+#[allow(dead_code)] // not every test binary runs the CLI
+pub fn lgnc(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lgnc"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("lgnc runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
