@@ -15,6 +15,7 @@
 //! [`adams`] reads MSC Adams tyre and road property files.
 
 pub mod adams;
+pub mod airframe;
 pub mod algebra;
 pub mod ast;
 pub mod bode;
