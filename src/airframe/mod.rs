@@ -2,9 +2,173 @@
 //! sampled at named points (stations, gear attachments).
 //!
 //! The simulator only needs a [`ModalBasis`]; it comes either from the stick
-//! model's modal analysis or from modes a user brings from another FE model
-//! ([`crate::model::ModalAirframe`]).
+//! model's modal analysis ([`analysis`]) or from modes a user brings from
+//! another FE model ([`crate::model::ModalAirframe`]).
 
+pub mod analysis;
+pub mod beam;
+pub mod build;
+pub mod classify;
+pub mod eigen;
+pub mod error;
+pub mod geom;
+pub mod mass;
 pub mod modal;
+pub mod structure;
+pub mod svg;
 
+pub use analysis::{analyse, Analysis, Options};
+pub use error::AirframeError;
 pub use modal::{BasisMode, BasisPoint, ModalBasis};
+
+use crate::model::{AirframeDef, Flexibility, GearDef, ItemDef, ItemId, Model};
+use mass::ExtraMass;
+
+fn item_name(model: &Model, id: ItemId) -> String {
+    model
+        .items
+        .get(id.0 as usize)
+        .map(|i| i.name.clone())
+        .unwrap_or_else(|| format!("#{}", id.0))
+}
+
+/// The airframe definition of an item.
+pub fn airframe_def(model: &Model, id: ItemId) -> Result<&AirframeDef, AirframeError> {
+    match model.items.get(id.0 as usize).map(|i| &i.def) {
+        Some(ItemDef::Airframe(a)) => Ok(a),
+        _ => Err(AirframeError::NotAnAirframe(item_name(model, id))),
+    }
+}
+
+/// The gear of an aircraft as named attachment points and point masses
+/// (`NAME`, or `NAME.right`/`NAME.left` for a mirrored gear).
+pub fn gear_points(
+    model: &Model,
+    aircraft: ItemId,
+) -> Result<Vec<(String, ExtraMass)>, AirframeError> {
+    let Some(ItemDef::Aircraft(a)) = model.items.get(aircraft.0 as usize).map(|i| &i.def) else {
+        return Err(AirframeError::NotAnAirframe(item_name(model, aircraft)));
+    };
+    let mut out = Vec::new();
+    for &g in &a.gears {
+        let Some(ItemDef::Gear(gear)) = model.items.get(g.0 as usize).map(|i| &i.def) else {
+            continue;
+        };
+        let name = item_name(model, g);
+        let m = gear_mass(gear);
+        let [x, y, z] = gear.attach_m;
+        if gear.mirror {
+            let (right, left) = if y >= 0.0 { (y, -y) } else { (-y, y) };
+            for (side, yy) in [("right", right), ("left", left)] {
+                let n = format!("{name}.{side}");
+                out.push((
+                    n.clone(),
+                    ExtraMass {
+                        name: n,
+                        at: [x, yy, z],
+                        mass: m,
+                    },
+                ));
+            }
+        } else {
+            out.push((
+                name.clone(),
+                ExtraMass {
+                    name,
+                    at: [x, y, z],
+                    mass: m,
+                },
+            ));
+        }
+    }
+    Ok(out)
+}
+
+/// A gear's mass: body, piston and axle plus its wheels (Tables 3.6–3.7).
+pub fn gear_mass(g: &GearDef) -> f64 {
+    g.masses.body_kg
+        + g.masses.piston_kg
+        + g.masses.axle_kg
+        + g.wheel_mass_kg * g.tyres.len() as f64
+}
+
+/// The stations of an airframe as basis points.
+fn stations(def: &AirframeDef) -> Vec<(String, [f64; 3], bool)> {
+    def.stations
+        .iter()
+        .map(|s| (s.name.clone(), s.at_m, true))
+        .collect()
+}
+
+fn from_modal(def: &AirframeDef, cutoff_hz: f64, flexible: Flexibility) -> Option<ModalBasis> {
+    let m = def.modal.as_ref()?;
+    let mut b = ModalBasis::from_modal_input(m);
+    b.truncate(cutoff_hz);
+    if flexible == Flexibility::Rigid {
+        b = b.rigid();
+    }
+    Some(b)
+}
+
+/// The modal basis of an airframe at its stations. `flexible` says which
+/// components may deform (the others are tied rigid); for a modal-form
+/// airframe only `Rigid` (no modes) differs from the rest.
+pub fn modal_basis(
+    model: &Model,
+    airframe: ItemId,
+    config: Option<&str>,
+    cutoff_hz: f64,
+    flexible: Flexibility,
+) -> Result<ModalBasis, AirframeError> {
+    let def = airframe_def(model, airframe)?;
+    if let Some(b) = from_modal(def, cutoff_hz, flexible) {
+        return Ok(b);
+    }
+    let opts = Options {
+        config: config.map(str::to_string),
+        cutoff_hz,
+        flexibility: flexible,
+        ..Options::default()
+    };
+    Ok(analyse(def, &opts)?.basis(&stations(def)))
+}
+
+/// The modal basis of an aircraft: the airframe's stations plus each gear
+/// attachment. The gear masses count towards the configuration's total mass
+/// (so the fuel is what it is with the gear on board) but are left out of
+/// the modes and the mass properties, because the simulator models the gear
+/// (Section 3.3.1: the MNF omits them).
+pub fn aircraft_basis(
+    model: &Model,
+    aircraft: ItemId,
+    config: Option<&str>,
+    cutoff_hz: f64,
+    flexible: Flexibility,
+) -> Result<ModalBasis, AirframeError> {
+    let Some(ItemDef::Aircraft(a)) = model.items.get(aircraft.0 as usize).map(|i| &i.def) else {
+        return Err(AirframeError::NotAnAirframe(item_name(model, aircraft)));
+    };
+    let def = airframe_def(model, a.airframe)?;
+    let gears = gear_points(model, aircraft)?;
+    if let Some(b) = from_modal(def, cutoff_hz, flexible) {
+        for (name, _) in &gears {
+            if b.point(name).is_none() {
+                return Err(AirframeError::Modal(format!(
+                    "the modal airframe has no point `{name}` for the gear attachment"
+                )));
+            }
+        }
+        return Ok(b);
+    }
+    let opts = Options {
+        config: config.map(str::to_string),
+        cutoff_hz,
+        flexibility: flexible,
+        extra: gears.iter().map(|g| g.1.clone()).collect(),
+        omit_extra: true,
+        ..Options::default()
+    };
+    let mut points = stations(def);
+    points.extend(gears.iter().map(|(n, g)| (n.clone(), g.at, false)));
+    Ok(analyse(def, &opts)?.basis(&points))
+}

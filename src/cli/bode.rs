@@ -313,7 +313,7 @@ fn set_name(s: &str) -> &str {
 }
 
 /// `0.1Hz`, `0.1 Hz`, `2kHz`, `500mHz` or a bare number (Hz).
-fn parse_frequency(text: &str) -> Result<f64, String> {
+pub(crate) fn parse_frequency(text: &str) -> Result<f64, String> {
     let t = text.trim();
     let split = t
         .find(|c: char| c.is_ascii_alphabetic() && c != 'e' && c != 'E')
