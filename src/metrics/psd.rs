@@ -164,7 +164,7 @@ pub fn spectrum(x: &[f64], fs_hz: f64, opts: &PsdOptions) -> Result<Spectrum, Me
             length_s,
             taper_fraction,
         } => {
-            if !(length_s > 0.0 && length_s.is_finite()) || !(0.0..=1.0).contains(&taper_fraction) {
+            if !(length_s > 0.0 && length_s.is_finite() && (0.0..=1.0).contains(&taper_fraction)) {
                 return Err(MetricsError::BadOption {
                     name: "psd.window",
                     reason: format!(
