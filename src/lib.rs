@@ -25,6 +25,7 @@ pub mod diag;
 pub mod export;
 pub mod fmt;
 pub mod lower;
+pub mod lsp;
 pub mod model;
 pub mod network;
 pub mod pr;

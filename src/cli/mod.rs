@@ -10,6 +10,7 @@ mod explain;
 mod export;
 mod format;
 mod lower;
+mod lsp;
 mod output;
 pub mod sets;
 
@@ -91,6 +92,8 @@ pub enum Command {
     Explain(explain::ExplainArgs),
     /// Export a network: SPICE netlist of its electrical analogue
     Export(export::ExportArgs),
+    /// Run the language server on stdin/stdout (diagnostics, hover, definitions, formatting).
+    Lsp(lsp::LspArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -103,5 +106,6 @@ pub fn run(cli: Cli) -> u8 {
         Command::Fmt(a) => format::run(a),
         Command::Explain(a) => explain::run(a),
         Command::Export(a) => export::run(a),
+        Command::Lsp(a) => lsp::run(a),
     }
 }

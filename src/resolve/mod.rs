@@ -8,6 +8,7 @@
 
 mod paths;
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 pub use paths::{display_name, project_root, stdlib_dir};
@@ -52,6 +53,9 @@ pub struct LoadOptions {
     pub stdlib: Option<PathBuf>,
     /// The project root; `None` derives it from the first root file.
     pub root: Option<PathBuf>,
+    /// Texts that replace files on disk, by canonical path (an editor's
+    /// unsaved buffers), so that an import sees what the user is typing.
+    pub overlay: HashMap<PathBuf, String>,
 }
 
 impl Default for LoadOptions {
@@ -59,6 +63,7 @@ impl Default for LoadOptions {
         LoadOptions {
             stdlib: stdlib_dir(),
             root: None,
+            overlay: HashMap::new(),
         }
     }
 }
@@ -185,7 +190,8 @@ impl Loader<'_> {
                 return Some(i);
             }
         }
-        let text = match std::fs::read_to_string(path) {
+        let overlaid = key.as_ref().and_then(|k| self.opts.overlay.get(k)).cloned();
+        let text = match overlaid.map_or_else(|| std::fs::read_to_string(path), Ok) {
             Ok(t) => t,
             Err(e) => {
                 let span = at.unwrap_or(Span::DETACHED);
