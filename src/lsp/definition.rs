@@ -102,6 +102,15 @@ pub fn symbol_at(a: &Analysis, offset: usize) -> Option<(Symbol, std::ops::Range
     if let Some(id) = a.module().lookup(name) {
         return Some((Symbol::Item(id), word));
     }
+    // `a220_300 with mlg.strut = ...`: a gear of an aircraft, not in scope itself.
+    let model = &a.comp.model;
+    let gear = model.items.iter().find_map(|it| match &it.def {
+        ItemDef::Aircraft(ac) => ac.gears.iter().copied().find(|g| model.item(*g).name == name),
+        _ => None,
+    });
+    if let Some(g) = gear {
+        return Some((Symbol::Item(g), word));
+    }
     if let Some(i) = ELEMENTS.iter().position(|(n, _, _)| *n == name) {
         return Some((Symbol::Element(i), word));
     }

@@ -137,7 +137,11 @@ pub fn item_text(model: &Model, id: ItemId) -> String {
                     s.push_str(&format!("Q(s) = {}\n\n", sym.text()));
                 }
             }
-            rational_text(&mut s, network::network_admittance(model, id, &[]));
+            if n.body.is_nonlinear(model) {
+                s.push_str("nonlinear (orifice or gas spring): a force law, no admittance\n");
+            } else {
+                rational_text(&mut s, network::network_admittance(model, id, &[]));
+            }
         }
         ItemDef::Target(t) => rational_text(&mut s, network::target_rational(t, &[])),
         ItemDef::Tyre(t) => {
