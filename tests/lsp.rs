@@ -90,7 +90,10 @@ impl Client {
 
     fn wait_for(&mut self, want: impl Fn(&Value) -> bool) -> Value {
         loop {
-            let m = self.rx.recv_timeout(WAIT).expect("the server answers in time");
+            let m = self
+                .rx
+                .recv_timeout(WAIT)
+                .expect("the server answers in time");
             if want(&m) {
                 return m;
             }
@@ -149,7 +152,11 @@ fn an_editor_session() {
     );
     let caps = &init["result"]["capabilities"];
     assert_eq!(caps["hoverProvider"], json!(true), "{init}");
-    assert_eq!(caps["textDocumentSync"]["change"], json!(2), "incremental sync");
+    assert_eq!(
+        caps["textDocumentSync"]["change"],
+        json!(2),
+        "incremental sync"
+    );
     c.notify("initialized", json!({}));
 
     // didOpen of a file with a dimension error: the diagnostic of `lgnc check`, in UTF-16.
@@ -178,7 +185,10 @@ fn an_editor_session() {
         span["byte_end"].as_u64().expect("offset") as usize,
     );
     assert_eq!(&NETS[a..b], "50 kg");
-    assert_eq!(d["range"], json!({"start": pos(NETS, a), "end": pos(NETS, b)}));
+    assert_eq!(
+        d["range"],
+        json!({"start": pos(NETS, a), "end": pos(NETS, b)})
+    );
     // 𝄞 is one character for `lgnc check` but two UTF-16 units for the LSP.
     assert_eq!(
         d["range"]["start"]["character"].as_u64(),
@@ -186,9 +196,15 @@ fn an_editor_session() {
     );
     let msg = d["message"].as_str().expect("message");
     assert!(msg.starts_with("dimension mismatch\n"), "{msg}");
-    assert!(msg.contains(span["label"].as_str().expect("label")), "{msg}");
+    assert!(
+        msg.contains(span["label"].as_str().expect("label")),
+        "{msg}"
+    );
     for child in expected["children"].as_array().expect("children") {
-        assert!(msg.contains(child["message"].as_str().expect("text")), "{msg}");
+        assert!(
+            msg.contains(child["message"].as_str().expect("text")),
+            "{msg}"
+        );
     }
 
     // didChange (incremental) that fixes it: empty diagnostics after the debounce.
@@ -206,7 +222,10 @@ fn an_editor_session() {
         "textDocument/hover",
         json!({"textDocument": {"uri": u}, "position": pos(&fixed, at)}),
     );
-    let text = h["result"]["contents"]["value"].as_str().expect("markdown").to_string();
+    let text = h["result"]["contents"]["value"]
+        .as_str()
+        .expect("markdown")
+        .to_string();
     assert!(text.contains("Q(s) = (50 s + 1000) / (s)"), "{text}");
     assert!(text.contains("- poles: 0\n"), "{text}");
     assert!(text.contains("- zeros: -20\n"), "{text}");
@@ -217,7 +236,10 @@ fn an_editor_session() {
         "textDocument/hover",
         json!({"textDocument": {"uri": u}, "position": pos(&fixed, at)}),
     );
-    let text = h["result"]["contents"]["value"].as_str().expect("markdown").to_string();
+    let text = h["result"]["contents"]["value"]
+        .as_str()
+        .expect("markdown")
+        .to_string();
     // `lgnc admittance` on the fixed text (the file on disk still has the error).
     std::fs::write(&file, &fixed).expect("write");
     let (_, adm, _) = common::lgnc(&[
@@ -230,7 +252,10 @@ fn an_editor_session() {
     let adm: Value = serde_json::from_str(&adm).expect("admittance JSON");
     assert_eq!(adm["positive_real"], json!(true));
     let poles = adm["poles"].as_array().expect("poles");
-    let line = text.lines().find(|l| l.starts_with("- poles: ")).expect("poles line");
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("- poles: "))
+        .expect("poles line");
     let shown: Vec<f64> = line["- poles: ".len()..]
         .split(", ")
         .map(|p| p.parse().expect("real poles"))
@@ -247,7 +272,10 @@ fn an_editor_session() {
     let def_at = std_text.find("network L2(").expect("L2 in stdlib") + "network ".len();
     let want = json!({"uri": uri(&layouts),
         "range": {"start": pos(&std_text, def_at), "end": pos(&std_text, def_at + 2)}});
-    for at in [fixed.find("L2;").expect("use"), fixed.find("L2(").expect("call") + 1] {
+    for at in [
+        fixed.find("L2;").expect("use"),
+        fixed.find("L2(").expect("call") + 1,
+    ] {
         let r = c.request(
             "textDocument/definition",
             json!({"textDocument": {"uri": u}, "position": pos(&fixed, at)}),
@@ -267,7 +295,10 @@ fn an_editor_session() {
     );
     let edits = r["result"].as_array().expect("edits").clone();
     assert_eq!(edits.len(), 1, "{r}");
-    assert_eq!(edits[0]["range"]["start"], json!({"line": 0, "character": 0}));
+    assert_eq!(
+        edits[0]["range"]["start"],
+        json!({"line": 0, "character": 0})
+    );
     assert_eq!(edits[0]["range"]["end"], json!({"line": 1, "character": 0}));
     std::fs::write(&file, messy).expect("write");
     let (code, _, err) = common::lgnc(&["fmt", file.to_str().expect("utf-8")]);
@@ -343,10 +374,16 @@ fn an_unsaved_edit_of_an_imported_file_reaches_its_importers() {
         json!({"textDocument": {"uri": mu}, "position": pos(main_text, at)}),
     );
     assert_eq!(r["result"]["uri"], json!(lu));
-    assert_eq!(r["result"]["range"]["start"], json!({"line": 2, "character": 8}));
+    assert_eq!(
+        r["result"]["range"]["start"],
+        json!({"line": 2, "character": 8})
+    );
 
     // Symbols of the importer.
-    let r = c.request("textDocument/documentSymbol", json!({"textDocument": {"uri": mu}}));
+    let r = c.request(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": mu}}),
+    );
     let names: Vec<&str> = r["result"]
         .as_array()
         .expect("symbols")

@@ -58,10 +58,22 @@ fn the_grammar_knows_every_keyword_element_and_kind() {
     keywords.sort();
     keywords.dedup();
     assert!(keywords.contains(&"network"), "{keywords:?}");
-    let elements = ["spring", "damper", "inerter", "orifice", "gas_spring", "lever"];
+    let elements = [
+        "spring",
+        "damper",
+        "inerter",
+        "orifice",
+        "gas_spring",
+        "lever",
+    ];
     let kinds = lgnc::units::KINDS.iter().map(|k| k.name);
     for w in keywords.into_iter().chain(elements).chain(kinds) {
-        let bounded = [format!("({w}|"), format!("|{w}|"), format!("|{w})"), format!("({w})")];
+        let bounded = [
+            format!("({w}|"),
+            format!("|{w}|"),
+            format!("|{w})"),
+            format!("({w})"),
+        ];
         let found = bounded.iter().any(|b| grammar.contains(b.as_str()))
             || grammar.contains(&format!("\\\\b{w}\\\\b"));
         assert!(found, "the TextMate grammar does not mention `{w}`");

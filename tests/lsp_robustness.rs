@@ -14,23 +14,60 @@ use lgnc::lsp::Server;
 /// Snippets typed at random places: tokens of the language, broken syntax,
 /// units, non-ASCII text and characters outside the BMP (two UTF-16 units).
 const SNIPPETS: &[&str] = &[
-    "", "network", " N = ", "spring(", ")", "||", "--", "damper(50 N*s/m)", "kg", "N/m^2", ";",
-    "{", "}", "use std::", "use std::layouts::{L2, L3};", "use \"missing.lgn\";", "/*", "*/", "//",
-    "\"", "µ", "𝄞", "é\n", "\n", "\r\n", "::", "L2(c1 = 1 N*s/m)", "const x: length = 3 kg;",
-    "target T = admittance (s - 1) / (s + 2);", "lever(2) { spring(1 N/m) }", "study s {",
-    "1e999", "0x", "((((((((", "with mlg.strut = ", "=", "..", "vary a in 1 .. 2;",
+    "",
+    "network",
+    " N = ",
+    "spring(",
+    ")",
+    "||",
+    "--",
+    "damper(50 N*s/m)",
+    "kg",
+    "N/m^2",
+    ";",
+    "{",
+    "}",
+    "use std::",
+    "use std::layouts::{L2, L3};",
+    "use \"missing.lgn\";",
+    "/*",
+    "*/",
+    "//",
+    "\"",
+    "µ",
+    "𝄞",
+    "é\n",
+    "\n",
+    "\r\n",
+    "::",
+    "L2(c1 = 1 N*s/m)",
+    "const x: length = 3 kg;",
+    "target T = admittance (s - 1) / (s + 2);",
+    "lever(2) { spring(1 N/m) }",
+    "study s {",
+    "1e999",
+    "0x",
+    "((((((((",
+    "with mlg.strut = ",
+    "=",
+    "..",
+    "vary a in 1 .. 2;",
 ];
 
 fn example_texts() -> Vec<(String, String)> {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    ["examples/tail_down_op.lgn", "examples/layouts.lgn", "examples/bridge.lgn"]
-        .iter()
-        .map(|p| {
-            let path = root.join(p).canonicalize().expect("example exists");
-            let text = std::fs::read_to_string(&path).expect("example reads");
-            (format!("file://{}", path.display()), text)
-        })
-        .collect()
+    [
+        "examples/tail_down_op.lgn",
+        "examples/layouts.lgn",
+        "examples/bridge.lgn",
+    ]
+    .iter()
+    .map(|p| {
+        let path = root.join(p).canonicalize().expect("example exists");
+        let text = std::fs::read_to_string(&path).expect("example reads");
+        (format!("file://{}", path.display()), text)
+    })
+    .collect()
 }
 
 #[derive(Debug, Clone)]
@@ -145,7 +182,10 @@ fn malformed_messages_get_errors() {
     let Some(Message::Response(r)) = out.messages.first() else {
         panic!("a response: {:?}", out.messages);
     };
-    assert_eq!(r.response_result.as_ref().err().map(|e| e.code), Some(-32602));
+    assert_eq!(
+        r.response_result.as_ref().err().map(|e| e.code),
+        Some(-32602)
+    );
     // A notification with bad params is ignored, and the server still answers.
     let out = s.handle(notify("textDocument/didChange", json!([1, 2, 3])));
     assert!(out.messages.is_empty());
@@ -154,6 +194,8 @@ fn malformed_messages_get_errors() {
         "shutdown".into(),
         Value::Null,
     )));
-    assert!(matches!(out.messages.first(), Some(Message::Response(r)) if r.response_result.is_ok()));
+    assert!(
+        matches!(out.messages.first(), Some(Message::Response(r)) if r.response_result.is_ok())
+    );
     assert_eq!(s.handle(notify("exit", Value::Null)).exit, Some(0));
 }

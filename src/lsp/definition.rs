@@ -105,7 +105,11 @@ pub fn symbol_at(a: &Analysis, offset: usize) -> Option<(Symbol, std::ops::Range
     // `a220_300 with mlg.strut = ...`: a gear of an aircraft, not in scope itself.
     let model = &a.comp.model;
     let gear = model.items.iter().find_map(|it| match &it.def {
-        ItemDef::Aircraft(ac) => ac.gears.iter().copied().find(|g| model.item(*g).name == name),
+        ItemDef::Aircraft(ac) => ac
+            .gears
+            .iter()
+            .copied()
+            .find(|g| model.item(*g).name == name),
         _ => None,
     });
     if let Some(g) = gear {

@@ -31,15 +31,22 @@ pub fn hover(a: &Analysis, offset: usize) -> Option<lsp::Hover> {
             s
         }
         Symbol::Module(m) => format!("module `{}`\n", model.module(m).name),
-        Symbol::Unit(u) => format!(
-            "unit `{}`: {}\n\n1 {} = {} {} ({})\n",
-            u.name,
-            u.description,
-            u.name,
-            num(u.factor),
-            si_unit(u.dim),
-            describe(u.dim)
-        ),
+        Symbol::Unit(u) => {
+            // `mm` resolves to the metre with its prefix folded into the factor.
+            let written = a.text().get(word.clone()).unwrap_or(u.name);
+            let prefixed = if written == u.name {
+                ""
+            } else {
+                " with an SI prefix"
+            };
+            format!(
+                "unit `{written}`: {}{prefixed}\n\n1 {written} = {} {} ({})\n",
+                u.description,
+                num(u.factor),
+                si_unit(u.dim),
+                describe(u.dim)
+            )
+        }
         Symbol::Kind(k) => format!(
             "quantity kind `{}`: {}, in {}\n",
             k.name,

@@ -1,0 +1,145 @@
+//! Hover, completion and symbols of the language server, in-process: the
+//! numbers shown are those of the compiler (SI values, the PR verdict).
+
+use lsp_server::{Message, Notification, Request, RequestId};
+use serde_json::{json, Value};
+
+use lgnc::lsp::Server;
+
+const TEXT: &str = "use std::layouts::L2;\n\
+\n\
+/// Rod diameter.\n\
+const d: length = 25 mm;\n\
+\n\
+target Bad = admittance (s - 1) / (s + 2);\n\
+\n\
+network Pair(k: stiffness, c: damping = 50 N*s/m) = spring(k) || damper(c);\n";
+
+fn open(text: &str) -> (Server, String) {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("lsp-features");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("f.lgn");
+    std::fs::write(&path, text).expect("write");
+    let uri = format!("file://{}", path.canonicalize().expect("exists").display());
+    let mut s = Server::default();
+    s.handle(Message::Notification(Notification::new(
+        "textDocument/didOpen".into(),
+        json!({"textDocument": {"uri": uri, "languageId": "lgn", "version": 1, "text": text}}),
+    )));
+    (s, uri)
+}
+
+fn request(s: &mut Server, method: &str, params: Value) -> Value {
+    let out = s.handle(Message::Request(Request::new(
+        RequestId::from(7),
+        method.into(),
+        params,
+    )));
+    for m in out.messages {
+        if let Message::Response(r) = m {
+            return r.response_result.expect("no error");
+        }
+    }
+    panic!("no response to {method}");
+}
+
+fn hover_at(s: &mut Server, uri: &str, text: &str, needle: &str) -> String {
+    let off = text.find(needle).expect("needle");
+    let line = text[..off].matches('\n').count();
+    let col = off - text[..off].rfind('\n').map_or(0, |i| i + 1);
+    let r = request(
+        s,
+        "textDocument/hover",
+        json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": col}}),
+    );
+    r["contents"]["value"]
+        .as_str()
+        .unwrap_or_default()
+        .to_string()
+}
+
+#[test]
+fn hovers_show_si_values_and_verdicts() {
+    let (mut s, uri) = open(TEXT);
+    let h = hover_at(&mut s, &uri, TEXT, "d: length");
+    // 25 mm = 0.025 m exactly as the unit table converts it.
+    assert!(h.contains("= 0.025 m (length (m))"), "{h}");
+    assert!(h.contains("Rod diameter."), "{h}");
+    let h = hover_at(&mut s, &uri, TEXT, "Bad");
+    assert!(h.contains("- zeros: 1\n"), "{h}");
+    assert!(h.contains("- poles: -2\n"), "{h}");
+    assert!(h.contains("positive-real: no"), "{h}");
+    // A network with a parameter without a default: symbolic only.
+    let h = hover_at(&mut s, &uri, TEXT, "Pair");
+    assert!(h.contains("c: damping = 50 N*s/m"), "{h}");
+    assert!(h.contains("need a value for `k`"), "{h}");
+    assert!(h.contains("Q(s) = "), "{h}");
+    // The stdlib layout through its import: symbolic admittance of Eq. 5.3b.
+    let h = hover_at(&mut s, &uri, TEXT, "L2;");
+    assert!(
+        h.contains("network L2(c1: damping, b1: inertance, ka: stiffness = 633610 N/m)"),
+        "{h}"
+    );
+    // A unit: its SI factor.
+    let h = hover_at(&mut s, &uri, TEXT, "mm;");
+    assert!(h.contains("1 mm = 0.001 m"), "{h}");
+    // A parameter inside its network.
+    let h = hover_at(&mut s, &uri, TEXT, "k) ||");
+    assert!(h.contains("parameter of `Pair`: stiffness"), "{h}");
+}
+
+#[test]
+fn completion_offers_scope_units_and_stdlib_modules() {
+    let text = format!("{TEXT}network Q = spring(k) || Pa\nuse std::\n");
+    let (mut s, uri) = open(&text);
+    let line = text.lines().count() - 2;
+    let labels = |r: Value| -> Vec<String> {
+        r.as_array()
+            .expect("items")
+            .iter()
+            .filter_map(|c| c["label"].as_str().map(String::from))
+            .collect()
+    };
+    let r = request(
+        &mut s,
+        "textDocument/completion",
+        json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": 27}}),
+    );
+    let got = labels(r);
+    assert!(got.contains(&"Pair".to_string()), "{got:?}");
+    assert!(got.contains(&"Pa".to_string()), "{got:?}");
+    assert!(got.iter().all(|l| l.starts_with("Pa")), "{got:?}");
+    let r = request(
+        &mut s,
+        "textDocument/completion",
+        json!({"textDocument": {"uri": uri}, "position": {"line": line + 1, "character": 9}}),
+    );
+    let got = labels(r);
+    for m in ["layouts", "struts", "cases", "tyres"] {
+        assert!(got.contains(&m.to_string()), "{got:?}");
+    }
+}
+
+#[test]
+fn symbols_outline_the_file() {
+    let (mut s, uri) = open(TEXT);
+    let r = request(
+        &mut s,
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    let names: Vec<&str> = r
+        .as_array()
+        .expect("symbols")
+        .iter()
+        .filter_map(|x| x["name"].as_str())
+        .collect();
+    assert_eq!(names, ["d", "Bad", "Pair"]);
+    let pair = &r[2];
+    assert_eq!(pair["children"][0]["name"], "k");
+    assert_eq!(pair["children"][1]["detail"], "damping");
+    assert_eq!(
+        pair["selectionRange"]["start"],
+        json!({"line": 7, "character": 8})
+    );
+}
