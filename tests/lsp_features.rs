@@ -143,3 +143,71 @@ fn symbols_outline_the_file() {
         json!({"line": 7, "character": 8})
     );
 }
+
+#[test]
+fn an_overlay_replaces_the_file_on_disk() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("lsp-overlay");
+    std::fs::create_dir_all(&dir).expect("dir");
+    std::fs::write(dir.join("lgnc.toml"), "").expect("project root");
+    let lib = dir.join("lib.lgn");
+    std::fs::write(&lib, "network Soft = spring(1000 N/m);\n").expect("write");
+    let main = "use \"lib.lgn\"::{Soft};\nnetwork Use = Soft;\n".to_string();
+    let roots = [lgnc::resolve::RootSource::Text {
+        name: "main.lgn".into(),
+        path: Some(dir.join("main.lgn")),
+        text: main,
+    }];
+    let plain = lgnc::compile(&roots, lgnc::resolve::LoadOptions::default());
+    assert!(plain.diagnostics.is_empty(), "{:?}", plain.diagnostics);
+    let mut opts = lgnc::resolve::LoadOptions::default();
+    let key = lib.canonicalize().expect("exists");
+    opts.overlay
+        .insert(key, "network Hard = spring(1000 N/m);\n".into());
+    let over = lgnc::compile(&roots, opts);
+    // `Soft` is gone from the overlaid text: the import fails.
+    assert!(over.has_errors(), "{:?}", over.diagnostics);
+    let lib_file = over
+        .sources
+        .ids()
+        .find(|&id| over.sources.file(id).path.as_deref() == Some(lib.as_path()))
+        .expect("lib.lgn loaded");
+    assert!(over.sources.file(lib_file).text.contains("Hard"));
+}
+
+#[test]
+fn errors_in_an_unopened_import_show_on_its_use_with_their_place() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("lsp-import-error");
+    std::fs::create_dir_all(&dir).expect("dir");
+    std::fs::write(dir.join("lgnc.toml"), "").expect("project root");
+    let lib = dir.join("lib.lgn");
+    std::fs::write(&lib, "network Soft = spring(1000 kg);\n").expect("write");
+    let path = dir.join("main.lgn");
+    let text = "use \"lib.lgn\";\nnetwork Use = damper(1 N*s/m);\n";
+    std::fs::write(&path, text).expect("write");
+    let uri = format!("file://{}", path.canonicalize().expect("exists").display());
+    let mut s = Server::default();
+    let out = s.handle(Message::Notification(Notification::new(
+        "textDocument/didOpen".into(),
+        json!({"textDocument": {"uri": uri, "languageId": "lgn", "version": 1, "text": text}}),
+    )));
+    let Some(Message::Notification(n)) = out.messages.first() else {
+        panic!("diagnostics are published: {:?}", out.messages);
+    };
+    let d = &n.params["diagnostics"];
+    assert_eq!(d.as_array().map(Vec::len), Some(1), "{d}");
+    assert_eq!(d[0]["code"], "E0200");
+    assert_eq!(
+        d[0]["range"],
+        json!({"start": {"line": 0, "character": 0}, "end": {"line": 0, "character": 14}})
+    );
+    assert!(
+        d[0]["message"]
+            .as_str()
+            .is_some_and(|m| m.starts_with("in `")),
+        "{d}"
+    );
+    let rel = &d[0]["relatedInformation"][0]["location"];
+    let lib_uri = format!("file://{}", lib.canonicalize().expect("exists").display());
+    assert_eq!(rel["uri"], json!(lib_uri));
+    assert_eq!(rel["range"]["start"], json!({"line": 0, "character": 22}));
+}

@@ -393,7 +393,12 @@ impl Server {
                         .is_none_or(|p| !self.docs.is_open_path(&p))
             })
             .map(|d| {
-                convert::diagnostic(d, &a.comp.sources, a.file, fallback, &|f| a.uri_of(&uri, f))
+                // An error in an imported file shows on the `use` that loads it.
+                let at = a
+                    .import_span(d.primary.span.file)
+                    .and_then(|s| convert::span_range(&a.comp.sources, s))
+                    .unwrap_or(fallback);
+                convert::diagnostic(d, &a.comp.sources, a.file, at, &|f| a.uri_of(&uri, f))
             })
             .collect();
         out.messages

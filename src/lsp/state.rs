@@ -62,6 +62,45 @@ impl Analysis {
         convert::path_to_uri(&path.canonicalize().unwrap_or_else(|_| path.clone()))
     }
 
+    /// The `use` item of the buffer that loads `file` directly, if any.
+    pub fn import_span(&self, file: FileId) -> Option<crate::source::Span> {
+        let target = self.comp.sources.get(file)?;
+        let canonical = target.path.as_ref().and_then(|p| p.canonicalize().ok());
+        let module_name = self
+            .comp
+            .model
+            .modules
+            .iter()
+            .find(|m| m.file == file)
+            .map(|m| m.name.as_str());
+        let dir = self
+            .comp
+            .sources
+            .file(self.file)
+            .path
+            .as_ref()
+            .and_then(|p| p.parent().map(std::path::Path::to_path_buf));
+        self.ast.items.iter().find_map(|it| {
+            let ast::ItemKind::Use(u) = &it.kind else {
+                return None;
+            };
+            let hit = match &u.source {
+                ast::UseSource::File(lit) => {
+                    let p = dir.as_ref()?.join(&lit.value).canonicalize().ok();
+                    p.is_some() && p == canonical
+                }
+                ast::UseSource::Module(segs) => {
+                    let names: Vec<&str> = segs.iter().map(|s| s.name.as_str()).collect();
+                    // `use std::a::b;` may name module `std::a::b` or item `b` of `std::a`.
+                    let full = names.join("::");
+                    let parent = names[..names.len().saturating_sub(1)].join("::");
+                    module_name.is_some_and(|m| m == full || m == parent)
+                }
+            };
+            hit.then_some(it.span)
+        })
+    }
+
     /// Canonical paths of every file the compilation read besides the buffer.
     pub fn dependencies(&self) -> Vec<PathBuf> {
         self.comp
