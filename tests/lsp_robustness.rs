@@ -171,6 +171,66 @@ proptest! {
     }
 }
 
+/// Two scratch files, `main.lgn` importing `lib.lgn`, as (URI, text) pairs.
+fn importing_pair() -> [(String, String); 2] {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("lsp-robust-pair");
+    std::fs::create_dir_all(&dir).expect("dir");
+    std::fs::write(dir.join("lgnc.toml"), "").expect("project root");
+    let lib = "/// Soft.\nnetwork Soft = spring(1000 N/m);\nconst k0: stiffness = 5 kN/m;\n";
+    let main = "use \"lib.lgn\"::{Soft, k0};\nuse std::layouts::L2;\n\nnetwork Use = Soft || spring(k0) || L2(c1 = 1 N*s/m, b1 = 2 kg);\n";
+    [("lib.lgn", lib), ("main.lgn", main)].map(|(name, text)| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).expect("write");
+        let uri = format!("file://{}", path.canonicalize().expect("exists").display());
+        (uri, text.to_string())
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    /// Edits of the imported file re-analyse the importer (overlay and
+    /// dependents); requests go to either file.
+    #[test]
+    fn random_edits_across_an_import(ops in proptest::collection::vec((0usize..2, op()), 1..30)) {
+        let docs = importing_pair();
+        let mut s = Server::default();
+        for (uri, text) in &docs {
+            let out = s.handle(notify("textDocument/didOpen", json!({"textDocument":
+                {"uri": uri, "languageId": "lgn", "version": 1, "text": text}})));
+            check_quiet(&out.messages);
+        }
+        for (i, (d, o)) in ops.into_iter().enumerate() {
+            let uri = &docs[d].0;
+            let out = match o {
+                Op::Edit(l1, c1, l2, c2, k) => s.handle(notify("textDocument/didChange", json!({
+                    "textDocument": {"uri": uri, "version": i + 2},
+                    "contentChanges": [{"range": {
+                        "start": {"line": l1, "character": c1},
+                        "end": {"line": l2, "character": c2}}, "text": SNIPPETS[k]}]}))),
+                Op::Full(k) => s.handle(notify("textDocument/didChange", json!({
+                    "textDocument": {"uri": uri, "version": i + 2},
+                    "contentChanges": [{"text": SNIPPETS[k]}]}))),
+                Op::Request(m, line, character) => {
+                    let method = ["textDocument/hover", "textDocument/definition",
+                        "textDocument/completion", "textDocument/documentSymbol",
+                        "textDocument/formatting", "textDocument/definition"][m];
+                    s.handle(Message::Request(Request::new(RequestId::from(i as i32),
+                        method.into(), json!({"textDocument": {"uri": uri},
+                        "position": {"line": line, "character": character},
+                        "options": {"tabSize": 4, "insertSpaces": true}}))))
+                }
+                Op::Tick => s.tick(Instant::now() + Duration::from_secs(1)),
+                Op::Save => s.handle(notify("textDocument/didClose",
+                    json!({"textDocument": {"uri": uri}}))),
+            };
+            check_quiet(&out.messages);
+        }
+        let out = s.tick(Instant::now() + Duration::from_secs(1));
+        check_quiet(&out.messages);
+    }
+}
+
 #[test]
 fn malformed_messages_get_errors() {
     let mut s = Server::default();
