@@ -29,6 +29,7 @@ pub const DEBOUNCE: Duration = Duration::from_millis(150);
 /// The server's state and message handlers, independent of the transport.
 #[derive(Debug, Default)]
 pub struct Server {
+    /// The open documents.
     pub docs: Documents,
     /// Documents whose diagnostics wait for the debounce.
     dirty: Vec<String>,
@@ -39,6 +40,7 @@ pub struct Server {
 /// What handling one message produced.
 #[derive(Debug, Default)]
 pub struct Outcome {
+    /// Responses and notifications to send, in order.
     pub messages: Vec<Message>,
     /// `exit` was received; the value is the process's exit code.
     pub exit: Option<i32>,

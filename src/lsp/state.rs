@@ -18,6 +18,7 @@ use crate::Compilation;
 /// One compiled buffer.
 #[derive(Debug)]
 pub struct Analysis {
+    /// The compilation with the buffer as its root.
     pub comp: Compilation,
     /// The buffer's file in `comp.sources`.
     pub file: FileId,
@@ -124,7 +125,9 @@ impl Analysis {
 #[derive(Debug)]
 pub struct Document {
     pub uri: lsp::Uri,
+    /// The buffer's current text (edits applied).
     pub text: String,
+    /// The client's version of `text`.
     pub version: i32,
     /// The file on disk, for `file://` URIs.
     pub path: Option<PathBuf>,
@@ -194,6 +197,7 @@ pub fn analyse(
 /// Every open document, by URI text.
 #[derive(Debug, Default)]
 pub struct Documents {
+    /// Keyed by the URI's text.
     pub docs: BTreeMap<String, Document>,
 }
 

@@ -45,29 +45,24 @@ pub fn symbols(a: &Analysis) -> Vec<lsp::DocumentSymbol> {
                 it.span,
                 name.span,
                 children,
-                Some(it.kind_detail()),
+                Some(keyword(it)),
             ))
         })
         .collect()
 }
 
-trait Detail {
-    fn kind_detail(&self) -> String;
-}
-
-impl Detail for ast::Item {
-    fn kind_detail(&self) -> String {
-        match &self.kind {
-            ast::ItemKind::Use(_) => "use",
-            ast::ItemKind::Const(_) => "const",
-            ast::ItemKind::Network(_) => "network",
-            ast::ItemKind::Target(_) => "target",
-            ast::ItemKind::Tyre(_) => "tyre",
-            ast::ItemKind::Road(_) => "road",
-            ast::ItemKind::Block(b) => b.kind.keyword(),
-        }
-        .to_string()
+/// The keyword of an item, shown beside its name.
+fn keyword(item: &ast::Item) -> String {
+    match &item.kind {
+        ast::ItemKind::Use(_) => "use",
+        ast::ItemKind::Const(_) => "const",
+        ast::ItemKind::Network(_) => "network",
+        ast::ItemKind::Target(_) => "target",
+        ast::ItemKind::Tyre(_) => "tyre",
+        ast::ItemKind::Road(_) => "road",
+        ast::ItemKind::Block(b) => b.kind.keyword(),
     }
+    .to_string()
 }
 
 fn params(text: &str, ps: &[ast::Param]) -> Vec<lsp::DocumentSymbol> {
