@@ -80,6 +80,10 @@ fn hovers_show_si_values_and_verdicts() {
         h.contains("network L2(c1: damping, b1: inertance, ka: stiffness = 633610 N/m)"),
         "{h}"
     );
+    // A module in a `use` path: its items.
+    let h = hover_at(&mut s, &uri, TEXT, "layouts::");
+    assert!(h.starts_with("module `std::layouts`"), "{h}");
+    assert!(h.contains("`Syn1` (network)"), "{h}");
     // A unit: its SI factor.
     let h = hover_at(&mut s, &uri, TEXT, "mm;");
     assert!(h.contains("1 mm = 0.001 m"), "{h}");

@@ -30,7 +30,15 @@ pub fn hover(a: &Analysis, offset: usize) -> Option<lsp::Hover> {
             push_doc(&mut s, &p.doc);
             s
         }
-        Symbol::Module(m) => format!("module `{}`\n", model.module(m).name),
+        Symbol::Module(m) => {
+            let module = model.module(m);
+            let items: Vec<String> = module
+                .items
+                .iter()
+                .map(|(n, id)| format!("`{n}` ({})", model.item(*id).def.kind().noun()))
+                .collect();
+            format!("module `{}`\n\n{}\n", module.name, items.join(", "))
+        }
         Symbol::Unit(u) => {
             // `mm` resolves to the metre with its prefix folded into the factor.
             let written = a.text().get(word.clone()).unwrap_or(u.name);
