@@ -87,12 +87,12 @@ pub fn complete(a: &Analysis, offset: usize) -> Vec<lsp::CompletionItem> {
         }
     }
     let model = &a.comp.model;
-    let m = a.module();
-    for (name, id) in m
-        .items
-        .iter()
-        .chain(m.imports.iter().map(|(n, (id, _))| (n, id)))
-    {
+    let scope = a.module().into_iter().flat_map(|m| {
+        m.items
+            .iter()
+            .chain(m.imports.iter().map(|(n, (id, _))| (n, id)))
+    });
+    for (name, id) in scope {
         let kind = match model.item(*id).def.kind() {
             crate::model::ItemKindName::Const => lsp::CompletionItemKind::CONSTANT,
             crate::model::ItemKindName::Network | crate::model::ItemKindName::Target => {

@@ -99,7 +99,7 @@ pub fn symbol_at(a: &Analysis, offset: usize) -> Option<(Symbol, std::ops::Range
             return Some((Symbol::Item(id), word));
         }
     }
-    if let Some(id) = a.module().lookup(name) {
+    if let Some(id) = a.module().and_then(|m| m.lookup(name)) {
         return Some((Symbol::Item(id), word));
     }
     // `a220_300 with mlg.strut = ...`: a gear of an aircraft, not in scope itself.
@@ -153,7 +153,7 @@ fn in_use_item(a: &Analysis, offset: usize) -> Option<(Symbol, std::ops::Range<u
     match &u.source {
         ast::UseSource::File(lit) if contains(lit.span, offset) => {
             // Relative imports start from the buffer's directory.
-            let own = a.comp.sources.file(a.file).path.as_ref()?;
+            let own = a.comp.sources.get(a.file)?.path.as_ref()?;
             let wanted = own.parent()?.join(&lit.value).canonicalize().ok()?;
             let i = model.modules.iter().position(|m| {
                 a.comp

@@ -31,12 +31,15 @@ pub struct Analysis {
 impl Analysis {
     /// The buffer's text as compiled.
     pub fn text(&self) -> &str {
-        &self.comp.sources.file(self.file).text
+        self.comp
+            .sources
+            .get(self.file)
+            .map_or("", |f| f.text.as_str())
     }
 
     /// The buffer's module.
-    pub fn module(&self) -> &Module {
-        self.comp.model.module(self.module)
+    pub fn module(&self) -> Option<&Module> {
+        self.comp.model.modules.get(self.module.0 as usize)
     }
 
     /// The item of the buffer whose span contains `offset`.
@@ -77,9 +80,8 @@ impl Analysis {
         let dir = self
             .comp
             .sources
-            .file(self.file)
-            .path
-            .as_ref()
+            .get(self.file)
+            .and_then(|f| f.path.as_ref())
             .and_then(|p| p.parent().map(std::path::Path::to_path_buf));
         self.ast.items.iter().find_map(|it| {
             let ast::ItemKind::Use(u) = &it.kind else {
