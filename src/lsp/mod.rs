@@ -106,10 +106,12 @@ fn serve(connection: &Connection) -> i32 {
                 Err(_) => return 1,
             },
         };
-        let out = match msg {
+        let mut out = match msg {
             Some(m) => server.handle(m),
-            None => server.tick(Instant::now()),
+            None => Outcome::default(),
         };
+        // Also after a message, so that a stream of requests cannot starve it.
+        out.messages.extend(server.tick(Instant::now()).messages);
         for m in out.messages {
             if connection.sender.send(m).is_err() {
                 return 1;
