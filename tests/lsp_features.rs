@@ -215,3 +215,24 @@ fn errors_in_an_unopened_import_show_on_its_use_with_their_place() {
     assert_eq!(rel["uri"], json!(lib_uri));
     assert_eq!(rel["range"]["start"], json!({"line": 0, "character": 22}));
 }
+
+#[test]
+fn hovers_give_key_data_of_tyres_gears_and_airframes() {
+    let text = "use std::tyres::mlg;\nuse std::a220_300::{a220_300_airframe, nlg};\n";
+    let (mut s, uri) = open(text);
+    // The tyre's radius as the Adams reader converts it (21 inch = 0.5334 m).
+    let tir = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/stdlib/tyres/mlg.tir"))
+        .expect("mlg.tir");
+    let mut sink = lgnc::diag::Sink::new();
+    let tyre = lgnc::adams::read_tyre(lgnc::source::FileId(0), &tir, &mut sink).expect("reads");
+    let h = hover_at(&mut s, &uri, text, "mlg;");
+    assert!(h.starts_with("```lgn\ntyre mlg\n```"), "{h}");
+    let radius = format!("unloaded radius {} m", tyre.unloaded_radius_m);
+    assert!(h.contains(&radius), "{radius} in {h}");
+    let h = hover_at(&mut s, &uri, text, "a220_300_airframe");
+    assert!(h.contains("beam(s)"), "{h}");
+    assert!(h.contains("structural damping ratio"), "{h}");
+    let h = hover_at(&mut s, &uri, text, "nlg}");
+    assert!(h.starts_with("```lgn\ngear nlg\n```"), "{h}");
+    assert!(h.contains("- stroke "), "{h}");
+}
