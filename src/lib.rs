@@ -26,6 +26,7 @@ pub mod export;
 pub mod fmt;
 pub mod lower;
 pub mod metrics;
+pub mod lsp;
 pub mod model;
 pub mod network;
 pub mod pr;

@@ -11,6 +11,7 @@ mod export;
 mod format;
 mod lower;
 mod modes;
+mod lsp;
 mod output;
 pub mod sets;
 
@@ -94,6 +95,8 @@ pub enum Command {
     Export(export::ExportArgs),
     /// Modal analysis of an airframe or aircraft: modes, mass, CG, inertia.
     Modes(modes::ModesArgs),
+    /// Run the language server on stdin/stdout (diagnostics, hover, definitions, formatting).
+    Lsp(lsp::LspArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -107,5 +110,6 @@ pub fn run(cli: Cli) -> u8 {
         Command::Explain(a) => explain::run(a),
         Command::Export(a) => export::run(a),
         Command::Modes(a) => modes::run(a),
+        Command::Lsp(a) => lsp::run(a),
     }
 }
