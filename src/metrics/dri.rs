@@ -41,18 +41,39 @@ impl Sdof {
         }
     }
 
-    /// State (δ, δ̇) after time `tau` from `x0`, under a(t) = a0 + slope·t.
-    fn advance(&self, x0: [f64; 2], a0: f64, slope: f64, tau: f64) -> [f64; 2] {
+    /// The free-response transition matrix Φ(τ) = e^{Aτ}.
+    fn transition(&self, tau: f64) -> [[f64; 2]; 2] {
+        let (s, c) = (self.omega_d * tau).sin_cos();
+        let decay = (-self.sigma * tau).exp();
+        let r = self.sigma / self.omega_d;
+        [
+            [decay * (c + r * s), decay * s / self.omega_d],
+            [-decay * self.w2 / self.omega_d * s, decay * (c - r * s)],
+        ]
+    }
+
+    /// State (δ, δ̇) after time `tau` from `x0` under a(t) = a0 + slope·t, with `phi` = Φ(tau).
+    fn advance_with(
+        &self,
+        phi: &[[f64; 2]; 2],
+        x0: [f64; 2],
+        a0: f64,
+        slope: f64,
+        tau: f64,
+    ) -> [f64; 2] {
         // Particular solution δ_p = p0 + p1 t of δ̈ + 2σδ̇ + ω²δ = a0 + slope·t.
         let p1 = slope / self.w2;
         let p0 = (a0 - 2.0 * self.sigma * p1) / self.w2;
         let e0 = [x0[0] - p0, x0[1] - p1];
-        let (s, c) = (self.omega_d * tau).sin_cos();
-        let decay = (-self.sigma * tau).exp();
-        let r = self.sigma / self.omega_d;
-        let e_d = decay * ((c + r * s) * e0[0] + s / self.omega_d * e0[1]);
-        let e_v = decay * (-self.w2 / self.omega_d * s * e0[0] + (c - r * s) * e0[1]);
-        [e_d + p0 + p1 * tau, e_v + p1]
+        [
+            phi[0][0] * e0[0] + phi[0][1] * e0[1] + p0 + p1 * tau,
+            phi[1][0] * e0[0] + phi[1][1] * e0[1] + p1,
+        ]
+    }
+
+    /// State (δ, δ̇) after time `tau` from `x0` under a(t) = a0 + slope·t.
+    fn advance(&self, x0: [f64; 2], a0: f64, slope: f64, tau: f64) -> [f64; 2] {
+        self.advance_with(&self.transition(tau), x0, a0, slope, tau)
     }
 
     /// δ at the zero of δ̇ inside a step whose end velocities have opposite signs.
@@ -76,12 +97,13 @@ pub fn spinal_compression_m(a_m_s2: &[f64], fs_hz: f64) -> Vec<f64> {
     let sdof = Sdof::new();
     let h = 1.0 / fs_hz;
     let mut x = [0.0, 0.0];
+    let phi = sdof.transition(h);
     let mut out = Vec::with_capacity(a_m_s2.len());
     if let Some(&a0) = a_m_s2.first() {
         out.push(0.0);
         let mut prev = a0;
         for &a in &a_m_s2[1..] {
-            x = sdof.advance(x, prev, (a - prev) * fs_hz, h);
+            x = sdof.advance_with(&phi, x, prev, (a - prev) * fs_hz, h);
             out.push(x[0]);
             prev = a;
         }
@@ -95,10 +117,11 @@ pub fn dri(a_m_s2: &[f64], fs_hz: f64) -> Dri {
     let h = 1.0 / fs_hz;
     // δ(0) = 0 belongs to the trajectory, so both extremes start there.
     let (mut max_d, mut min_d) = (0.0_f64, 0.0_f64);
+    let phi = sdof.transition(h);
     let mut x = [0.0, 0.0];
     for pair in a_m_s2.windows(2) {
         let (a0, slope) = (pair[0], (pair[1] - pair[0]) * fs_hz);
-        let next = sdof.advance(x, a0, slope, h);
+        let next = sdof.advance_with(&phi, x, a0, slope, h);
         if x[1] > 0.0 && next[1] <= 0.0 {
             max_d = max_d.max(sdof.extreme_in_step(x, a0, slope, h));
         } else if x[1] < 0.0 && next[1] >= 0.0 {
