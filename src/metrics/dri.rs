@@ -76,19 +76,21 @@ impl Sdof {
         self.advance_with(&self.transition(tau), x0, a0, slope, tau)
     }
 
-    /// δ at the zero of δ̇ inside a step whose end velocities have opposite signs.
-    fn extreme_in_step(&self, x0: [f64; 2], a0: f64, slope: f64, h: f64) -> f64 {
-        let (mut lo, mut hi) = (0.0, h);
-        let rising = x0[1] > 0.0;
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if (self.advance(x0, a0, slope, mid)[1] > 0.0) == rising {
-                lo = mid;
-            } else {
-                hi = mid;
+    /// δ at the zero of δ̇ inside a step from `x0` to `x1` whose velocities have opposite signs.
+    ///
+    /// Newton on δ̇(τ) = 0 from the linear guess; δ at an extreme is quadratic
+    /// in the error of τ, so a few iterations reach rounding.
+    fn extreme_in_step(&self, x0: [f64; 2], x1: [f64; 2], a0: f64, slope: f64, h: f64) -> f64 {
+        let mut tau = h * x0[1] / (x0[1] - x1[1]);
+        for _ in 0..4 {
+            let x = self.advance(x0, a0, slope, tau);
+            let acc = a0 + slope * tau - 2.0 * self.sigma * x[1] - self.w2 * x[0];
+            if acc == 0.0 {
+                break;
             }
+            tau = (tau - x[1] / acc).clamp(0.0, h);
         }
-        self.advance(x0, a0, slope, 0.5 * (lo + hi))[0]
+        self.advance(x0, a0, slope, tau)[0]
     }
 }
 
@@ -123,9 +125,9 @@ pub fn dri(a_m_s2: &[f64], fs_hz: f64) -> Dri {
         let (a0, slope) = (pair[0], (pair[1] - pair[0]) * fs_hz);
         let next = sdof.advance_with(&phi, x, a0, slope, h);
         if x[1] > 0.0 && next[1] <= 0.0 {
-            max_d = max_d.max(sdof.extreme_in_step(x, a0, slope, h));
+            max_d = max_d.max(sdof.extreme_in_step(x, next, a0, slope, h));
         } else if x[1] < 0.0 && next[1] >= 0.0 {
-            min_d = min_d.min(sdof.extreme_in_step(x, a0, slope, h));
+            min_d = min_d.min(sdof.extreme_in_step(x, next, a0, slope, h));
         }
         max_d = max_d.max(next[0]);
         min_d = min_d.min(next[0]);

@@ -81,7 +81,9 @@ pub const FILTFILT_PAD: usize = 9;
 /// Biquad coefficients b (numerator) and a (denominator, a[0] = 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Biquad {
+    /// Numerator b0, b1, b2.
     pub b: [f64; 3],
+    /// Denominator 1, a1, a2.
     pub a: [f64; 3],
 }
 
@@ -200,24 +202,26 @@ pub fn preprocess(
 /// Zero history before the record; the current input sample is not used
 /// (the network carries a pure one-sample delay).
 pub fn lumbar_z(a160_m_s2: &[f64]) -> Vec<f64> {
-    let n = a160_m_s2.len();
-    let mut out: Vec<f64> = Vec::with_capacity(n);
-    for t in 0..n {
-        let lag = |v: &[f64], i: usize| if t >= i { v[t - i] } else { 0.0 };
+    // Zero histories in front: input[t + 8 − i] = a(t − i), output[t + 4 − i] = A(t − i).
+    let mut input = vec![0.0; 8];
+    input.extend_from_slice(a160_m_s2);
+    let mut output = vec![0.0; 4];
+    output.reserve(a160_m_s2.len());
+    for t in 0..a160_m_s2.len() {
         let mut acc = B_OUT;
         for (j, w_out) in W_OUT.iter().enumerate() {
             let mut s = W_IN[12][j];
             for i in 1..=4 {
-                s += W_IN[i - 1][j] * lag(&out, i);
+                s += W_IN[i - 1][j] * output[t + 4 - i];
             }
             for i in 1..=8 {
-                s += W_IN[3 + i][j] * lag(a160_m_s2, i);
+                s += W_IN[3 + i][j] * input[t + 8 - i];
             }
             acc += w_out * s.tanh();
         }
-        out.push(acc);
+        output.push(acc);
     }
-    out
+    output.split_off(4)
 }
 
 /// Horizontal (x or y) lumbar acceleration (m/s²) of a 160 Hz seat acceleration (m/s²).
