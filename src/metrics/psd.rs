@@ -110,19 +110,24 @@ fn band_bins(
 }
 
 /// |X_k|² of the N-point DFT of `xw` (zero-padded) at each bin of `bins`.
+///
+/// The twiddle e^{−i2πkn/N} is advanced by complex multiplication and reset
+/// from the exact angle every 64 samples, so rounding cannot build up.
 fn dft_power(xw: &[f64], n: usize, bins: std::ops::RangeInclusive<usize>) -> Vec<f64> {
+    const RESYNC: usize = 64;
     let step = 2.0 * std::f64::consts::PI / n as f64;
-    let twiddle: Vec<(f64, f64)> = (0..n).map(|m| (step * m as f64).sin_cos()).collect();
+    let angle = |m: usize| step * m as f64;
     bins.map(|k| {
+        let (ws, wc) = angle(k % n).sin_cos();
         let (mut re, mut im) = (0.0, 0.0);
-        let mut m = 0usize;
-        for &v in xw {
-            let (s, c) = twiddle[m];
-            re += v * c;
-            im -= v * s;
-            m += k;
-            if m >= n {
-                m -= n;
+        for (block, chunk) in xw.chunks(RESYNC).enumerate() {
+            // k · n mod N at the block's first sample, in exact integer arithmetic.
+            let m = ((k as u128 * (block * RESYNC) as u128) % n as u128) as usize;
+            let (mut zs, mut zc) = angle(m).sin_cos();
+            for &v in chunk {
+                re += v * zc;
+                im -= v * zs;
+                (zc, zs) = (zc * wc - zs * ws, zs * wc + zc * ws);
             }
         }
         re * re + im * im
