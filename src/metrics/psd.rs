@@ -109,25 +109,37 @@ fn band_bins(
     }
 }
 
-/// |X_k|² of the N-point DFT of `xw` (zero-padded) at each bin of `bins`.
-///
-/// The twiddle e^{−i2πkn/N} is advanced by complex multiplication and reset
-/// from the exact angle every 64 samples, so rounding cannot build up.
-fn dft_power(xw: &[f64], n: usize, bins: std::ops::RangeInclusive<usize>) -> Vec<f64> {
+/// The N twiddles e^{i2πm/N} as (sin, cos): advanced by complex multiplication
+/// and reset from the exact angle every 64 entries, so rounding cannot build up.
+fn twiddles(n: usize) -> Vec<(f64, f64)> {
     const RESYNC: usize = 64;
     let step = 2.0 * std::f64::consts::PI / n as f64;
-    let angle = |m: usize| step * m as f64;
+    let (ws, wc) = step.sin_cos();
+    let mut t = Vec::with_capacity(n);
+    for start in (0..n).step_by(RESYNC) {
+        let (mut s, mut c) = (step * start as f64).sin_cos();
+        for _ in start..(start + RESYNC).min(n) {
+            t.push((s, c));
+            (c, s) = (c * wc - s * ws, s * wc + c * ws);
+        }
+    }
+    t
+}
+
+/// |X_k|² of the N-point DFT of `xw` (zero-padded) at each bin of `bins`.
+fn dft_power(xw: &[f64], n: usize, bins: std::ops::RangeInclusive<usize>) -> Vec<f64> {
+    let twiddle = twiddles(n);
     bins.map(|k| {
-        let (ws, wc) = angle(k % n).sin_cos();
+        let k = k % n;
         let (mut re, mut im) = (0.0, 0.0);
-        for (block, chunk) in xw.chunks(RESYNC).enumerate() {
-            // k · n mod N at the block's first sample, in exact integer arithmetic.
-            let m = ((k as u128 * (block * RESYNC) as u128) % n as u128) as usize;
-            let (mut zs, mut zc) = angle(m).sin_cos();
-            for &v in chunk {
-                re += v * zc;
-                im -= v * zs;
-                (zc, zs) = (zc * wc - zs * ws, zs * wc + zc * ws);
+        let mut m = 0usize;
+        for &v in xw {
+            let (s, c) = twiddle[m];
+            re += v * c;
+            im -= v * s;
+            m += k;
+            if m >= n {
+                m -= n;
             }
         }
         re * re + im * im
@@ -248,6 +260,17 @@ mod tests {
                 im += v * th.sin();
             }
             assert!((pk - (re * re + im * im)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn twiddles_are_accurate() {
+        let n = 5000;
+        let t = twiddles(n);
+        assert_eq!(t.len(), n);
+        for (m, (s, c)) in t.iter().enumerate() {
+            let (es, ec) = (2.0 * std::f64::consts::PI * m as f64 / n as f64).sin_cos();
+            assert!((s - es).abs() < 1e-14 && (c - ec).abs() < 1e-14, "m = {m}");
         }
     }
 
