@@ -683,6 +683,14 @@ fn filters_resampling_dri_and_psd_match_scipy() {
         1e-12,
         "x/y model",
     );
+    // The published 7-digit coefficients are the FOH discretisation of the SDOF; their
+    // rounding near the unit circle moves the DC gain to 0.99991, hence 1e-4 of the peak.
+    close(
+        &iso2631::lumbar_xy(&r160),
+        &floats(&sp["lumbar_xy_foh"]),
+        2e-4,
+        "x/y model against its FOH derivation",
+    );
     // lsim interpolates the input linearly, as lgnc does: the sampled responses agree.
     close(
         &dri::spinal_compression_m(&z, fs),

@@ -6,6 +6,9 @@ JSON object with what SciPy computes from it:
   resampled_160  butter(2, fc/(fs/2)) + filtfilt (default odd padding), then
                  np.interp onto k/160 s (thesis section 2.2.2 pre-processing);
   lumbar_xy      lfilter of the ISO 2631-5 x/y recursion on resampled_160;
+  lumbar_xy_foh  the same with coefficients derived afresh: the first-order-hold
+                 discretisation at 160 Hz of (2 zeta w s + w^2)/(s^2 + 2 zeta w s + w^2),
+                 f_n = 2.125 Hz, zeta = 0.22 (reference note section 1.3);
   compression    lsim of 1/(s^2 + 2 zeta wn s + wn^2) (linear interpolation);
   welch          scipy.signal.welch, periodic Hamming, 50 % overlap, no detrend;
   force          scipy.signal.periodogram with the force window, zero-padded.
@@ -43,6 +46,11 @@ def main():
     out["lumbar_xy"] = signal.lfilter(
         [0.0192752, 0.00433451, -0.0167763], [1.0, -1.957115, 0.963949], r
     ).tolist()
+
+    w, z = 2 * np.pi * 2.125, 0.22
+    bd, ad, _ = signal.cont2discrete(([2 * z * w, w * w], [1.0, 2 * z * w, w * w]), 1 / 160.0,
+                                     method="foh")
+    out["lumbar_xy_foh"] = signal.lfilter(np.ravel(bd), ad, r).tolist()
 
     wn, zeta = 52.9, 0.224
     sys_ = signal.lti([1.0], [1.0, 2 * zeta * wn, wn * wn])
