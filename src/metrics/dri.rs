@@ -41,33 +41,56 @@ impl Sdof {
         }
     }
 
-    /// State (δ, δ̇) after time `tau` from `x0`, under a(t) = a0 + slope·t.
-    fn advance(&self, x0: [f64; 2], a0: f64, slope: f64, tau: f64) -> [f64; 2] {
+    /// The free-response transition matrix Φ(τ) = e^{Aτ}.
+    fn transition(&self, tau: f64) -> [[f64; 2]; 2] {
+        let (s, c) = (self.omega_d * tau).sin_cos();
+        let decay = (-self.sigma * tau).exp();
+        let r = self.sigma / self.omega_d;
+        [
+            [decay * (c + r * s), decay * s / self.omega_d],
+            [-decay * self.w2 / self.omega_d * s, decay * (c - r * s)],
+        ]
+    }
+
+    /// State (δ, δ̇) after time `tau` from `x0` under a(t) = a0 + slope·t, with `phi` = Φ(tau).
+    fn advance_with(
+        &self,
+        phi: &[[f64; 2]; 2],
+        x0: [f64; 2],
+        a0: f64,
+        slope: f64,
+        tau: f64,
+    ) -> [f64; 2] {
         // Particular solution δ_p = p0 + p1 t of δ̈ + 2σδ̇ + ω²δ = a0 + slope·t.
         let p1 = slope / self.w2;
         let p0 = (a0 - 2.0 * self.sigma * p1) / self.w2;
         let e0 = [x0[0] - p0, x0[1] - p1];
-        let (s, c) = (self.omega_d * tau).sin_cos();
-        let decay = (-self.sigma * tau).exp();
-        let r = self.sigma / self.omega_d;
-        let e_d = decay * ((c + r * s) * e0[0] + s / self.omega_d * e0[1]);
-        let e_v = decay * (-self.w2 / self.omega_d * s * e0[0] + (c - r * s) * e0[1]);
-        [e_d + p0 + p1 * tau, e_v + p1]
+        [
+            phi[0][0] * e0[0] + phi[0][1] * e0[1] + p0 + p1 * tau,
+            phi[1][0] * e0[0] + phi[1][1] * e0[1] + p1,
+        ]
     }
 
-    /// δ at the zero of δ̇ inside a step whose end velocities have opposite signs.
-    fn extreme_in_step(&self, x0: [f64; 2], a0: f64, slope: f64, h: f64) -> f64 {
-        let (mut lo, mut hi) = (0.0, h);
-        let rising = x0[1] > 0.0;
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if (self.advance(x0, a0, slope, mid)[1] > 0.0) == rising {
-                lo = mid;
-            } else {
-                hi = mid;
+    /// State (δ, δ̇) after time `tau` from `x0` under a(t) = a0 + slope·t.
+    fn advance(&self, x0: [f64; 2], a0: f64, slope: f64, tau: f64) -> [f64; 2] {
+        self.advance_with(&self.transition(tau), x0, a0, slope, tau)
+    }
+
+    /// δ at the zero of δ̇ inside a step from `x0` to `x1` whose velocities have opposite signs.
+    ///
+    /// Newton on δ̇(τ) = 0 from the linear guess; δ at an extreme is quadratic
+    /// in the error of τ, so a few iterations reach rounding.
+    fn extreme_in_step(&self, x0: [f64; 2], x1: [f64; 2], a0: f64, slope: f64, h: f64) -> f64 {
+        let mut tau = h * x0[1] / (x0[1] - x1[1]);
+        for _ in 0..4 {
+            let x = self.advance(x0, a0, slope, tau);
+            let acc = a0 + slope * tau - 2.0 * self.sigma * x[1] - self.w2 * x[0];
+            if acc == 0.0 {
+                break;
             }
+            tau = (tau - x[1] / acc).clamp(0.0, h);
         }
-        self.advance(x0, a0, slope, 0.5 * (lo + hi))[0]
+        self.advance(x0, a0, slope, tau)[0]
     }
 }
 
@@ -76,12 +99,13 @@ pub fn spinal_compression_m(a_m_s2: &[f64], fs_hz: f64) -> Vec<f64> {
     let sdof = Sdof::new();
     let h = 1.0 / fs_hz;
     let mut x = [0.0, 0.0];
+    let phi = sdof.transition(h);
     let mut out = Vec::with_capacity(a_m_s2.len());
     if let Some(&a0) = a_m_s2.first() {
         out.push(0.0);
         let mut prev = a0;
         for &a in &a_m_s2[1..] {
-            x = sdof.advance(x, prev, (a - prev) * fs_hz, h);
+            x = sdof.advance_with(&phi, x, prev, (a - prev) * fs_hz, h);
             out.push(x[0]);
             prev = a;
         }
@@ -95,14 +119,15 @@ pub fn dri(a_m_s2: &[f64], fs_hz: f64) -> Dri {
     let h = 1.0 / fs_hz;
     // δ(0) = 0 belongs to the trajectory, so both extremes start there.
     let (mut max_d, mut min_d) = (0.0_f64, 0.0_f64);
+    let phi = sdof.transition(h);
     let mut x = [0.0, 0.0];
     for pair in a_m_s2.windows(2) {
         let (a0, slope) = (pair[0], (pair[1] - pair[0]) * fs_hz);
-        let next = sdof.advance(x, a0, slope, h);
+        let next = sdof.advance_with(&phi, x, a0, slope, h);
         if x[1] > 0.0 && next[1] <= 0.0 {
-            max_d = max_d.max(sdof.extreme_in_step(x, a0, slope, h));
+            max_d = max_d.max(sdof.extreme_in_step(x, next, a0, slope, h));
         } else if x[1] < 0.0 && next[1] >= 0.0 {
-            min_d = min_d.min(sdof.extreme_in_step(x, a0, slope, h));
+            min_d = min_d.min(sdof.extreme_in_step(x, next, a0, slope, h));
         }
         max_d = max_d.max(next[0]);
         min_d = min_d.min(next[0]);

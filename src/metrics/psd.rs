@@ -109,11 +109,28 @@ fn band_bins(
     }
 }
 
+/// The N twiddles e^{i2πm/N} as (sin, cos): advanced by complex multiplication
+/// and reset from the exact angle every 64 entries, so rounding cannot build up.
+fn twiddles(n: usize) -> Vec<(f64, f64)> {
+    const RESYNC: usize = 64;
+    let step = 2.0 * std::f64::consts::PI / n as f64;
+    let (ws, wc) = step.sin_cos();
+    let mut t = Vec::with_capacity(n);
+    for start in (0..n).step_by(RESYNC) {
+        let (mut s, mut c) = (step * start as f64).sin_cos();
+        for _ in start..(start + RESYNC).min(n) {
+            t.push((s, c));
+            (c, s) = (c * wc - s * ws, s * wc + c * ws);
+        }
+    }
+    t
+}
+
 /// |X_k|² of the N-point DFT of `xw` (zero-padded) at each bin of `bins`.
 fn dft_power(xw: &[f64], n: usize, bins: std::ops::RangeInclusive<usize>) -> Vec<f64> {
-    let step = 2.0 * std::f64::consts::PI / n as f64;
-    let twiddle: Vec<(f64, f64)> = (0..n).map(|m| (step * m as f64).sin_cos()).collect();
+    let twiddle = twiddles(n);
     bins.map(|k| {
+        let k = k % n;
         let (mut re, mut im) = (0.0, 0.0);
         let mut m = 0usize;
         for &v in xw {
@@ -243,6 +260,17 @@ mod tests {
                 im += v * th.sin();
             }
             assert!((pk - (re * re + im * im)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn twiddles_are_accurate() {
+        let n = 5000;
+        let t = twiddles(n);
+        assert_eq!(t.len(), n);
+        for (m, (s, c)) in t.iter().enumerate() {
+            let (es, ec) = (2.0 * std::f64::consts::PI * m as f64 / n as f64).sin_cos();
+            assert!((s - es).abs() < 1e-14 && (c - ec).abs() < 1e-14, "m = {m}");
         }
     }
 
