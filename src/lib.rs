@@ -24,13 +24,16 @@ pub mod cli;
 pub mod diag;
 pub mod export;
 pub mod fmt;
+pub mod gear;
 pub mod lower;
 pub mod model;
 pub mod network;
 pub mod pr;
 pub mod resolve;
+pub mod sim;
 pub mod source;
 pub mod syntax;
+pub mod tyre;
 pub mod units;
 
 use std::path::PathBuf;

@@ -1,0 +1,542 @@
+//! An adaptive, L-stable Rosenbrock–Wolfbrandt W-method of order 2 with an
+//! embedded order-3 error estimate (Shampine & Reichelt 1997, "The MATLAB
+//! ODE Suite", the ode23s pair), with a finite-difference Jacobian that is
+//! reused across steps, dense output, and events located on the dense
+//! output so that no step straddles a kink (tyre touchdown, strut stop).
+//!
+//! Because the order-2 solution is a W-method, any matrix in place of the
+//! Jacobian keeps the order; a stale Jacobian only costs accuracy of the
+//! error estimate, so it is refreshed after a rejection, after an event and
+//! every [`IntegratorParams::jacobian_age`] accepted steps.
+
+/// Why the right-hand side cannot be evaluated at a state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RhsError(pub String);
+
+/// An ODE y' = f(y) (autonomous) with event functions.
+pub trait OdeSystem {
+    /// Number of states.
+    fn dim(&self) -> usize;
+    /// States whose value influences f; the rest are quadratures (not perturbed
+    /// for the Jacobian).
+    fn coupled(&self) -> usize {
+        self.dim()
+    }
+    /// f(y); an error rejects the step (e.g. a strut beyond its stroke).
+    fn rhs(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError>;
+    /// Event functions; a sign change of any is located and stepped onto.
+    fn events(&self, _y: &[f64], _g: &mut Vec<f64>) {}
+    /// Weight of each state in the absolute tolerance (1 by default).
+    fn scale(&self, _i: usize) -> f64 {
+        1.0
+    }
+}
+
+/// Integrator settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegratorParams {
+    pub rtol: f64,
+    pub atol: f64,
+    /// First step (s); `None` picks one from the tolerance.
+    pub h0: Option<f64>,
+    pub h_max: f64,
+    pub max_steps: usize,
+    /// Accepted steps after which the Jacobian is recomputed.
+    pub jacobian_age: usize,
+}
+
+impl Default for IntegratorParams {
+    fn default() -> Self {
+        IntegratorParams {
+            rtol: 1e-3,
+            atol: 1e-3,
+            h0: None,
+            h_max: f64::INFINITY,
+            max_steps: 200_000,
+            jacobian_age: 8,
+        }
+    }
+}
+
+/// Counters of one integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct IntegratorInfo {
+    pub steps: usize,
+    pub rejected: usize,
+    pub rhs_evals: usize,
+    pub jacobians: usize,
+    pub events: usize,
+}
+
+/// Why an integration stopped early.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntegratorError {
+    /// Time of the last accepted state (s).
+    pub t: f64,
+    pub cause: String,
+}
+
+impl std::fmt::Display for IntegratorError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "integration failed at t = {:.6} s: {}",
+            self.t, self.cause
+        )
+    }
+}
+
+const D: f64 = 0.292_893_218_813_452_5; // 1/(2 + √2)
+const E32: f64 = 7.414_213_562_373_095; // 6 + √2
+
+/// One accepted step with its continuous extension.
+pub struct Dense<'a> {
+    pub t0: f64,
+    pub h: f64,
+    pub y0: &'a [f64],
+    k1: &'a [f64],
+    k2: &'a [f64],
+}
+
+impl Dense<'_> {
+    /// The state at t in [t0, t0 + h] (order-2 continuous extension).
+    pub fn at(&self, t: f64, out: &mut [f64]) {
+        let th = ((t - self.t0) / self.h).clamp(0.0, 1.0);
+        let a = th * (1.0 - th) / (1.0 - 2.0 * D);
+        let b = th * (th - 2.0 * D) / (1.0 - 2.0 * D);
+        for i in 0..out.len() {
+            out[i] = self.y0[i] + self.h * (a * self.k1[i] + b * self.k2[i]);
+        }
+    }
+}
+
+/// Dense LU with partial pivoting of an n × n row-major matrix, in place.
+pub(crate) fn lu(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
+    for k in 0..n {
+        let mut p = k;
+        let mut best = a[k * n + k].abs();
+        for r in k + 1..n {
+            let v = a[r * n + k].abs();
+            if v > best {
+                best = v;
+                p = r;
+            }
+        }
+        piv[k] = p;
+        if best == 0.0 || !best.is_finite() {
+            return false;
+        }
+        if p != k {
+            for c in 0..n {
+                a.swap(k * n + c, p * n + c);
+            }
+        }
+        let inv = 1.0 / a[k * n + k];
+        for r in k + 1..n {
+            let f = a[r * n + k] * inv;
+            if f == 0.0 {
+                continue;
+            }
+            a[r * n + k] = f;
+            for c in k + 1..n {
+                a[r * n + c] -= f * a[k * n + c];
+            }
+        }
+    }
+    true
+}
+
+/// Solves with the factors of [`lu`], in place.
+pub(crate) fn lu_solve(a: &[f64], n: usize, piv: &[usize], x: &mut [f64]) {
+    // The factorisation swapped whole rows (multipliers too), so all swaps
+    // come first, as in LAPACK's getrs.
+    for k in 0..n {
+        x.swap(k, piv[k]);
+    }
+    for k in 0..n {
+        let xk = x[k];
+        for r in k + 1..n {
+            x[r] -= a[r * n + k] * xk;
+        }
+    }
+    for r in (0..n).rev() {
+        let mut acc = x[r];
+        for c in r + 1..n {
+            acc -= a[r * n + c] * x[c];
+        }
+        x[r] = acc / a[r * n + r];
+    }
+}
+
+/// Integrates from `t0` to `t1`, calling `observe` after every accepted step.
+pub fn integrate<S: OdeSystem>(
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64],
+    t1: f64,
+    p: &IntegratorParams,
+    mut observe: impl FnMut(&Dense<'_>),
+) -> Result<(Vec<f64>, IntegratorInfo), IntegratorError> {
+    let n = sys.dim();
+    let nc = sys.coupled().min(n);
+    let mut info = IntegratorInfo::default();
+    let mut t = t0;
+    let mut y = y0.to_vec();
+    let fail = |t: f64, cause: String| IntegratorError { t, cause };
+    let mut f0 = vec![0.0; n];
+    sys.rhs(&y, &mut f0)
+        .map_err(|e| fail(t, format!("initial state: {}", e.0)))?;
+    info.rhs_evals += 1;
+    let scale: Vec<f64> = (0..n).map(|i| sys.scale(i)).collect();
+    let mut jac = vec![0.0; n * n];
+    let mut jac_age = usize::MAX;
+    let mut w = vec![0.0; n * n];
+    let mut piv = vec![0; n];
+    let (mut k1, mut k2, mut k3) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let (mut f1, mut f2) = (vec![0.0; n], vec![0.0; n]);
+    let (mut ytmp, mut ynew, mut yd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut g_old = Vec::new();
+    let mut g_new = Vec::new();
+    sys.events(&y, &mut g_old);
+    let span = t1 - t0;
+    let mut h =
+        p.h0.unwrap_or(span.abs() * p.rtol.cbrt() * 0.01)
+            .min(p.h_max);
+    let h_min = 1e-14 * span.abs().max(1.0);
+    let mut last_reject_cause = String::new();
+    let mut fresh_jac_rejected = 0usize;
+    let mut onto_event = false;
+    while t < t1 {
+        if info.steps + info.rejected >= p.max_steps {
+            return Err(fail(t, format!("more than {} steps", p.max_steps)));
+        }
+        if h < h_min {
+            let cause = if last_reject_cause.is_empty() {
+                "the step size fell below the smallest allowed".to_string()
+            } else {
+                format!("step size underflow: {last_reject_cause}")
+            };
+            return Err(fail(t, cause));
+        }
+        let mut final_step = false;
+        if t + h >= t1 {
+            h = t1 - t;
+            final_step = true;
+        }
+        if jac_age >= p.jacobian_age {
+            jacobian(sys, &y, &f0, nc, &mut jac, &mut ytmp, &mut yd)
+                .map_err(|e| fail(t, format!("Jacobian: {}", e.0)))?;
+            info.rhs_evals += nc;
+            info.jacobians += 1;
+            jac_age = 0;
+        }
+        // W = I − h d J.
+        for i in 0..n {
+            for j in 0..n {
+                w[i * n + j] = -h * D * jac[i * n + j];
+            }
+            w[i * n + i] += 1.0;
+        }
+        if !lu(&mut w, n, &mut piv) {
+            h *= 0.25;
+            last_reject_cause = "singular iteration matrix".into();
+            info.rejected += 1;
+            continue;
+        }
+        // Stages.
+        k1.copy_from_slice(&f0);
+        lu_solve(&w, n, &piv, &mut k1);
+        for i in 0..n {
+            ytmp[i] = y[i] + 0.5 * h * k1[i];
+        }
+        let stage = sys.rhs(&ytmp, &mut f1).and_then(|_| {
+            for i in 0..n {
+                k2[i] = f1[i] - k1[i];
+            }
+            lu_solve(&w, n, &piv, &mut k2);
+            for i in 0..n {
+                k2[i] += k1[i];
+                ynew[i] = y[i] + h * k2[i];
+            }
+            sys.rhs(&ynew, &mut f2)
+        });
+        info.rhs_evals += 2;
+        if let Err(e) = stage {
+            last_reject_cause = e.0;
+            info.rejected += 1;
+            h *= 0.25;
+            continue;
+        }
+        for i in 0..n {
+            k3[i] = f2[i] - E32 * (k2[i] - f1[i]) - 2.0 * (k1[i] - f0[i]);
+        }
+        lu_solve(&w, n, &piv, &mut k3);
+        let mut err = 0.0;
+        for i in 0..n {
+            let e = h / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i]);
+            let sc = p.atol * scale[i] + p.rtol * y[i].abs().max(ynew[i].abs());
+            err += (e / sc).powi(2);
+        }
+        let err = (err / n as f64).sqrt();
+        if std::env::var_os("LGNC_TRACE").is_some() {
+            let mut worst = (0, 0.0);
+            for i in 0..n {
+                let e = h / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i]);
+                let sc = p.atol * scale[i] + p.rtol * y[i].abs().max(ynew[i].abs());
+                if (e / sc).abs() > worst.1 {
+                    worst = (i, (e / sc).abs());
+                }
+            }
+            eprintln!("t={t:.9} h={h:.3e} err={err:.3e} worst={worst:?} jac_age={jac_age}");
+        }
+        if !err.is_finite() || err > 1.0 {
+            info.rejected += 1;
+            onto_event = false;
+            last_reject_cause = if err.is_finite() {
+                format!("error estimate {err:.3e} above tolerance")
+            } else {
+                "non-finite state".into()
+            };
+            if jac_age > 0 {
+                jac_age = usize::MAX;
+                fresh_jac_rejected = 0;
+            } else {
+                fresh_jac_rejected += 1;
+            }
+            let fac = if err.is_finite() {
+                (0.8 * err.powf(-1.0 / 3.0)).clamp(0.1, 0.8)
+            } else {
+                0.25
+            };
+            h *= fac;
+            continue;
+        }
+        // Events: step onto the first sign change.
+        sys.events(&ynew, &mut g_new);
+        let dense = Dense {
+            t0: t,
+            h,
+            y0: &y,
+            k1: &k1,
+            k2: &k2,
+        };
+        // A step already shortened onto an event is accepted even if the
+        // recomputed crossing falls a little inside it.
+        if !onto_event {
+            if let Some(te) = first_event(sys, &dense, &g_old, &g_new, &mut ytmp) {
+                if te - t > 1e-6 * h && te < t + h * (1.0 - 1e-6) {
+                    h = te - t;
+                    onto_event = true;
+                    continue;
+                }
+            }
+        }
+        onto_event = false;
+        let crossed = g_old
+            .iter()
+            .zip(&g_new)
+            .any(|(a, b)| (*a < 0.0) != (*b < 0.0));
+        observe(&dense);
+        info.steps += 1;
+        t = if final_step { t1 } else { t + h };
+        y.copy_from_slice(&ynew);
+        f0.copy_from_slice(&f2);
+        std::mem::swap(&mut g_old, &mut g_new);
+        jac_age = jac_age.saturating_add(1);
+        if crossed {
+            info.events += 1;
+            jac_age = usize::MAX;
+        }
+        let _ = fresh_jac_rejected;
+        let fac = if err > 0.0 {
+            (0.8 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0)
+        } else {
+            5.0
+        };
+        h = (h * fac).min(p.h_max);
+        last_reject_cause.clear();
+    }
+    Ok((y, info))
+}
+
+/// The earliest root of an event function that changes sign over the step,
+/// by bisection on the dense output.
+fn first_event<S: OdeSystem>(
+    sys: &S,
+    d: &Dense<'_>,
+    g0: &[f64],
+    g1: &[f64],
+    buf: &mut [f64],
+) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    let mut g = Vec::new();
+    for (i, (a, b)) in g0.iter().zip(g1).enumerate() {
+        if (*a < 0.0) == (*b < 0.0) {
+            continue;
+        }
+        let (mut lo, mut hi) = (d.t0, d.t0 + d.h);
+        let neg_lo = *a < 0.0;
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            d.at(mid, buf);
+            sys.events(buf, &mut g);
+            if (g[i] < 0.0) == neg_lo {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi - lo <= 1e-12 * d.h {
+                break;
+            }
+        }
+        best = Some(best.map_or(hi, |b: f64| b.min(hi)));
+    }
+    best
+}
+
+/// Forward-difference Jacobian of the first `nc` columns (the rest are zero).
+fn jacobian<S: OdeSystem>(
+    sys: &mut S,
+    y: &[f64],
+    f0: &[f64],
+    nc: usize,
+    jac: &mut [f64],
+    yp: &mut [f64],
+    fp: &mut [f64],
+) -> Result<(), RhsError> {
+    let n = y.len();
+    yp.copy_from_slice(y);
+    jac.iter_mut().for_each(|v| *v = 0.0);
+    for j in 0..nc {
+        let dj = 1.5e-8 * y[j].abs().max(sys.scale(j)).max(1e-6);
+        yp[j] = y[j] + dj;
+        sys.rhs(yp, fp)?;
+        yp[j] = y[j];
+        for i in 0..n {
+            jac[i * n + j] = (fp[i] - f0[i]) / dj;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// x'' = −ω² x − 2ζω x', an underdamped oscillator.
+    struct Osc {
+        w: f64,
+        z: f64,
+    }
+    impl OdeSystem for Osc {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+            dy[0] = y[1];
+            dy[1] = -self.w * self.w * y[0] - 2.0 * self.z * self.w * y[1];
+            Ok(())
+        }
+        fn events(&self, y: &[f64], g: &mut Vec<f64>) {
+            g.clear();
+            g.push(y[0] - 0.05);
+        }
+    }
+
+    fn exact(w: f64, z: f64, v0: f64, t: f64) -> f64 {
+        let wd = w * (1.0 - z * z).sqrt();
+        v0 / wd * (-z * w * t).exp() * (wd * t).sin()
+    }
+
+    #[test]
+    fn oscillator_known_answer_and_order() {
+        let (w, z) = (10.0, 0.1);
+        let mut errs = Vec::new();
+        for tol in [1e-4, 1e-6, 1e-8] {
+            let mut sys = Osc { w, z };
+            let p = IntegratorParams {
+                rtol: tol,
+                atol: tol,
+                ..Default::default()
+            };
+            let (y, info) = integrate(&mut sys, 0.0, &[0.0, 1.0], 2.0, &p, |_| {}).expect("ok");
+            let e = (y[0] - exact(w, z, 1.0, 2.0)).abs();
+            assert!(info.events >= 1, "x = 0.05 is crossed");
+            errs.push(e);
+        }
+        // Tolerance 1e-8: global error below 1e-5 of the amplitude (0.1).
+        assert!(errs[2] < 1e-6, "{errs:?}");
+        assert!(errs[0] > errs[1] && errs[1] > errs[2], "{errs:?}");
+    }
+
+    #[test]
+    fn lu_solves_with_pivoting() {
+        let mut rng = 0x1234_5678_u64;
+        for n in [1usize, 2, 5, 17] {
+            let mut a = vec![0.0; n * n];
+            for v in a.iter_mut() {
+                rng = rng
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                *v = (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            }
+            let x_true: Vec<f64> = (0..n).map(|i| i as f64 - 2.5).collect();
+            let mut b: Vec<f64> = (0..n)
+                .map(|i| (0..n).map(|j| a[i * n + j] * x_true[j]).sum())
+                .collect();
+            let mut piv = vec![0; n];
+            assert!(lu(&mut a, n, &mut piv));
+            lu_solve(&a, n, &piv, &mut b);
+            for (x, t) in b.iter().zip(&x_true) {
+                assert!((x - t).abs() < 1e-9, "n = {n}: {x} vs {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn stiff_decay_takes_large_steps() {
+        struct Stiff;
+        impl OdeSystem for Stiff {
+            fn dim(&self) -> usize {
+                2
+            }
+            fn rhs(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+                dy[0] = -1e6 * (y[0] - y[1].cos());
+                dy[1] = 1.0;
+                Ok(())
+            }
+        }
+        let p = IntegratorParams::default();
+        let (y, info) = integrate(&mut Stiff, 0.0, &[0.0, 0.0], 10.0, &p, |_| {}).expect("ok");
+        assert!((y[0] - 10f64.cos()).abs() < 1e-3);
+        assert!(info.steps < 2000, "{info:?}");
+    }
+
+    #[test]
+    fn rhs_failure_is_reported_with_time() {
+        struct Blow;
+        impl OdeSystem for Blow {
+            fn dim(&self) -> usize {
+                1
+            }
+            fn rhs(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+                if y[0] >= 1.0 {
+                    return Err(RhsError("beyond the stroke".into()));
+                }
+                dy[0] = 1.0;
+                Ok(())
+            }
+        }
+        let e = integrate(
+            &mut Blow,
+            0.0,
+            &[0.0],
+            5.0,
+            &IntegratorParams::default(),
+            |_| {},
+        )
+        .expect_err("fails");
+        assert!((e.t - 1.0).abs() < 1e-6, "{e}");
+        assert!(e.cause.contains("beyond the stroke"), "{e}");
+    }
+}

@@ -1,0 +1,54 @@
+//! Touchdown simulation: a study (aircraft, landing case, struts) → time
+//! series at a uniform rate from the first tyre's touchdown, an energy
+//! budget that closes, and the strut metrics (peak forces, stroke, stroke
+//! efficiency). Comfort metrics come from the series (the metrics module).
+//!
+//! Stages: [`basis::aircraft_basis`] (the airframe as rigid body + modes),
+//! [`crate::gear::gears`] (gear subsystems and struts), [`setup`] (steady
+//! descent initial state), [`integrator::integrate`] (Rosenbrock W-method),
+//! [`result`] (sampling, budget, metrics).
+
+pub mod basis;
+pub mod integrator;
+pub mod output;
+pub mod result;
+pub mod setup;
+pub mod system;
+
+pub use integrator::{IntegratorError, IntegratorInfo, IntegratorParams};
+pub use result::{EnergyBudget, GearMetrics, SimResult};
+pub use setup::{prepare, Prepared};
+
+use crate::model::Flexibility;
+
+/// Settings of one simulation; `None` takes the study's value, then the default.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SimOptions {
+    /// Landing case item name (overrides the study's).
+    pub case: Option<String>,
+    /// Relative and absolute tolerance (default 1e-3).
+    pub tolerance: Option<f64>,
+    /// Mode cut-off (Hz, default 100).
+    pub cutoff_hz: Option<f64>,
+    pub flexibility: Option<Flexibility>,
+    /// Simulated time after touchdown (s, default 0.7).
+    pub duration_s: Option<f64>,
+    /// Output sample rate (Hz, default 1000, at least 1000).
+    pub sample_hz: Option<f64>,
+}
+
+/// Why a simulation could not run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The model cannot be simulated as given (exit 1).
+    #[error("{0}")]
+    Setup(String),
+    /// The integration failed (exit 3).
+    #[error("{0}")]
+    Integration(IntegratorError),
+}
+
+/// Runs a prepared simulation.
+pub fn run(p: &Prepared) -> Result<SimResult, SimError> {
+    result::simulate(p)
+}

@@ -1,0 +1,238 @@
+//! A [`SimResult`] → `timeseries.csv`, `metrics.json` and SVG plots, written
+//! atomically: every file is rendered in memory first, then written to a
+//! temporary name in the directory and renamed, so an error leaves no
+//! half-written file.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+use serde_json::{json, Value};
+
+use super::SimResult;
+
+/// Acceleration of gravity used to express accelerations in g.
+const G0: f64 = 9.80665;
+
+/// The metrics object (`--format json`, `metrics.json`). Comfort fields are
+/// null until the comfort metrics are computed.
+pub fn metrics_json(r: &SimResult, case: &str) -> Value {
+    let per_gear: serde_json::Map<String, Value> = r
+        .gears
+        .iter()
+        .map(|g| (g.name.clone(), json!(g.peak_force_n)))
+        .collect();
+    let stations: Vec<Value> = r
+        .stations
+        .iter()
+        .map(|(name, a)| {
+            let peak_z = a[2].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            json!({
+                "name": name,
+                "peak_vertical_accel_g": peak_z / G0,
+                "dri": Value::Null,
+                "peak_seat_accel_g": Value::Null,
+                "peak_lumbar_accel_g": Value::Null,
+                "bl_psd_g2_per_hz": Value::Null,
+                "avg_jerk_g_per_s": Value::Null,
+            })
+        })
+        .collect();
+    json!({
+        "case": case,
+        "peak_force": r.peak_force_n,
+        "peak_force_per_gear": per_gear,
+        "energy": r.energy,
+        "max_stroke": r.max_stroke_m,
+        "stroke_efficiency": r.stroke_efficiency,
+        "dri": Value::Null,
+        "peak_seat_accel_g": Value::Null,
+        "peak_lumbar_accel_g": Value::Null,
+        "bl_psd_g2_per_hz": Value::Null,
+        "avg_jerk_g_per_s": Value::Null,
+        "cost": Value::Null,
+        "stations": stations,
+        "gears": r.gears,
+        "integrator": r.info,
+        "warnings": r.warnings,
+    })
+}
+
+/// The time series as CSV: time, per gear stroke, strut force, attachment
+/// force, tyre forces, wheel speed, gear angle; per station x, y, z acceleration.
+pub fn timeseries_csv(r: &SimResult) -> String {
+    let mut out = String::from("time_s");
+    for g in &r.gears {
+        let n = &g.name;
+        out.push_str(&format!(
+            ",{n}.stroke_m,{n}.strut_force_n,{n}.attach_force_z_n,{n}.tyre_fz_n,{n}.tyre_fx_n,{n}.wheel_speed_rad_s,{n}.angle_deg"
+        ));
+    }
+    for (s, _) in &r.stations {
+        out.push_str(&format!(",{s}.ax_m_s2,{s}.ay_m_s2,{s}.az_m_s2"));
+    }
+    out.push('\n');
+    for (i, t) in r.time_s.iter().enumerate() {
+        out.push_str(&format!("{t:.6}"));
+        for g in &r.gear_series {
+            for v in [
+                g.stroke_m[i],
+                g.strut_force_n[i],
+                g.attach_force_z_n[i],
+                g.tyre_fz_n[i],
+                g.tyre_fx_n[i],
+                g.wheel_speed_rad_s[i],
+                g.angle_deg[i],
+            ] {
+                out.push_str(&format!(",{v:.9e}"));
+            }
+        }
+        for (_, a) in &r.stations {
+            for c in a {
+                out.push_str(&format!(",{:.9e}", c[i]));
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+type Curve<'a> = (String, &'a [f64], &'a [f64]);
+
+/// One line chart as SVG.
+fn chart(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: &[Curve<'_>],
+) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1000, 640)).into_drawing_area();
+        draw(&root, title, x_label, y_label, curves)
+            .map_err(|e| format!("plotting failed: {e}"))?;
+        root.present()
+            .map_err(|e| format!("plotting failed: {e}"))?;
+    }
+    Ok(svg)
+}
+
+fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = v
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = 0.05 * (hi - lo).max(1e-12);
+    (lo - pad, hi + pad)
+}
+
+fn draw(
+    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: &[Curve<'_>],
+) -> Result<(), Box<dyn std::error::Error>> {
+    root.fill(&WHITE)?;
+    let xr = range(curves.iter().flat_map(|c| c.1.iter().copied()));
+    let yr = range(curves.iter().flat_map(|c| c.2.iter().copied()));
+    let mut ch = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(90)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+    ch.configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
+        .draw()?;
+    for (i, (name, x, y)) in curves.iter().enumerate() {
+        let colour = Palette99::pick(i).to_rgba();
+        ch.draw_series(LineSeries::new(
+            x.iter().zip(y.iter()).map(|(a, b)| (*a, *b)),
+            colour.stroke_width(2),
+        ))?
+        .label(name.clone())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+    }
+    ch.configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .draw()?;
+    Ok(())
+}
+
+/// The four plots: (file name, SVG).
+pub fn plots(r: &SimResult) -> Result<Vec<(String, String)>, String> {
+    let t = &r.time_s[..];
+    let per_gear = |f: &dyn Fn(&super::result::GearSeries) -> &[f64]| -> Vec<Curve<'_>> {
+        r.gears
+            .iter()
+            .zip(&r.gear_series)
+            .map(|(g, s)| (g.name.clone(), t, f(s)))
+            .collect()
+    };
+    let stroke = per_gear(&|s| &s.stroke_m);
+    let force = per_gear(&|s| &s.strut_force_n);
+    let fs: Vec<Curve<'_>> = r
+        .gears
+        .iter()
+        .zip(&r.gear_series)
+        .map(|(g, s)| (g.name.clone(), &s.stroke_m[..], &s.strut_force_n[..]))
+        .collect();
+    let acc: Vec<Curve<'_>> = r
+        .stations
+        .iter()
+        .map(|(n, a)| (n.clone(), t, &a[2][..]))
+        .collect();
+    Ok(vec![
+        (
+            "stroke.svg".into(),
+            chart("Strut stroke", "time, s", "stroke, m", &stroke)?,
+        ),
+        (
+            "force.svg".into(),
+            chart("Strut force", "time, s", "force, N", &force)?,
+        ),
+        (
+            "force_stroke.svg".into(),
+            chart("Force–stroke", "stroke, m", "force, N", &fs)?,
+        ),
+        (
+            "accelerations.svg".into(),
+            chart(
+                "Station vertical accelerations (gravity removed)",
+                "time, s",
+                "acceleration, m/s²",
+                &acc,
+            )?,
+        ),
+    ])
+}
+
+/// Writes files into `dir` (created if needed), each via a temporary name.
+pub fn write_all(dir: &Path, files: &[(String, String)]) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let mut temps = Vec::new();
+    for (name, text) in files {
+        let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+        if let Err(e) = std::fs::write(&tmp, text) {
+            for t in &temps {
+                let _ = std::fs::remove_file(t);
+            }
+            let _ = std::fs::remove_file(&tmp);
+            return Err(e);
+        }
+        temps.push(tmp);
+    }
+    for ((name, _), tmp) in files.iter().zip(&temps) {
+        std::fs::rename(tmp, dir.join(name))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,285 @@
+//! Integration, sampling at a uniform rate, the energy budget and the strut
+//! metrics of one landing.
+//!
+//! Energy budget (J, from touchdown to the end): the initial kinetic energy
+//! plus the work of gravity and lift W_gl equals the kinetic energy left +
+//! strut work ∫F ṡ dt (stored in springs and stop, dissipated in dampers
+//! and orifices, held by inerters) + tyre work (vertical ∫Fz δ̇ dt, slip
+//! −∫Fx (V − ωR_e) dt, rolling resistance ∫M ω dt) + change of attachment
+//! spring energy + change of modal strain energy + structural dissipation
+//! ∫Σ 2ζω η̇² dt. Lift equals the total weight but acts at the CG, so W_gl is
+//! not zero: it is the weight of the gear masses times their travel relative
+//! to the CG (the unsprung masses rise as the struts close), computed
+//! exactly from positions.
+
+use serde::Serialize;
+
+use super::integrator::{integrate, IntegratorInfo};
+use super::setup::Prepared;
+use super::system::{Probe, G};
+use super::SimError;
+
+/// The energy budget (J).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EnergyBudget {
+    /// ½ M V_sink² of the whole aircraft.
+    pub sink_j: f64,
+    pub kinetic_initial_j: f64,
+    pub kinetic_final_j: f64,
+    /// Work of gravity and lift.
+    pub gravity_lift_work_j: f64,
+    pub strut_work_j: f64,
+    pub tyre_work_j: f64,
+    pub attachment_energy_j: f64,
+    pub strain_energy_j: f64,
+    pub structural_dissipation_j: f64,
+    pub peak_strain_energy_j: f64,
+    /// In − out; zero up to the integration error.
+    pub residual_j: f64,
+    /// |residual| / sink energy.
+    pub relative_residual: f64,
+}
+
+/// Metrics of one gear.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GearMetrics {
+    pub name: String,
+    pub main: bool,
+    /// Peak vertical force of the gear on the airframe (N).
+    pub peak_force_n: f64,
+    pub peak_strut_force_n: f64,
+    pub max_stroke_m: f64,
+    /// Eq. 3.35 over the compression to the maximum stroke.
+    pub stroke_efficiency: f64,
+    pub max_angle_deg: f64,
+    pub peak_torque_n_m: f64,
+    pub strut_work_j: f64,
+    /// The strut extended back onto its stop after touchdown.
+    pub topped_out: bool,
+}
+
+/// Time series of one gear, at the sample times.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct GearSeries {
+    pub stroke_m: Vec<f64>,
+    pub strut_force_n: Vec<f64>,
+    pub attach_force_z_n: Vec<f64>,
+    pub tyre_fz_n: Vec<f64>,
+    pub tyre_fx_n: Vec<f64>,
+    pub wheel_speed_rad_s: Vec<f64>,
+    pub angle_deg: Vec<f64>,
+}
+
+/// A finished simulation.
+#[derive(Debug, Clone)]
+pub struct SimResult {
+    pub fs_hz: f64,
+    pub time_s: Vec<f64>,
+    pub gears: Vec<GearMetrics>,
+    pub gear_series: Vec<GearSeries>,
+    /// Station name and x, y, z acceleration (m/s², aircraft axes, gravity removed).
+    pub stations: Vec<(String, [Vec<f64>; 3])>,
+    pub energy: EnergyBudget,
+    pub info: IntegratorInfo,
+    pub warnings: Vec<String>,
+    /// Sum of the main gears' peak forces (N).
+    pub peak_force_n: f64,
+    /// Largest stroke of any gear (m).
+    pub max_stroke_m: f64,
+    /// Mean stroke efficiency of the main gears.
+    pub stroke_efficiency: f64,
+}
+
+/// Integrates a prepared landing and measures it.
+pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
+    let mut sys = p.aircraft.clone();
+    let dt = 1.0 / p.sample_hz;
+    let n_samples = (p.duration_s * p.sample_hz).floor() as usize + 1;
+    let times: Vec<f64> = (0..n_samples).map(|i| i as f64 * dt).collect();
+    let mut states: Vec<Vec<f64>> = Vec::with_capacity(n_samples);
+    states.push(p.y0.clone());
+    let mut buf = vec![0.0; p.y0.len()];
+    let t_end = times[n_samples - 1];
+    let (y_end, info) = integrate(&mut sys, 0.0, &p.y0, t_end, &p.params, |d| {
+        while states.len() < n_samples && times[states.len()] <= d.t0 + d.h * (1.0 + 1e-12) {
+            d.at(times[states.len()], &mut buf);
+            states.push(buf.clone());
+        }
+    })
+    .map_err(SimError::Integration)?;
+    while states.len() < n_samples {
+        states.push(y_end.clone());
+    }
+    let ng = sys.gears.len();
+    let mut series = vec![GearSeries::default(); ng];
+    let mut stations: Vec<(String, [Vec<f64>; 3])> = sys
+        .stations
+        .iter()
+        .map(|s| (s.name.clone(), [Vec::new(), Vec::new(), Vec::new()]))
+        .collect();
+    let mut dy = vec![0.0; sys.n];
+    let mut probe = Probe::default();
+    let mut peak_strain: f64 = 0.0;
+    let (strain0, _) = sys.elastic_energy(&p.y0);
+    for y in &states {
+        sys.eval(y, &mut dy, Some(&mut probe))
+            .map_err(|e| SimError::Integration(super::IntegratorError { t: 0.0, cause: e.0 }))?;
+        for gi in 0..ng {
+            let si = sys.s_index(gi);
+            let gs = &mut series[gi];
+            gs.stroke_m.push(y[si]);
+            gs.angle_deg.push(y[si + 1].to_degrees());
+            gs.strut_force_n.push(probe.strut_n[gi]);
+            gs.attach_force_z_n.push(probe.attach_n[gi][2]);
+            gs.tyre_fz_n.push(probe.tyre_fz_n[gi]);
+            gs.tyre_fx_n.push(probe.tyre_fx_n[gi]);
+            gs.wheel_speed_rad_s.push(y[sys.gears[gi].tyre_at]);
+        }
+        for (k, st) in stations.iter_mut().enumerate() {
+            for c in 0..3 {
+                st.1[c].push(probe.station_accel[k][c]);
+            }
+        }
+        peak_strain = peak_strain.max(sys.elastic_energy(y).0 - strain0);
+    }
+    let all_finite = series.iter().all(|g| {
+        g.strut_force_n
+            .iter()
+            .chain(&g.stroke_m)
+            .all(|v| v.is_finite())
+    }) && stations
+        .iter()
+        .all(|s| s.1.iter().flatten().all(|v| v.is_finite()));
+    if !all_finite {
+        return Err(SimError::Integration(super::IntegratorError {
+            t: t_end,
+            cause: "non-finite output".into(),
+        }));
+    }
+    let energy = budget(p, &sys, &y_end, peak_strain);
+    let mut gears = Vec::new();
+    for (gi, gs) in series.iter().enumerate() {
+        let g = &sys.gears[gi].gear;
+        let peak_force = gs
+            .attach_force_z_n
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let peak_strut = gs
+            .strut_force_n
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let (imax, max_stroke) =
+            gs.stroke_m
+                .iter()
+                .copied()
+                .enumerate()
+                .fold(
+                    (0, f64::NEG_INFINITY),
+                    |b, (i, v)| if v > b.1 { (i, v) } else { b },
+                );
+        let eff = stroke_efficiency(
+            &gs.stroke_m[..=imax],
+            &gs.strut_force_n[..=imax],
+            peak_strut,
+        );
+        let max_angle = gs.angle_deg.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let topped_out = max_stroke > 0.01 && gs.stroke_m[imax..].iter().any(|s| *s < 0.0);
+        gears.push(GearMetrics {
+            name: g.name.clone(),
+            main: g.main,
+            peak_force_n: peak_force,
+            peak_strut_force_n: peak_strut,
+            max_stroke_m: max_stroke,
+            stroke_efficiency: eff,
+            max_angle_deg: max_angle,
+            peak_torque_n_m: g.attachment_stiffness * max_angle.to_radians(),
+            strut_work_j: y_end[sys.quad_at + gi],
+            topped_out,
+        });
+    }
+    let mut warnings = p.warnings.clone();
+    for g in &gears {
+        if g.topped_out {
+            warnings.push(format!(
+                "the strut of gear `{}` topped out (extended back onto its stop)",
+                g.name
+            ));
+        }
+    }
+    let mains: Vec<&GearMetrics> = gears.iter().filter(|g| g.main).collect();
+    let peak_force_n = mains.iter().map(|g| g.peak_force_n).sum();
+    let stroke_efficiency = if mains.is_empty() {
+        f64::NAN
+    } else {
+        mains.iter().map(|g| g.stroke_efficiency).sum::<f64>() / mains.len() as f64
+    };
+    let max_stroke_m = gears
+        .iter()
+        .map(|g| g.max_stroke_m)
+        .fold(f64::NEG_INFINITY, f64::max);
+    Ok(SimResult {
+        fs_hz: p.sample_hz,
+        time_s: times,
+        gears,
+        gear_series: series,
+        stations,
+        energy,
+        info,
+        warnings,
+        peak_force_n,
+        max_stroke_m,
+        stroke_efficiency,
+    })
+}
+
+/// Eq. 3.35: η_s = ∫₀^{s_max} F ds / (s_max F_max), trapezoidal over the samples.
+pub fn stroke_efficiency(stroke_m: &[f64], force_n: &[f64], f_max: f64) -> f64 {
+    let s_max = stroke_m.iter().copied().fold(0.0, f64::max);
+    if s_max <= 0.0 || f_max <= 0.0 {
+        return 0.0;
+    }
+    let mut w = 0.0;
+    for i in 1..stroke_m.len() {
+        let (s0, s1) = (stroke_m[i - 1].max(0.0), stroke_m[i].max(0.0));
+        w += 0.5 * (force_n[i - 1] + force_n[i]) * (s1 - s0);
+    }
+    w / (s_max * f_max)
+}
+
+fn budget(
+    p: &Prepared,
+    sys: &super::system::Aircraft,
+    y: &[f64],
+    peak_strain: f64,
+) -> EnergyBudget {
+    let ng = sys.gears.len();
+    let q = sys.quad_at;
+    let total = sys.total_mass_kg();
+    let ke0 = sys.kinetic_energy(&p.y0);
+    let ke1 = sys.kinetic_energy(y);
+    let (s0, a0) = sys.elastic_energy(&p.y0);
+    let (s1, a1) = sys.elastic_energy(y);
+    let wgl = sys.gravity_lift_work(&p.y0, y);
+    let strut: f64 = (0..ng).map(|g| y[q + g]).sum();
+    let tyre: f64 = (0..ng).map(|g| y[q + ng + g]).sum();
+    let diss = y[q + 2 * ng];
+    let sink = 0.5 * total * p.case.sink_m_s.powi(2);
+    let residual = ke0 + wgl - (ke1 + strut + tyre + (a1 - a0) + (s1 - s0) + diss);
+    let _ = G;
+    EnergyBudget {
+        sink_j: sink,
+        kinetic_initial_j: ke0,
+        kinetic_final_j: ke1,
+        gravity_lift_work_j: wgl,
+        strut_work_j: strut,
+        tyre_work_j: tyre,
+        attachment_energy_j: a1 - a0,
+        strain_energy_j: s1 - s0,
+        structural_dissipation_j: diss,
+        peak_strain_energy_j: peak_strain,
+        residual_j: residual,
+        relative_residual: residual.abs() / sink.max(f64::MIN_POSITIVE),
+    }
+}

@@ -1,0 +1,289 @@
+//! A study → the assembled system and its initial state: the aircraft in
+//! steady descent with lift equal to weight, the lowest tyre just touching
+//! the road at t = 0, the gears extended in static equilibrium on their
+//! extension stops and attachment springs, the wings in their static shape
+//! under the gear weight, wheels not spinning (Table 3.18).
+
+use std::collections::BTreeMap;
+
+use super::basis::aircraft_basis;
+use super::integrator::{IntegratorParams, OdeSystem};
+use super::system::{rotation, Aircraft, GearSlot, StationSlot, G};
+use super::{SimError, SimOptions};
+use crate::model::{Flexibility, ItemDef, ItemId, LandingDef, Model, RoadDef};
+use crate::tyre::TyreOptions;
+
+/// Everything a run needs.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    pub aircraft: Aircraft,
+    pub y0: Vec<f64>,
+    pub duration_s: f64,
+    pub params: IntegratorParams,
+    pub sample_hz: f64,
+    pub warnings: Vec<String>,
+    pub case: LandingDef,
+    pub case_name: String,
+    pub flexibility: Flexibility,
+    pub cutoff_hz: f64,
+}
+
+/// Builds the system of a study.
+pub fn prepare(model: &Model, study: ItemId, o: &SimOptions) -> Result<Prepared, SimError> {
+    let setup = |m: String| SimError::Setup(m);
+    let item = model.item(study);
+    let ItemDef::Study(sd) = &item.def else {
+        return Err(setup(format!("`{}` is not a study", item.name)));
+    };
+    let case_id = match &o.case {
+        Some(name) => model
+            .find(name)
+            .ok_or_else(|| setup(format!("no landing case named `{name}`")))?,
+        None => sd.case,
+    };
+    let ItemDef::Landing(case) = &model.item(case_id).def else {
+        return Err(setup(format!(
+            "`{}` is not a landing case",
+            model.item(case_id).name
+        )));
+    };
+    let flexibility = o.flexibility.unwrap_or(sd.flexibility);
+    let cutoff_hz = o.cutoff_hz.or(sd.cutoff_hz).unwrap_or(100.0);
+    let tol = o.tolerance.or(sd.tolerance).unwrap_or(1e-3);
+    let duration_s = o.duration_s.or(sd.duration_s).unwrap_or(0.7);
+    let sample_hz = o.sample_hz.unwrap_or(1000.0);
+    if !(tol > 0.0 && tol < 1.0) {
+        return Err(setup(format!("tolerance {tol} is not between 0 and 1")));
+    }
+    if !(duration_s > 0.0 && duration_s.is_finite()) {
+        return Err(setup(format!("duration {duration_s} s is not positive")));
+    }
+    if !(sample_hz >= 1000.0 && sample_hz.is_finite()) {
+        return Err(setup(format!(
+            "sample rate {sample_hz} Hz is below 1000 Hz"
+        )));
+    }
+    if !(cutoff_hz >= 0.0) {
+        return Err(setup(format!("cut-off {cutoff_hz} Hz is negative")));
+    }
+    let ac_id = sd.aircraft.aircraft;
+    let ItemDef::Aircraft(ac) = &model.item(ac_id).def else {
+        return Err(setup(format!(
+            "`{}` is not an aircraft",
+            model.item(ac_id).name
+        )));
+    };
+    let (basis, mut warnings) = aircraft_basis(model, ac_id, cutoff_hz, flexibility)?;
+    let overrides: BTreeMap<ItemId, &crate::model::Net> = sd
+        .aircraft
+        .overrides
+        .iter()
+        .map(|ov| (ov.gear, &ov.strut))
+        .collect();
+    let mut slots = Vec::new();
+    for gid in &ac.gears {
+        let gi = model.item(*gid);
+        let ItemDef::Gear(gd) = &gi.def else {
+            return Err(setup(format!("`{}` is not a gear", gi.name)));
+        };
+        let net = overrides.get(gid).copied().unwrap_or(&gd.strut);
+        for gear in
+            crate::gear::gears(model, &gi.name, gd, net).map_err(|e| setup(e.to_string()))?
+        {
+            let pt = basis.point(&gear.name);
+            let shape = basis
+                .modes
+                .iter()
+                .map(|m| {
+                    let s = pt.map_or([0.0; 6], |i| m.shape[i]);
+                    ([s[0], s[1], s[2]], [s[3], s[4], s[5]])
+                })
+                .collect();
+            let rho0 = sub(gear.attach_m, basis.cg_m);
+            slots.push(GearSlot {
+                gear,
+                rho0,
+                shape,
+                net_at: 0,
+                tyre_at: 0,
+            });
+        }
+    }
+    let stations = match &model.item(ac.airframe).def {
+        ItemDef::Airframe(af) => af
+            .stations
+            .iter()
+            .map(|st| {
+                let pt = basis.point(&st.name);
+                StationSlot {
+                    name: st.name.clone(),
+                    rho0: sub(st.at_m, basis.cg_m),
+                    shape: basis
+                        .modes
+                        .iter()
+                        .map(|m| {
+                            let s = pt.map_or([0.0; 6], |i| m.shape[i]);
+                            [s[0], s[1], s[2]]
+                        })
+                        .collect(),
+                }
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
+    let (road_z, road_mu) = match ac.road.map(|r| &model.item(r).def) {
+        Some(ItemDef::Road(RoadDef::Flat { z_m, mu })) => (*z_m, *mu),
+        Some(ItemDef::Road(RoadDef::File { data, .. })) => {
+            let zs: Vec<f64> = data.nodes.iter().map(|n| n[2] + data.offset_m[2]).collect();
+            let z = zs.iter().sum::<f64>() / zs.len().max(1) as f64;
+            if zs.iter().any(|v| (v - z).abs() > 1e-6) {
+                warnings.push(
+                    "the road file is not flat; lgnc simulates a flat road at its mean height"
+                        .into(),
+                );
+            }
+            (z, data.elements.first().map_or(1.0, |e| e.1))
+        }
+        _ => (0.0, 1.0),
+    };
+    let modes: Vec<(f64, f64)> = basis
+        .modes
+        .iter()
+        .map(|m| (2.0 * std::f64::consts::PI * m.frequency_hz, m.damping))
+        .collect();
+    let tyre_options = TyreOptions {
+        road_mu,
+        ..Default::default()
+    };
+    let mut a = Aircraft::new(
+        basis.mass_kg,
+        basis.inertia,
+        modes,
+        slots,
+        stations,
+        road_z,
+        tyre_options,
+    );
+    let total = a.total_mass_kg();
+    if (total - case.mass_kg).abs() > 0.01 * case.mass_kg {
+        warnings.push(format!(
+            "the airframe and gears weigh {total:.0} kg but the landing case gives {:.0} kg; lgnc simulates {total:.0} kg",
+            case.mass_kg
+        ));
+    }
+    a.lift_n = total * G;
+    let mut y = vec![0.0; a.n];
+    y[2] = 1000.0;
+    y[3] = -case.roll_rad;
+    y[4] = case.pitch_rad;
+    y[5] = -case.yaw_rad;
+    let nq = a.nq;
+    y[nq] = -case.forward_m_s;
+    y[nq + 1] = case.lateral_m_s;
+    y[nq + 2] = -case.sink_m_s;
+    static_equilibrium(&mut a, &mut y)?;
+    // The lowest tyre just touches the road.
+    let mut gaps = Vec::new();
+    a.tyre_gaps(&y, &mut gaps);
+    let low = gaps.iter().copied().fold(f64::INFINITY, f64::min);
+    y[2] -= low;
+    for g in &a.gears {
+        for t in 0..g.gear.tyres.len() {
+            y[g.tyre_at + 2 * t + 1] = if case.forward_m_s > 0.0 { -1.0 } else { 0.0 };
+        }
+    }
+    let params = IntegratorParams {
+        rtol: tol,
+        atol: tol,
+        h_max: 0.01,
+        ..Default::default()
+    };
+    Ok(Prepared {
+        aircraft: a,
+        y0: y,
+        duration_s,
+        params,
+        sample_hz,
+        warnings,
+        case: case.clone(),
+        case_name: model.item(case_id).name.clone(),
+        flexibility,
+        cutoff_hz,
+    })
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// Puts the lift at the CG and solves the modal, stroke and gear-angle
+/// coordinates for zero acceleration (Newton, finite-difference Jacobian).
+fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), SimError> {
+    let nq = a.nq;
+    let rows: Vec<usize> = (6..nq).collect();
+    let k = rows.len();
+    let mut dy = vec![0.0; a.n];
+    let mut residual = |a: &mut Aircraft, y: &[f64], out: &mut [f64]| -> Result<(), SimError> {
+        set_lift_point(a, y);
+        a.eval(y, &mut dy, None).map_err(|e| {
+            SimError::Setup(format!("no static equilibrium before touchdown: {}", e.0))
+        })?;
+        for (o, r) in out.iter_mut().zip(&rows) {
+            *o = dy[nq + r];
+        }
+        Ok(())
+    };
+    let mut r0 = vec![0.0; k];
+    let mut r1 = vec![0.0; k];
+    let mut jac = vec![0.0; k * k];
+    let mut piv = vec![0; k];
+    for _ in 0..40 {
+        residual(a, y, &mut r0)?;
+        let norm = r0.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if norm < 1e-10 {
+            break;
+        }
+        for j in 0..k {
+            let i = 6 + j;
+            let h = 1e-7 * y[i].abs().max(1e-3);
+            let keep = y[i];
+            y[i] += h;
+            residual(a, y, &mut r1)?;
+            y[i] = keep;
+            for r in 0..k {
+                jac[r * k + j] = (r1[r] - r0[r]) / h;
+            }
+        }
+        if !super::integrator::lu(&mut jac, k, &mut piv) {
+            return Err(SimError::Setup(
+                "the static equilibrium before touchdown is singular".into(),
+            ));
+        }
+        let mut dx: Vec<f64> = r0.iter().map(|v| -v).collect();
+        super::integrator::lu_solve(&jac, k, &piv, &mut dx);
+        for j in 0..k {
+            y[6 + j] += dx[j];
+        }
+    }
+    set_lift_point(a, y);
+    let _ = a.dim();
+    Ok(())
+}
+
+/// The lift acts at the CG of airframe and gears (body frame, from the airframe CG).
+fn set_lift_point(a: &mut Aircraft, y: &[f64]) {
+    let r = rotation([y[3], y[4], y[5]]);
+    let mut m = [0.0; 3];
+    for (gi, g) in a.gears.iter().enumerate() {
+        for (pi, p) in g.gear.points.iter().enumerate() {
+            let pk = a.point(y, &r, gi, pi);
+            let rel = [pk.pos[0] - y[0], pk.pos[1] - y[1], pk.pos[2] - y[2]];
+            let b = super::system::mul_t(&r, rel);
+            for i in 0..3 {
+                m[i] += p.mass_kg * b[i];
+            }
+        }
+    }
+    let total = a.total_mass_kg();
+    a.lift_at = [m[0] / total, m[1] / total, m[2] / total];
+}

@@ -1,0 +1,609 @@
+//! Equations of motion: a 6-DOF rigid airframe with large rotations and
+//! mean-axis flexible modes, and per gear a stroke s and a fore-aft angle β
+//! carrying point masses, a strut with internal states, and tyres with
+//! wheel spin and slip lag.
+//!
+//! Generalised speeds u = (V inertial, ω body, η̇, ṡ and β̇ per gear). Gear
+//! point masses enter by Kane's method: v_P = J_P u, so M = M_airframe +
+//! Σ m_P J_Pᵀ J_P (+ b∞ on each stroke) and M u̇ = Q − Σ m_P J_Pᵀ (J̇_P u).
+//! The airframe in mean axes: m V̇ = F, I ω̇ + ω × I ω = M_cg, η̈ + 2ζω η̇ +
+//! ω² η = Q_η. Lift equals the total weight, acts at the aircraft's CG
+//! (a body-fixed point) and does not load the modes: modal coordinates are
+//! measured from the 1-g flight shape, as gravity on the airframe (uniform,
+//! mean axes) excites no mode either.
+
+use crate::gear::Gear;
+use crate::tyre::{self, Contact, TyreOptions};
+
+use super::integrator::{lu, lu_solve, OdeSystem, RhsError};
+
+/// Standard gravity used by the thesis (m/s²).
+pub const G: f64 = 9.81;
+
+/// Per-gear modal data: translation and rotation of each mode at the attachment.
+#[derive(Debug, Clone)]
+pub struct GearSlot {
+    pub gear: Gear,
+    /// Attachment relative to the airframe CG, aircraft axes (m).
+    pub rho0: [f64; 3],
+    /// Per mode: (translation, rotation) at the attachment.
+    pub shape: Vec<([f64; 3], [f64; 3])>,
+    /// Offset of the first network state in y.
+    pub net_at: usize,
+    /// Offset of the first tyre's (spin, slip) in y.
+    pub tyre_at: usize,
+}
+
+/// A station whose acceleration is reported.
+#[derive(Debug, Clone)]
+pub struct StationSlot {
+    pub name: String,
+    pub rho0: [f64; 3],
+    pub shape: Vec<[f64; 3]>,
+}
+
+/// The assembled system.
+#[derive(Debug, Clone)]
+pub struct Aircraft {
+    pub mass_kg: f64,
+    pub inertia: [[f64; 3]; 3],
+    /// (ω_n rad/s, ζ) per mode.
+    pub modes: Vec<(f64, f64)>,
+    pub gears: Vec<GearSlot>,
+    pub stations: Vec<StationSlot>,
+    /// Lift (N, up) and its body-fixed point relative to the airframe CG.
+    pub lift_n: f64,
+    pub lift_at: [f64; 3],
+    pub road_z_m: f64,
+    pub tyre_options: TyreOptions,
+    /// Generalised coordinates (= speeds) count.
+    pub nq: usize,
+    pub n_tyres: usize,
+    pub quad_at: usize,
+    pub n: usize,
+    scratch: Scratch,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    m: Vec<f64>,
+    f: Vec<f64>,
+    piv: Vec<usize>,
+    idx: Vec<usize>,
+    jac: Vec<[f64; 3]>,
+}
+
+/// What the right-hand side saw at one state (for output).
+#[derive(Debug, Clone, Default)]
+pub struct Probe {
+    /// Per gear: total strut force including b∞ s̈ (N).
+    pub strut_n: Vec<f64>,
+    /// Per gear: force of the gear on the airframe, inertial (N).
+    pub attach_n: Vec<[f64; 3]>,
+    /// Per gear: summed tyre vertical and longitudinal forces (N).
+    pub tyre_fz_n: Vec<f64>,
+    pub tyre_fx_n: Vec<f64>,
+    /// Per tyre: vertical force (N), spin (rad/s).
+    pub tyre_each_fz_n: Vec<f64>,
+    pub spin_rad_s: Vec<f64>,
+    /// Per station: kinematic acceleration in aircraft axes (m/s²).
+    pub station_accel: Vec<[f64; 3]>,
+    /// Per gear: stop force (N).
+    pub stop_n: Vec<f64>,
+}
+
+pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+fn scale(a: [f64; 3], k: f64) -> [f64; 3] {
+    [a[0] * k, a[1] * k, a[2] * k]
+}
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Body-to-inertial rotation R = Rz(a3) Ry(a2) Rx(a1).
+pub fn rotation(e: [f64; 3]) -> [[f64; 3]; 3] {
+    let (s1, c1) = e[0].sin_cos();
+    let (s2, c2) = e[1].sin_cos();
+    let (s3, c3) = e[2].sin_cos();
+    [
+        [c3 * c2, c3 * s2 * s1 - s3 * c1, c3 * s2 * c1 + s3 * s1],
+        [s3 * c2, s3 * s2 * s1 + c3 * c1, s3 * s2 * c1 - c3 * s1],
+        [-s2, c2 * s1, c2 * c1],
+    ]
+}
+pub(crate) fn mul(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [dot(r[0], v), dot(r[1], v), dot(r[2], v)]
+}
+pub(crate) fn mul_t(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [
+        r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
+        r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
+        r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2],
+    ]
+}
+
+/// Kinematics of one gear point.
+pub(crate) struct PointKin {
+    /// Inertial position and velocity.
+    pub pos: [f64; 3],
+    pub vel: [f64; 3],
+    /// J̇ u (inertial).
+    pub bias: [f64; 3],
+}
+
+impl Aircraft {
+    /// Assembles the system; offsets of tyre and network states follow the
+    /// generalised speeds.
+    pub fn new(
+        mass_kg: f64,
+        inertia: [[f64; 3]; 3],
+        modes: Vec<(f64, f64)>,
+        mut gears: Vec<GearSlot>,
+        stations: Vec<StationSlot>,
+        road_z_m: f64,
+        tyre_options: TyreOptions,
+    ) -> Aircraft {
+        let nq = 6 + modes.len() + 2 * gears.len();
+        let mut at = 2 * nq;
+        let mut n_tyres = 0;
+        for g in &mut gears {
+            g.tyre_at = at;
+            at += 2 * g.gear.tyres.len();
+            n_tyres += g.gear.tyres.len();
+        }
+        for g in &mut gears {
+            g.net_at = at;
+            at += g.gear.strut.order();
+        }
+        let quad_at = at;
+        let n = quad_at + 2 * gears.len() + 1;
+        Aircraft {
+            mass_kg,
+            inertia,
+            modes,
+            gears,
+            stations,
+            lift_n: 0.0,
+            lift_at: [0.0; 3],
+            road_z_m,
+            tyre_options,
+            nq,
+            n_tyres,
+            quad_at,
+            n,
+            scratch: Scratch::default(),
+        }
+    }
+
+    /// Index of gear `g`'s stroke among the generalised coordinates.
+    pub fn s_index(&self, g: usize) -> usize {
+        6 + self.modes.len() + 2 * g
+    }
+
+    /// Total mass including the gears (kg).
+    pub fn total_mass_kg(&self) -> f64 {
+        self.mass_kg
+            + self
+                .gears
+                .iter()
+                .flat_map(|g| g.gear.points.iter().map(|p| p.mass_kg))
+                .sum::<f64>()
+    }
+
+    /// Body-frame position of a gear point relative to the airframe CG,
+    /// its body-frame velocity part and the columns of its partial velocities.
+    fn point_body(
+        &self,
+        y: &[f64],
+        gi: usize,
+        pi: usize,
+    ) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
+        let m = self.modes.len();
+        let slot = &self.gears[gi];
+        let p = &slot.gear.points[pi];
+        let si = self.s_index(gi);
+        let (s, beta) = (y[si], y[si + 1]);
+        let (sd, bd) = (y[self.nq + si], y[self.nq + si + 1]);
+        let [d, ds, db, acc] = p.kinematics(s, beta, sd, bd);
+        let mut rho = slot.rho0;
+        let mut rot = [0.0; 3];
+        let mut rho_dot = add(scale(ds, sd), scale(db, bd));
+        let mut rot_dot = [0.0; 3];
+        for (k, (t, r)) in slot.shape.iter().enumerate() {
+            let (e, ed) = (y[6 + k], y[self.nq + 6 + k]);
+            rho = add(rho, scale(*t, e));
+            rot = add(rot, scale(*r, e));
+            rho_dot = add(rho_dot, scale(*t, ed));
+            rot_dot = add(rot_dot, scale(*r, ed));
+        }
+        let _ = m;
+        rho = add(rho, add(d, cross(rot, d)));
+        rho_dot = add(rho_dot, cross(rot_dot, d));
+        (rho, rho_dot, d, ds, db, acc)
+    }
+
+    /// Kinematics of a gear point (inertial).
+    pub(crate) fn point(&self, y: &[f64], r: &[[f64; 3]; 3], gi: usize, pi: usize) -> PointKin {
+        let (rho, rho_dot, _, _, _, acc) = self.point_body(y, gi, pi);
+        let w = [y[self.nq + 3], y[self.nq + 4], y[self.nq + 5]];
+        let v = [y[self.nq], y[self.nq + 1], y[self.nq + 2]];
+        let wb = add(cross(w, rho), rho_dot);
+        let bias_b = add(
+            add(cross(w, cross(w, rho)), scale(cross(w, rho_dot), 2.0)),
+            acc,
+        );
+        PointKin {
+            pos: add([y[0], y[1], y[2]], mul(r, rho)),
+            vel: add(v, mul(r, wb)),
+            bias: mul(r, bias_b),
+        }
+    }
+
+    /// Kinetic energy of everything (J), wheels included.
+    pub fn kinetic_energy(&self, y: &[f64]) -> f64 {
+        let nq = self.nq;
+        let r = rotation([y[3], y[4], y[5]]);
+        let v = [y[nq], y[nq + 1], y[nq + 2]];
+        let w = [y[nq + 3], y[nq + 4], y[nq + 5]];
+        let mut ke = 0.5 * self.mass_kg * dot(v, v) + 0.5 * dot(w, mul(&self.inertia, w));
+        for k in 0..self.modes.len() {
+            ke += 0.5 * y[nq + 6 + k].powi(2);
+        }
+        for (gi, g) in self.gears.iter().enumerate() {
+            for (pi, p) in g.gear.points.iter().enumerate() {
+                let pk = self.point(y, &r, gi, pi);
+                ke += 0.5 * p.mass_kg * dot(pk.vel, pk.vel);
+            }
+            for t in 0..g.gear.tyres.len() {
+                ke += 0.5 * g.gear.wheel_inertia_kg_m2 * y[g.tyre_at + 2 * t].powi(2);
+            }
+        }
+        ke
+    }
+
+    /// Elastic energy of the modes and attachment springs (J).
+    pub fn elastic_energy(&self, y: &[f64]) -> (f64, f64) {
+        let strain = self
+            .modes
+            .iter()
+            .enumerate()
+            .map(|(k, (w, _))| 0.5 * w * w * y[6 + k].powi(2))
+            .sum();
+        let att = self
+            .gears
+            .iter()
+            .enumerate()
+            .map(|(gi, g)| 0.5 * g.gear.attachment_stiffness * y[self.s_index(gi) + 1].powi(2))
+            .sum();
+        (strain, att)
+    }
+
+    /// Work of gravity and lift since the reference state `y0` (J).
+    pub fn gravity_lift_work(&self, y0: &[f64], y: &[f64]) -> f64 {
+        let h = |y: &[f64]| {
+            let r = rotation([y[3], y[4], y[5]]);
+            let zl = y[2] + mul(&r, self.lift_at)[2];
+            let mut w = self.lift_n * zl - self.mass_kg * G * y[2];
+            for (gi, g) in self.gears.iter().enumerate() {
+                for (pi, p) in g.gear.points.iter().enumerate() {
+                    w -= p.mass_kg * G * self.point(y, &r, gi, pi).pos[2];
+                }
+            }
+            w
+        };
+        h(y) - h(y0)
+    }
+
+    /// Wheel-centre heights minus unloaded radius (penetration is its negative), per tyre.
+    pub fn tyre_gaps(&self, y: &[f64], out: &mut Vec<f64>) {
+        let r = rotation([y[3], y[4], y[5]]);
+        for (gi, g) in self.gears.iter().enumerate() {
+            for t in &g.gear.tyres {
+                let pk = self.point(y, &r, gi, t.point);
+                out.push(pk.pos[2] - self.road_z_m - t.tyre.unloaded_radius_m);
+            }
+        }
+    }
+
+    /// The right-hand side; with `probe`, also the output quantities.
+    pub fn eval(
+        &mut self,
+        y: &[f64],
+        dy: &mut [f64],
+        mut probe: Option<&mut Probe>,
+    ) -> Result<(), RhsError> {
+        let nq = self.nq;
+        let nm = self.modes.len();
+        let e = [y[3], y[4], y[5]];
+        let r = rotation(e);
+        let v = [y[nq], y[nq + 1], y[nq + 2]];
+        let w = [y[nq + 3], y[nq + 4], y[nq + 5]];
+        let mut sc = std::mem::take(&mut self.scratch);
+        sc.m.clear();
+        sc.m.resize(nq * nq, 0.0);
+        sc.f.clear();
+        sc.f.resize(nq, 0.0);
+        sc.piv.resize(nq, 0);
+        let (mm, f) = (&mut sc.m, &mut sc.f);
+        for i in 0..3 {
+            mm[i * nq + i] = self.mass_kg;
+            for j in 0..3 {
+                mm[(3 + i) * nq + 3 + j] = self.inertia[i][j];
+            }
+        }
+        // Airframe: lift at a body-fixed point, gravity at the CG, gyroscopic term.
+        f[2] = self.lift_n - self.mass_kg * G;
+        let iw = mul(&self.inertia, w);
+        let gyro = cross(w, iw);
+        let lift_b = mul_t(&r, [0.0, 0.0, self.lift_n]);
+        let lm = cross(self.lift_at, lift_b);
+        for i in 0..3 {
+            f[3 + i] = lm[i] - gyro[i];
+        }
+        let mut d_struct = 0.0;
+        for (k, (wn, z)) in self.modes.iter().enumerate() {
+            let i = 6 + k;
+            mm[i * nq + i] = 1.0;
+            let (q, qd) = (y[i], y[nq + i]);
+            f[i] = -2.0 * z * wn * qd - wn * wn * q;
+            d_struct += 2.0 * z * wn * qd * qd;
+        }
+        // Forward direction on the road: the horizontal projection of the nose direction.
+        let nose = mul(&r, [-1.0, 0.0, 0.0]);
+        let hn = (nose[0] * nose[0] + nose[1] * nose[1]).sqrt().max(1e-12);
+        let fwd = [nose[0] / hn, nose[1] / hn, 0.0];
+        if let Some(p) = probe.as_deref_mut() {
+            *p = Probe::default();
+        }
+        let mut strut_nonacc = vec![0.0; self.gears.len()];
+        let mut tyre_power = vec![0.0; self.gears.len()];
+        let mut tyre_fz = vec![0.0; self.gears.len()];
+        let mut tyre_fx = vec![0.0; self.gears.len()];
+        let mut ext_forces: Vec<Vec<[f64; 3]>> = Vec::with_capacity(self.gears.len());
+        for gi in 0..self.gears.len() {
+            let si = self.s_index(gi);
+            let slot = &self.gears[gi];
+            let g = &slot.gear;
+            let (s, beta, sd) = (y[si], y[si + 1], y[nq + si]);
+            // Strut.
+            let no = g.strut.order();
+            let sf = g
+                .strut
+                .force(
+                    s,
+                    sd,
+                    &y[slot.net_at..slot.net_at + no],
+                    &mut dy[slot.net_at..slot.net_at + no],
+                )
+                .map_err(|b| {
+                    RhsError(format!(
+                        "the strut of gear `{}` bottoms (stroke {:.4} m of {:.4} m)",
+                        g.name, b.stroke_m, g.strut.stroke_m
+                    ))
+                })?;
+            strut_nonacc[gi] = sf.force_n;
+            f[si] -= sf.force_n;
+            f[si + 1] -= g.attachment_stiffness * beta;
+            mm[si * nq + si] += g.strut.binf;
+            if let Some(p) = probe.as_deref_mut() {
+                p.stop_n.push(sf.stop_n);
+            }
+            // Point masses: Kane's partial velocities.
+            let mut forces = Vec::with_capacity(g.points.len());
+            for (pi, pt) in g.points.iter().enumerate() {
+                let (rho, _rd, d, ds, db, _) = self.point_body(y, gi, pi);
+                let pk = self.point(y, &r, gi, pi);
+                let mut force = [0.0, 0.0, -pt.mass_kg * G];
+                if let Some(ti) = g.tyres.iter().position(|t| t.point == pi) {
+                    let tyre = &g.tyres[ti];
+                    let at = slot.tyre_at + 2 * ti;
+                    let vx = dot(pk.vel, fwd);
+                    let c = Contact {
+                        height_m: pk.pos[2] - self.road_z_m,
+                        height_rate_m_s: pk.vel[2],
+                        forward_m_s: vx,
+                        spin_rad_s: y[at],
+                        slip: y[at + 1],
+                    };
+                    let tf = tyre::forces(&tyre.tyre, &self.tyre_options, &c);
+                    dy[at] =
+                        (-tf.fx_n * tf.rolling_radius_m - tf.rr_moment_n_m) / g.wheel_inertia_kg_m2;
+                    dy[at + 1] = tf.slip_rate;
+                    force = add(force, add(scale(fwd, tf.fx_n), [0.0, 0.0, tf.fz_n]));
+                    tyre_power[gi] += -tf.fz_n * pk.vel[2]
+                        - tf.fx_n * (vx - c.spin_rad_s * tf.rolling_radius_m)
+                        + tf.rr_moment_n_m * c.spin_rad_s;
+                    tyre_fz[gi] += tf.fz_n;
+                    tyre_fx[gi] += tf.fx_n;
+                    if let Some(p) = probe.as_deref_mut() {
+                        p.tyre_each_fz_n.push(tf.fz_n);
+                        p.spin_rad_s.push(c.spin_rad_s);
+                    }
+                }
+                forces.push(force);
+                // Columns of J_P (inertial) on the index set.
+                sc.idx.clear();
+                sc.jac.clear();
+                for k in 0..3 {
+                    let mut c = [0.0; 3];
+                    c[k] = 1.0;
+                    sc.idx.push(k);
+                    sc.jac.push(c);
+                }
+                for k in 0..3 {
+                    let mut ek = [0.0; 3];
+                    ek[k] = 1.0;
+                    sc.idx.push(3 + k);
+                    sc.jac.push(mul(&r, cross(ek, rho)));
+                }
+                for (k, (t, rt)) in slot.shape.iter().enumerate() {
+                    sc.idx.push(6 + k);
+                    sc.jac.push(mul(&r, add(*t, cross(*rt, d))));
+                }
+                sc.idx.push(si);
+                sc.jac.push(mul(&r, ds));
+                sc.idx.push(si + 1);
+                sc.jac.push(mul(&r, db));
+                let rhs = add(force, scale(pk.bias, -pt.mass_kg));
+                for (a, ja) in sc.idx.iter().zip(&sc.jac) {
+                    f[*a] += dot(*ja, rhs);
+                    for (b, jb) in sc.idx.iter().zip(&sc.jac) {
+                        mm[a * nq + b] += pt.mass_kg * dot(*ja, *jb);
+                    }
+                }
+            }
+            ext_forces.push(forces);
+        }
+        let _ = nm;
+        if !lu(mm, nq, &mut sc.piv) {
+            self.scratch = sc;
+            return Err(RhsError("singular mass matrix".into()));
+        }
+        lu_solve(mm, nq, &sc.piv, f);
+        let ud = f.clone();
+        self.scratch = sc;
+        if !ud.iter().all(|x| x.is_finite()) {
+            return Err(RhsError("non-finite accelerations".into()));
+        }
+        // Coordinates.
+        dy[0..3].copy_from_slice(&v);
+        let (s1, c1) = e[0].sin_cos();
+        let c2 = e[1].cos();
+        if c2.abs() < 1e-6 {
+            return Err(RhsError("pitch reached ±90°".into()));
+        }
+        let t2 = e[1].tan();
+        dy[3] = w[0] + s1 * t2 * w[1] + c1 * t2 * w[2];
+        dy[4] = c1 * w[1] - s1 * w[2];
+        dy[5] = (s1 * w[1] + c1 * w[2]) / c2;
+        for i in 6..nq {
+            dy[i] = y[nq + i];
+        }
+        dy[nq..2 * nq].copy_from_slice(&ud);
+        // Quadratures: strut work, tyre work, structural dissipation.
+        let ng = self.gears.len();
+        for gi in 0..ng {
+            let si = self.s_index(gi);
+            let total = strut_nonacc[gi] + self.gears[gi].gear.strut.binf * ud[si];
+            dy[self.quad_at + gi] = total * y[nq + si];
+            dy[self.quad_at + ng + gi] = tyre_power[gi];
+            if let Some(p) = probe.as_deref_mut() {
+                p.strut_n.push(total);
+                p.tyre_fz_n.push(tyre_fz[gi]);
+                p.tyre_fx_n.push(tyre_fx[gi]);
+            }
+        }
+        dy[self.quad_at + 2 * ng] = d_struct;
+        if let Some(p) = probe {
+            // Attachment forces: external forces on the gear minus its inertia.
+            for (gi, g) in self.gears.iter().enumerate() {
+                let mut fa = [0.0; 3];
+                for (pi, pt) in g.gear.points.iter().enumerate() {
+                    let a = self.point_accel(y, &ud, &r, gi, pi);
+                    fa = add(fa, add(ext_forces[gi][pi], scale(a, -pt.mass_kg)));
+                }
+                p.attach_n.push(fa);
+            }
+            let vd = [ud[0], ud[1], ud[2]];
+            let wd = [ud[3], ud[4], ud[5]];
+            for st in &self.stations {
+                let mut rho = st.rho0;
+                let mut rd = [0.0; 3];
+                let mut rdd = [0.0; 3];
+                for (k, t) in st.shape.iter().enumerate() {
+                    rho = add(rho, scale(*t, y[6 + k]));
+                    rd = add(rd, scale(*t, y[nq + 6 + k]));
+                    rdd = add(rdd, scale(*t, ud[6 + k]));
+                }
+                let ab = add(
+                    add(cross(wd, rho), cross(w, cross(w, rho))),
+                    add(scale(cross(w, rd), 2.0), rdd),
+                );
+                let a = add(vd, mul(&r, ab));
+                p.station_accel.push(mul_t(&r, a));
+            }
+        }
+        Ok(())
+    }
+
+    /// Inertial acceleration of a gear point given u̇.
+    fn point_accel(
+        &self,
+        y: &[f64],
+        ud: &[f64],
+        r: &[[f64; 3]; 3],
+        gi: usize,
+        pi: usize,
+    ) -> [f64; 3] {
+        let (rho, _, d, ds, db, _) = self.point_body(y, gi, pi);
+        let slot = &self.gears[gi];
+        let si = self.s_index(gi);
+        let mut jb = cross([ud[3], ud[4], ud[5]], rho);
+        for (k, (t, rt)) in slot.shape.iter().enumerate() {
+            jb = add(jb, scale(add(*t, cross(*rt, d)), ud[6 + k]));
+        }
+        jb = add(jb, add(scale(ds, ud[si]), scale(db, ud[si + 1])));
+        let pk = self.point(y, r, gi, pi);
+        add(add([ud[0], ud[1], ud[2]], mul(r, jb)), pk.bias)
+    }
+}
+
+impl OdeSystem for Aircraft {
+    fn dim(&self) -> usize {
+        self.n
+    }
+    fn coupled(&self) -> usize {
+        self.quad_at
+    }
+    fn rhs(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        self.eval(y, dy, None)
+    }
+    fn events(&self, y: &[f64], g: &mut Vec<f64>) {
+        g.clear();
+        self.tyre_gaps(y, g);
+        for i in 0..self.gears.len() {
+            g.push(y[self.s_index(i)]);
+        }
+    }
+    fn scale(&self, i: usize) -> f64 {
+        // Typical magnitudes, so that one tolerance means the same relative
+        // accuracy for every kind of state (m, rad, m/s, rad/s, J, ...).
+        let (nq, nm) = (self.nq, self.modes.len());
+        let coord = |k: usize| match k {
+            0..=2 => 0.1,
+            3..=5 => 0.01,
+            k if k < 6 + nm => 0.01,
+            k => {
+                if (k - 6 - nm) % 2 == 0 {
+                    0.1
+                } else {
+                    0.01
+                }
+            }
+        };
+        if i < nq {
+            coord(i)
+        } else if i < 2 * nq {
+            10.0 * coord(i - nq)
+        } else if i < self.gears.first().map_or(self.quad_at, |g| g.net_at) {
+            if (i - 2 * nq) % 2 == 0 {
+                100.0
+            } else {
+                0.1
+            }
+        } else if i < self.quad_at {
+            0.1
+        } else {
+            1e3
+        }
+    }
+}
