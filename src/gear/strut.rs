@@ -1,6 +1,10 @@
 //! A strut network → its force as a function of stroke s (compression
 //! positive), stroke velocity v and internal states x.
 //!
+//! Struts without a gas spring get a second stiff stop at full stroke
+//! (bottoming, reported by the simulator); a gas spring's force grows
+//! without bound there, so reaching the full stroke is an error.
+//!
 //! Linear networks go through [`crate::lower::state_space`]: F = C x + d0 v
 //! + b∞ s̈ with ẋ = A x + B v; b∞ enters the mass matrix. Nonlinear
 //! (parallel) networks go through [`crate::lower::force_law`]; an inerter in
@@ -54,7 +58,7 @@ pub enum StrutError {
 pub struct StrutForce {
     /// Everything except the inerter term b∞ s̈ (N, compression positive).
     pub force_n: f64,
-    /// Of which the extension stop (N, ≤ 0).
+    /// Of which the extension (≤ 0) or bottoming (≥ 0) stop (N).
     pub stop_n: f64,
 }
 
@@ -120,7 +124,11 @@ impl Strut {
 
     /// The force without the inerter term, and ẋ into `dx`.
     pub fn force(&self, s: f64, v: f64, x: &[f64], dx: &mut [f64]) -> Result<StrutForce, Bottomed> {
-        if s >= self.stroke_m || !s.is_finite() {
+        let gas = self
+            .terms
+            .iter()
+            .any(|t| matches!(t, ForceTerm::GasSpring { .. }));
+        if !s.is_finite() || (gas && s >= self.stroke_m) {
             return Err(Bottomed { stroke_m: s });
         }
         let n = self.order();
@@ -150,6 +158,8 @@ impl Strut {
         }
         let stop = if s < 0.0 {
             (STOP_STIFFNESS_N_M * s + self.stop_damping * v).min(0.0)
+        } else if s > self.stroke_m {
+            (STOP_STIFFNESS_N_M * (s - self.stroke_m) + self.stop_damping * v).max(0.0)
         } else {
             0.0
         };

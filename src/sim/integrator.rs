@@ -324,7 +324,7 @@ pub fn integrate<S: OdeSystem>(
         // recomputed crossing falls a little inside it.
         if !onto_event {
             if let Some(te) = first_event(sys, &dense, &g_old, &g_new, &mut ytmp) {
-                if te - t > 1e-6 * h && te < t + h * (1.0 - 1e-6) {
+                if te - t > 1e-3 * h && te < t + h * (1.0 - 1e-6) {
                     h = te - t;
                     onto_event = true;
                     continue;

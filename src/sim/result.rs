@@ -56,6 +56,8 @@ pub struct GearMetrics {
     pub strut_work_j: f64,
     /// The strut extended back onto its stop after touchdown.
     pub topped_out: bool,
+    /// The strut reached its full stroke (a linear strut's bottoming stop).
+    pub bottomed: bool,
 }
 
 /// Time series of one gear, at the sample times.
@@ -197,10 +199,19 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
             peak_torque_n_m: g.attachment_stiffness * max_angle.to_radians(),
             strut_work_j: y_end[sys.quad_at + gi],
             topped_out,
+            bottomed: max_stroke >= g.strut.stroke_m,
         });
     }
     let mut warnings = p.warnings.clone();
     for g in &gears {
+        if g.bottomed {
+            warnings.push(format!(
+                "the strut of gear `{}` bottomed: its stroke reached {:.4} m of {:.4} m (the bottoming stop took the rest)",
+                g.name,
+                g.max_stroke_m,
+                sys.gears.iter().find(|s| s.gear.name == g.name).map_or(0.0, |s| s.gear.strut.stroke_m)
+            ));
+        }
         if g.topped_out {
             warnings.push(format!(
                 "the strut of gear `{}` topped out (extended back onto its stop)",

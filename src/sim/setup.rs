@@ -237,7 +237,12 @@ fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), SimError> {
     let mut r1 = vec![0.0; k];
     let mut jac = vec![0.0; k * k];
     let mut piv = vec![0; k];
-    for _ in 0..40 {
+    // Start inside the extension stops, so that the finite differences see
+    // their stiffness rather than the kink at s = 0.
+    for g in 0..a.gears.len() {
+        y[a.s_index(g)] = -1e-4;
+    }
+    for _ in 0..60 {
         residual(a, y, &mut r0)?;
         let norm = r0.iter().map(|v| v * v).sum::<f64>().sqrt();
         if norm < 1e-10 {
@@ -261,8 +266,11 @@ fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), SimError> {
         }
         let mut dx: Vec<f64> = r0.iter().map(|v| -v).collect();
         super::integrator::lu_solve(&jac, k, &piv, &mut dx);
+        // Damped: no coordinate moves more than 1 cm (or 10 mrad) at once.
+        let big = dx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let damp = if big > 0.01 { 0.01 / big } else { 1.0 };
         for j in 0..k {
-            y[6 + j] += dx[j];
+            y[6 + j] += damp * dx[j];
         }
     }
     set_lift_point(a, y);

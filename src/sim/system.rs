@@ -570,8 +570,10 @@ impl OdeSystem for Aircraft {
     fn events(&self, y: &[f64], g: &mut Vec<f64>) {
         g.clear();
         self.tyre_gaps(y, g);
-        for i in 0..self.gears.len() {
-            g.push(y[self.s_index(i)]);
+        for (i, slot) in self.gears.iter().enumerate() {
+            let s = y[self.s_index(i)];
+            g.push(s);
+            g.push(s - slot.gear.strut.stroke_m);
         }
     }
     fn scale(&self, i: usize) -> f64 {
