@@ -1,0 +1,332 @@
+//! Touchdown simulator: known answers (linear drop against its closed form,
+//! oleo drop against a fixed-step RK4), energy balance over full landings,
+//! tolerance convergence, every Table 6.2 layout, and the CLI.
+
+mod common;
+
+use lgnc::gear::Strut;
+use lgnc::model::ItemDef;
+use lgnc::sim::integrator::{integrate, IntegratorParams, OdeSystem, RhsError};
+use lgnc::sim::{prepare, run, SimError, SimOptions, SimResult};
+
+/// A mass m on a strut, lift equal to weight (no net gravity): m s̈ = −F.
+struct Drop {
+    m: f64,
+    strut: Strut,
+}
+
+impl OdeSystem for Drop {
+    fn dim(&self) -> usize {
+        2 + self.strut.order()
+    }
+    fn rhs(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        let f = self
+            .strut
+            .force(y[0], y[1], &y[2..], &mut dy[2..])
+            .map_err(|_| RhsError("bottomed".into()))?;
+        dy[0] = y[1];
+        dy[1] = -f.force_n / (self.m + self.strut.binf);
+        Ok(())
+    }
+}
+
+fn strut_of(src: &str, name: &str, stroke_m: f64, m: f64) -> Strut {
+    let c = lgnc::compile_text("drop.lgn", src.to_string(), None);
+    assert!(!c.has_errors(), "{:?}", c.diagnostics);
+    let id = c.model.find(name).expect("network");
+    let ItemDef::Network(n) = &c.model.item(id).def else {
+        panic!("not a network")
+    };
+    Strut::new(&c.model, &n.body, stroke_m, m).expect("simulable")
+}
+
+/// Samples s(t) at `times` from the dense output.
+fn sampled(sys: &mut Drop, y0: &[f64], times: &[f64], tol: f64) -> Vec<f64> {
+    let p = IntegratorParams {
+        rtol: tol,
+        atol: tol,
+        ..Default::default()
+    };
+    let t_end = *times.last().expect("times");
+    let mut out = Vec::new();
+    let mut buf = vec![0.0; y0.len()];
+    integrate(sys, 0.0, y0, t_end, &p, |d| {
+        while out.len() < times.len() && times[out.len()] <= d.t0 + d.h * (1.0 + 1e-12) {
+            d.at(times[out.len()], &mut buf);
+            out.push(buf[0]);
+        }
+    })
+    .expect("integrates");
+    out
+}
+
+#[test]
+fn linear_drop_matches_closed_form() {
+    // m s̈ + c ṡ + k s = 0, s(0) = 0, ṡ(0) = v0 (compression) — the strut is
+    // lowered through the network state space (the spring is a state).
+    let (m, k, c, v0) = (1000.0, 2.0e5, 4000.0, 3.0);
+    let strut = strut_of(
+        "network SD = spring(200000 N/m) || damper(4000 N*s/m);",
+        "SD",
+        10.0,
+        m,
+    );
+    let w = (k / m) as f64;
+    let w = w.sqrt();
+    let z = c / (2.0 * (k * m).sqrt());
+    let wd = w * (1.0 - z * z).sqrt();
+    let exact = |t: f64| v0 / wd * (-z * w * t).exp() * (wd * t).sin();
+    // Up to just before the mass returns to s = 0 (the extension stop).
+    let t_end = 0.95 * std::f64::consts::PI / wd;
+    let times: Vec<f64> = (1..=50).map(|i| t_end * i as f64 / 50.0).collect();
+    let mut sys = Drop { m, strut };
+    let mut y0 = vec![0.0; sys.dim()];
+    y0[1] = v0;
+    let s = sampled(&mut sys, &y0, &times, 1e-8);
+    let amp = v0 / wd;
+    let worst = times
+        .iter()
+        .zip(&s)
+        .map(|(t, s)| (s - exact(*t)).abs() / amp)
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-4, "relative error {worst:.3e}");
+}
+
+#[test]
+fn oleo_drop_matches_fine_rk4() {
+    // A quarter of the aircraft on the OP strut of Table 6.2 (std::struts::oleo).
+    let m = 14_000.0;
+    let strut = strut_of(
+        "use std::struts::oleo;\nnetwork OP = oleo(F0 = 10805 N, C0 = 25294 N*s^2/m^2);",
+        "OP",
+        0.5,
+        m,
+    );
+    let v0 = 3.05;
+    let t_end = 0.3;
+    let times: Vec<f64> = (1..=30).map(|i| t_end * i as f64 / 30.0).collect();
+    let mut sys = Drop {
+        m,
+        strut: strut.clone(),
+    };
+    let s = sampled(&mut sys, &[0.0, v0], &times, 1e-7);
+    // Independent reference: classic RK4 at 1 µs on the same force law.
+    let f = |y: [f64; 2]| -> [f64; 2] {
+        let mut none = [];
+        let force = strut.force(y[0], y[1], &[], &mut none).expect("inside");
+        [y[1], -force.force_n / m]
+    };
+    let dt = 1e-6;
+    let mut y = [0.0, v0];
+    let mut reference = Vec::new();
+    let mut t = 0.0;
+    for target in &times {
+        while t < target - 1e-12 {
+            let k1 = f(y);
+            let k2 = f([y[0] + 0.5 * dt * k1[0], y[1] + 0.5 * dt * k1[1]]);
+            let k3 = f([y[0] + 0.5 * dt * k2[0], y[1] + 0.5 * dt * k2[1]]);
+            let k4 = f([y[0] + dt * k3[0], y[1] + dt * k3[1]]);
+            for i in 0..2 {
+                y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            t += dt;
+        }
+        reference.push(y[0]);
+    }
+    let s_max = reference.iter().copied().fold(0.0, f64::max);
+    assert!(s_max > 0.1 && s_max < 0.5, "stroke {s_max}");
+    let worst = s
+        .iter()
+        .zip(&reference)
+        .map(|(a, b)| (a - b).abs() / s_max)
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-4, "relative error {worst:.3e}");
+}
+
+fn simulate(file: &str, study: &str, o: &SimOptions) -> Result<SimResult, SimError> {
+    let c = lgnc::compile_paths(&[file.into()]);
+    assert!(!c.has_errors(), "{file} does not compile");
+    let id = c.model.find(study).expect("study");
+    let p = prepare(&c.model, id, o)?;
+    run(&p)
+}
+
+fn with_tol(t: f64) -> SimOptions {
+    SimOptions {
+        tolerance: Some(t),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn energy_budget_closes_rigid_and_flexible() {
+    for (file, study) in [
+        ("tests/sim/rigid.lgn", "rigid_case4"),
+        ("tests/sim/flexible.lgn", "flex_case4"),
+    ] {
+        for tol in [1e-3, 1e-5] {
+            let r = simulate(file, study, &with_tol(tol)).expect("simulates");
+            let e = r.energy;
+            // Closure within the tolerance, relative to the sink energy.
+            assert!(e.relative_residual < 2.0 * tol, "{study} at {tol}: {e:?}");
+            assert!(e.strut_work_j > 0.3 * e.sink_j, "{study}: {e:?}");
+            if study == "flex_case4" {
+                assert!(e.structural_dissipation_j > 0.0 && e.peak_strain_energy_j > 0.0);
+            } else {
+                assert_eq!(e.strain_energy_j, 0.0);
+            }
+            assert!(r.max_stroke_m < 0.5, "the OP strut must not bottom");
+        }
+    }
+}
+
+#[test]
+fn tolerance_sweep_converges() {
+    // Table 3.17's trend: RMS differences of the MLG force against a tight
+    // reference fall as the tolerance is tightened from 1e-2 to 1e-6.
+    let force = |tol: f64| {
+        let r =
+            simulate("tests/sim/flexible.lgn", "flex_case4", &with_tol(tol)).expect("simulates");
+        r.gear_series[1].attach_force_z_n.clone()
+    };
+    let reference = force(1e-8);
+    let peak = reference.iter().copied().fold(0.0, f64::max);
+    let rms: Vec<f64> = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6]
+        .iter()
+        .map(|t| {
+            let f = force(*t);
+            let s: f64 = f.iter().zip(&reference).map(|(a, b)| (a - b).powi(2)).sum();
+            (s / f.len() as f64).sqrt() / peak
+        })
+        .collect();
+    for w in rms.windows(2) {
+        assert!(w[1] < w[0], "not decreasing: {rms:?}");
+    }
+    assert!(rms[4] < 1e-4, "{rms:?}");
+}
+
+#[test]
+fn flexibility_lowers_mlg_force_and_raises_cockpit_acceleration() {
+    let flex = simulate(
+        "tests/sim/flexible.lgn",
+        "flex_case4",
+        &SimOptions::default(),
+    )
+    .expect("flex");
+    let rigid = simulate(
+        "tests/sim/flexible.lgn",
+        "flex_case4",
+        &SimOptions {
+            flexibility: Some(lgnc::model::Flexibility::Rigid),
+            ..Default::default()
+        },
+    )
+    .expect("rigid");
+    let peak = |r: &SimResult| {
+        let (_, a) = &r.stations[0];
+        a[2].iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    };
+    assert!(
+        flex.peak_force_n < rigid.peak_force_n,
+        "{} vs {}",
+        flex.peak_force_n,
+        rigid.peak_force_n
+    );
+    assert!(
+        peak(&flex) > peak(&rigid),
+        "{} vs {}",
+        peak(&flex),
+        peak(&rigid)
+    );
+}
+
+#[test]
+fn every_table_6_2_layout_simulates() {
+    for study in [
+        "s_L1", "s_L2", "s_L3", "s_L4", "s_L5", "s_L6", "s_L6_2", "s_L7", "s_Syn1",
+    ] {
+        let r = simulate("tests/sim/layouts.lgn", study, &SimOptions::default())
+            .unwrap_or_else(|e| panic!("{study}: {e}"));
+        assert!(
+            r.peak_force_n.is_finite() && r.peak_force_n > 0.0,
+            "{study}"
+        );
+        assert!(r.energy.relative_residual < 5e-3, "{study}: {:?}", r.energy);
+        assert!(r
+            .stations
+            .iter()
+            .all(|s| s.1.iter().flatten().all(|v| v.is_finite())));
+    }
+}
+
+#[test]
+fn cli_writes_outputs_and_json() {
+    let dir = std::env::temp_dir().join(format!("lgnc-sim-{}", std::process::id()));
+    let d = dir.to_string_lossy().into_owned();
+    let (code, out, err) =
+        common::lgnc(&["sim", "tests/sim/rigid.lgn", "-o", &d, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    for key in [
+        "peak_force",
+        "peak_force_per_gear",
+        "energy",
+        "max_stroke",
+        "stroke_efficiency",
+        "stations",
+        "cost",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert!(
+        v["peak_force_per_gear"]["mlg.right"]
+            .as_f64()
+            .expect("number")
+            > 0.0
+    );
+    for f in [
+        "timeseries.csv",
+        "metrics.json",
+        "stroke.svg",
+        "force.svg",
+        "force_stroke.svg",
+        "accelerations.svg",
+    ] {
+        assert!(dir.join(f).is_file(), "{f}");
+    }
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).expect("csv");
+    // 0.7 s at 1000 Hz plus the header.
+    assert_eq!(csv.lines().count(), 702);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn integrator_failure_exits_3() {
+    // A strut far too soft for the landing: the gas spring reaches its full
+    // stroke, which is an integration failure with time and cause.
+    let dir = std::env::temp_dir().join(format!("lgnc-sim-fail-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let src = std::fs::read_to_string("tests/sim/rigid.lgn").expect("fixture");
+    let src = src.replace(
+        "aircraft = rigid_ac;",
+        "aircraft = rigid_ac with mlg.strut = oleo(F0 = 1 N, C0 = 1 N*s^2/m^2);",
+    );
+    let src = src.replace(
+        "use std::cases::case4;",
+        "use std::cases::case4;\nuse std::struts::oleo;",
+    );
+    let file = dir.join("soft.lgn");
+    std::fs::write(&file, src).expect("write");
+    let out_dir = dir.join("out");
+    let (code, _out, err) = common::lgnc(&[
+        "sim",
+        &file.to_string_lossy(),
+        "-o",
+        &out_dir.to_string_lossy(),
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("integration failed at t ="), "{err}");
+    assert!(err.contains("bottoms"), "{err}");
+    assert!(!out_dir.exists(), "nothing is written on failure");
+    let _ = std::fs::remove_dir_all(&dir);
+}
