@@ -71,8 +71,7 @@ fn linear_drop_matches_closed_form() {
         10.0,
         m,
     );
-    let w = (k / m) as f64;
-    let w = w.sqrt();
+    let w = (k / m).sqrt();
     let z = c / (2.0 * (k * m).sqrt());
     let wd = w * (1.0 - z * z).sqrt();
     let exact = |t: f64| v0 / wd * (-z * w * t).exp() * (wd * t).sin();

@@ -5,11 +5,11 @@
 //! (bottoming, reported by the simulator); a gas spring's force grows
 //! without bound there, so reaching the full stroke is an error.
 //!
-//! Linear networks go through [`crate::lower::state_space`]: F = C x + d0 v
-//! + b∞ s̈ with ẋ = A x + B v; b∞ enters the mass matrix. Nonlinear
-//! (parallel) networks go through [`crate::lower::force_law`]; an inerter in
-//! them also enters the mass matrix. Both get a stiff one-sided extension
-//! stop at s = 0 (top-out) and fail beyond the stroke (bottoming).
+//! Linear networks go through [`crate::lower::state_space`]:
+//! F = C x + d0 v + b∞ s̈ with ẋ = A x + B v; b∞ enters the mass matrix.
+//! Nonlinear (parallel) networks go through [`crate::lower::force_law`]; an
+//! inerter in them also enters the mass matrix. Both get a stiff one-sided
+//! extension stop at s = 0 (top-out).
 
 use crate::lower::{force_law, state_space, ForceTerm, LowerError};
 use crate::model::{Model, Net};
@@ -136,8 +136,8 @@ impl Strut {
         for i in 0..n {
             f += self.c[i] * x[i];
             let mut acc = self.b[i] * v;
-            for j in 0..n {
-                acc += self.a[i * n + j] * x[j];
+            for (a, xj) in self.a[i * n..(i + 1) * n].iter().zip(x) {
+                acc += a * xj;
             }
             dx[i] = acc;
         }

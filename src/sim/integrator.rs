@@ -104,8 +104,8 @@ impl Dense<'_> {
         let th = ((t - self.t0) / self.h).clamp(0.0, 1.0);
         let a = th * (1.0 - th) / (1.0 - 2.0 * D);
         let b = th * (th - 2.0 * D) / (1.0 - 2.0 * D);
-        for i in 0..out.len() {
-            out[i] = self.y0[i] + self.h * (a * self.k1[i] + b * self.k2[i]);
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.y0[i] + self.h * (a * self.k1[i] + b * self.k2[i]);
         }
     }
 }
@@ -150,8 +150,8 @@ pub(crate) fn lu(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
 pub(crate) fn lu_solve(a: &[f64], n: usize, piv: &[usize], x: &mut [f64]) {
     // The factorisation swapped whole rows (multipliers too), so all swaps
     // come first, as in LAPACK's getrs.
-    for k in 0..n {
-        x.swap(k, piv[k]);
+    for (k, p) in piv.iter().enumerate().take(n) {
+        x.swap(k, *p);
     }
     for k in 0..n {
         let xk = x[k];

@@ -63,7 +63,7 @@ pub fn prepare(model: &Model, study: ItemId, o: &SimOptions) -> Result<Prepared,
             "sample rate {sample_hz} Hz is below 1000 Hz"
         )));
     }
-    if !(cutoff_hz >= 0.0) {
+    if cutoff_hz.is_nan() || cutoff_hz < 0.0 {
         return Err(setup(format!("cut-off {cutoff_hz} Hz is negative")));
     }
     let ac_id = sd.aircraft.aircraft;

@@ -201,6 +201,7 @@ impl Aircraft {
 
     /// Body-frame position of a gear point relative to the airframe CG,
     /// its body-frame velocity part and the columns of its partial velocities.
+    #[allow(clippy::type_complexity)] // (ρ, ρ̇, d, ∂d/∂s, ∂d/∂β, d̈ velocity part)
     fn point_body(
         &self,
         y: &[f64],
@@ -485,9 +486,7 @@ impl Aircraft {
         dy[3] = w[0] + s1 * t2 * w[1] + c1 * t2 * w[2];
         dy[4] = c1 * w[1] - s1 * w[2];
         dy[5] = (s1 * w[1] + c1 * w[2]) / c2;
-        for i in 6..nq {
-            dy[i] = y[nq + i];
-        }
+        dy[6..nq].copy_from_slice(&y[nq + 6..2 * nq]);
         dy[nq..2 * nq].copy_from_slice(&ud);
         // Quadratures: strut work, tyre work, structural dissipation.
         let ng = self.gears.len();
@@ -585,7 +584,7 @@ impl OdeSystem for Aircraft {
             3..=5 => 0.01,
             k if k < 6 + nm => 0.01,
             k => {
-                if (k - 6 - nm) % 2 == 0 {
+                if (k - 6 - nm).is_multiple_of(2) {
                     0.1
                 } else {
                     0.01
@@ -597,7 +596,7 @@ impl OdeSystem for Aircraft {
         } else if i < 2 * nq {
             10.0 * coord(i - nq)
         } else if i < self.gears.first().map_or(self.quad_at, |g| g.net_at) {
-            if (i - 2 * nq) % 2 == 0 {
+            if (i - 2 * nq).is_multiple_of(2) {
                 100.0
             } else {
                 0.1
