@@ -14,6 +14,7 @@ mod modes;
 mod lsp;
 mod output;
 pub mod sets;
+mod sim;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -97,6 +98,8 @@ pub enum Command {
     Modes(modes::ModesArgs),
     /// Run the language server on stdin/stdout (diagnostics, hover, definitions, formatting).
     Lsp(lsp::LspArgs),
+    /// Simulate a touchdown: time series, energy budget, strut metrics, plots.
+    Sim(sim::SimArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -111,5 +114,6 @@ pub fn run(cli: Cli) -> u8 {
         Command::Export(a) => export::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Lsp(a) => lsp::run(a),
+        Command::Sim(a) => sim::run(a),
     }
 }
