@@ -47,6 +47,8 @@ pub struct Structure {
     pub node_component: Vec<usize>,
     /// Masters of rigidly tied nodes (resolved to an independent node by [`Structure::dofs`]).
     pub tied: Vec<Option<usize>>,
+    /// Clamped nodes (no DOFs; for test cases such as cantilevers).
+    pub clamped: Vec<bool>,
     pub elements: Vec<Element>,
     pub masses: Vec<NodeMass>,
     pub components: Vec<Component>,
@@ -57,7 +59,7 @@ pub struct Structure {
 pub struct Dofs {
     /// For each node: its independent master node.
     pub master: Vec<usize>,
-    /// For each independent node, its first DOF; `None` for tied nodes.
+    /// For each independent node, its first DOF; `None` for tied and clamped nodes.
     pub first: Vec<Option<usize>>,
     pub count: usize,
 }
@@ -70,6 +72,7 @@ impl Structure {
         self.nodes.push(at);
         self.node_component.push(component);
         self.tied.push(None);
+        self.clamped.push(false);
         self.nodes.len() - 1
     }
 
@@ -99,7 +102,7 @@ impl Structure {
         let mut first = vec![None; n];
         let mut count = 0;
         for i in 0..n {
-            if master[i] == i {
+            if master[i] == i && !self.clamped[i] {
                 first[i] = Some(count);
                 count += 6;
             }
@@ -112,7 +115,7 @@ impl Structure {
     }
 
     /// `u_node = T u_master` for a node.
-    fn node_transform(&self, d: &Dofs, node: usize) -> (usize, Mat6) {
+    fn node_transform(&self, d: &Dofs, node: usize) -> (Option<usize>, Mat6) {
         let m = d.master[node];
         let r = geom::sub(self.nodes[node], self.nodes[m]);
         let mut t = [[0.0; 6]; 6];
@@ -125,7 +128,7 @@ impl Structure {
                 t[i][3 + j] = -s[i][j];
             }
         }
-        (d.first[m].unwrap_or(0), t)
+        (d.first[m], t)
     }
 
     /// Element length.
@@ -147,7 +150,9 @@ impl Structure {
         }
         for pm in &self.masses {
             let mm = mass6(pm, self.nodes[pm.node]);
-            let (a0, ta) = self.node_transform(d, pm.node);
+            let (Some(a0), ta) = self.node_transform(d, pm.node) else {
+                continue;
+            };
             let tm = congruence6(&mm, &ta);
             for i in 0..6 {
                 for j in 0..6 {
@@ -165,6 +170,7 @@ impl Structure {
             .map(|i| {
                 let (a0, t) = self.node_transform(d, i);
                 let mut u = [0.0; 6];
+                let Some(a0) = a0 else { return u };
                 for (r, ur) in u.iter_mut().enumerate() {
                     *ur = (0..6).map(|c| t[r][c] * q[a0 + c]).sum();
                 }
@@ -274,7 +280,7 @@ fn congruence6(m: &Mat6, t: &Mat6) -> Mat6 {
 }
 
 /// Adds `Aᵀ K A` of an element to the global matrix, `A = diag(T_a, T_b)`.
-fn scatter12(g: &mut [f64], n: usize, kg: &Mat12, ends: [(usize, &Mat6); 2]) {
+fn scatter12(g: &mut [f64], n: usize, kg: &Mat12, ends: [(Option<usize>, &Mat6); 2]) {
     // KA = K · A
     let mut ka = [[0.0; 12]; 12];
     for i in 0..12 {
@@ -285,12 +291,14 @@ fn scatter12(g: &mut [f64], n: usize, kg: &Mat12, ends: [(usize, &Mat6); 2]) {
         }
     }
     for (a, (ra, ta)) in ends.iter().enumerate() {
+        let Some(ra) = ra else { continue };
         for i in 0..6 {
             let mut row = [0.0; 12];
             for (j, x) in row.iter_mut().enumerate() {
                 *x = (0..6).map(|k| ta[k][i] * ka[6 * a + k][j]).sum();
             }
             for (b, (rb, _)) in ends.iter().enumerate() {
+                let Some(rb) = rb else { continue };
                 for j in 0..6 {
                     g[(ra + i) * n + rb + j] += row[6 * b + j];
                 }
