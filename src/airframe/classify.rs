@@ -68,41 +68,76 @@ pub fn symmetry(u: &[[f64; 6]], mirror: &[Option<usize>]) -> Option<bool> {
     }
 }
 
-/// Classifies a mode from its node displacements.
-pub fn classify(s: &Structure, roles: &[Role], u: &[[f64; 6]], mirror: &[Option<usize>]) -> Class {
+/// Kinetic energy (per ω²) of a mode by role of the node each mass hangs on.
+pub fn kinetic(s: &Structure, roles: &[Role], u: &[[f64; 6]]) -> BTreeMap<Role, f64> {
+    let mut out = BTreeMap::new();
+    for m in &s.masses {
+        let n = m.node;
+        let th = [u[n][3], u[n][4], u[n][5]];
+        let r = geom::sub(m.at, s.nodes[n]);
+        let t = geom::add([u[n][0], u[n][1], u[n][2]], geom::cross(th, r));
+        let e = m.mass * geom::dot(t, t) + geom::dot(th, geom::mat_vec(&m.inertia, th));
+        *out.entry(roles[s.node_component[n]]).or_default() += e;
+    }
+    out
+}
+
+/// Strain energy of a mode by role and kind.
+pub fn strain(s: &Structure, roles: &[Role], u: &[[f64; 6]]) -> BTreeMap<(Role, Kind), f64> {
     let energy = s.energy_parts(u);
     let mut by: BTreeMap<(Role, Kind), f64> = BTreeMap::new();
-    let mut total = 0.0;
     for (e, parts) in s.elements.iter().zip(&energy) {
         let role = roles[e.component];
         for p in [Part::Axial, Part::Torsion, Part::BendY, Part::BendZ] {
-            let kind = kind_of(role, p);
-            let v = parts[part_index(p)];
-            *by.entry((role, kind)).or_default() += v;
-            total += v;
+            *by.entry((role, kind_of(role, p))).or_default() += parts[part_index(p)];
         }
     }
-    // Dominant component first, then its dominant kind.
-    let mut per_role: BTreeMap<Role, f64> = BTreeMap::new();
-    for ((r, _), v) in &by {
-        *per_role.entry(*r).or_default() += v;
-    }
-    let role = per_role
+    by
+}
+
+/// A lifting surface carrying at least this share of the strain energy in
+/// one kind names the mode (anti-symmetric in-plane wing bending drives the
+/// fuselage laterally, yet it is the wing's mode).
+pub const LIFTING_SHARE: f64 = 0.4;
+
+/// Classifies a mode from its node displacements: by a lifting surface's
+/// dominant deformation when it carries [`LIFTING_SHARE`] of the strain
+/// energy, otherwise by the component with the most strain energy.
+pub fn classify(s: &Structure, roles: &[Role], u: &[[f64; 6]], mirror: &[Option<usize>]) -> Class {
+    let by = strain(s, roles, u);
+    let total: f64 = by.values().sum();
+    let share = |v: f64| if total > 0.0 { v / total } else { 0.0 };
+    let lifting = by
         .iter()
+        .filter(|((r, _), _)| matches!(r, Role::Wing | Role::HorizontalTail | Role::VerticalTail))
         .max_by(|a, b| a.1.total_cmp(b.1))
-        .map(|(r, _)| *r)
-        .unwrap_or(Role::Other);
-    let (kind, e) = by
-        .iter()
-        .filter(|((r, _), _)| *r == role)
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .map(|((_, k), v)| (*k, *v))
-        .unwrap_or((Kind::Bending, 0.0));
+        .map(|((r, k), v)| (*r, *k, share(*v)));
+    let (role, kind, sh) = match lifting {
+        Some(l) if l.2 >= LIFTING_SHARE => l,
+        _ => {
+            let mut per_role: BTreeMap<Role, f64> = BTreeMap::new();
+            for ((r, _), v) in &by {
+                *per_role.entry(*r).or_default() += v;
+            }
+            let role = per_role
+                .iter()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .map(|(r, _)| *r)
+                .unwrap_or(Role::Other);
+            let (kind, e) = by
+                .iter()
+                .filter(|((r, _), _)| *r == role)
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .map(|((_, k), v)| (*k, *v))
+                .unwrap_or((Kind::Bending, 0.0));
+            (role, kind, share(e))
+        }
+    };
     Class {
         symmetric: symmetry(u, mirror),
         role,
         kind,
-        share: if total > 0.0 { e / total } else { 0.0 },
+        share: sh,
     }
 }
 

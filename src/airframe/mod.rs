@@ -11,6 +11,7 @@ pub mod build;
 pub mod classify;
 pub mod eigen;
 pub mod error;
+pub mod frf;
 pub mod geom;
 pub mod mass;
 pub mod modal;

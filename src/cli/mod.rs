@@ -9,6 +9,7 @@ mod check;
 mod explain;
 mod export;
 mod format;
+mod frf;
 mod lower;
 mod modes;
 mod output;
@@ -94,6 +95,8 @@ pub enum Command {
     Export(export::ExportArgs),
     /// Modal analysis of an airframe or aircraft: modes, mass, CG, inertia.
     Modes(modes::ModesArgs),
+    /// Vertical-acceleration FRFs at the stations for a force at the main-gear attachments.
+    Frf(frf::FrfArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -107,5 +110,6 @@ pub fn run(cli: Cli) -> u8 {
         Command::Explain(a) => explain::run(a),
         Command::Export(a) => export::run(a),
         Command::Modes(a) => modes::run(a),
+        Command::Frf(a) => frf::run(a),
     }
 }
