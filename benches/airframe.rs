@@ -1,0 +1,55 @@
+//! Benchmarks of the A220-300 stick model (stdlib/a220_300.lgn, MLM, gear
+//! as point masses): mesh + mass build-up + assembly of K and M, the
+//! shifted-Cholesky eigen-solution, and the whole modal analysis.
+//! Run with `cargo bench --bench airframe`.
+
+use std::path::Path;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use lgnc::airframe::{self, build, eigen, mass, Options};
+use lgnc::model::ItemDef;
+
+fn benches(c: &mut Criterion) {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/a220_300.lgn");
+    let comp = lgnc::compile_paths(&[file]);
+    assert!(!comp.has_errors());
+    let model = &comp.model;
+    let id = model.find("a220_300").expect("aircraft");
+    let ItemDef::Aircraft(a) = &model.item(id).def else {
+        panic!("not an aircraft")
+    };
+    let def = airframe::airframe_def(model, a.airframe).expect("airframe");
+    let extra: Vec<_> = airframe::gear_points(model, id)
+        .expect("gears")
+        .into_iter()
+        .map(|g| g.1)
+        .collect();
+    let config = def.configs.iter().find(|c| c.name == "MLM");
+    let assemble = || {
+        let mut mesh = build::mesh(def, 1).expect("mesh");
+        let load = mass::load(def, &mesh, config, &extra, &mass::A220_CABIN).expect("masses");
+        mesh.structure.masses = load.masses;
+        let dofs = mesh.structure.dofs();
+        let (k, m) = mesh.structure.assemble(&dofs);
+        (k, m, dofs.count)
+    };
+    let mut group = c.benchmark_group("a220_mlm");
+    group.sample_size(10);
+    group.bench_function("mesh_masses_assembly", |b| b.iter(assemble));
+    let (k, m, n) = assemble();
+    group.bench_function("eigen_shifted_cholesky", |b| {
+        b.iter(|| eigen::solve(&k, &m, n, airframe::analysis::SHIFT).expect("solves"))
+    });
+    let opts = Options {
+        config: Some("MLM".into()),
+        extra: extra.clone(),
+        ..Options::default()
+    };
+    group.bench_function("modal_analysis", |b| {
+        b.iter(|| airframe::analyse(def, &opts).expect("analysis"))
+    });
+    group.finish();
+}
+
+criterion_group!(airframe_benches, benches);
+criterion_main!(airframe_benches);
