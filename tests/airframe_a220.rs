@@ -230,20 +230,13 @@ fn eq_4_1_rigid_accelerations() {
         ("mlg.left".into(), [xf, -3.36, 0.97], false),
     ];
     let b = an.basis(&points).rigid();
-    for s in 0..3 {
+    for (s, point) in points.iter().enumerate().take(3) {
         let got = frf::vertical(&b, &[(3, f / 2.0), (4, f / 2.0)], s, 1.0).re;
-        let want = frf::eq_4_1(
-            f,
-            an.mass_kg,
-            an.cg[0],
-            xf,
-            an.inertia[1][1],
-            points[s].1[0],
-        );
+        let want = frf::eq_4_1(f, an.mass_kg, an.cg[0], xf, an.inertia[1][1], point.1[0]);
         assert!(
             ((got - want) / want).abs() < 5e-3,
             "{}: {got} vs {want}",
-            points[s].0
+            point.0
         );
     }
 }

@@ -245,8 +245,8 @@ fn node_arcs(axis: &Axis<'_>, nodes: usize, refine: usize) -> Vec<f64> {
         left -= 1;
     }
     let mut arcs = vec![0.0];
-    for k in 0..segs {
-        let intervals = (count[k] + 1) * refine.max(1);
+    for (k, c) in count.iter().enumerate() {
+        let intervals = (c + 1) * refine.max(1);
         let (a, b) = (axis.cum[k], axis.cum[k + 1]);
         for i in 1..=intervals {
             arcs.push(a + (b - a) * i as f64 / intervals as f64);

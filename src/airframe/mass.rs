@@ -199,8 +199,8 @@ fn beam_masses(
                 "its mass has nowhere to go (zero chord, radius or length)",
             ));
         }
-        for k in 0..n {
-            let m = per_side * weights[k] / sum;
+        for (k, w) in weights.iter().enumerate() {
+            let m = per_side * w / sum;
             let (a, z) = region(k);
             let s0 = bb.arc[k];
             let node_at = axis.at(s0);
