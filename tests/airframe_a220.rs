@@ -377,3 +377,23 @@ fn aircraft_basis_for_the_simulator() {
     assert_eq!(rigid, 0);
     assert!(0 < wings && wings < wf && wf < full.modes.len());
 }
+
+#[test]
+fn configurations_that_cannot_be_reached_are_errors() {
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/a220_300.lgn"))
+            .expect("stdlib");
+    for (total, says) in [("90000 kg", "tanks hold"), ("30000 kg", "below")] {
+        let t = text.replace("total_mass = 61000 kg;", &format!("total_mass = {total};"));
+        let c = lgnc::compile_text(
+            "a220.lgn",
+            t,
+            Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/a220_300.lgn")),
+        );
+        assert!(!c.has_errors(), "{:?}", c.diagnostics);
+        let id = c.model.find("a220_300").expect("aircraft");
+        let e = airframe::aircraft_basis(&c.model, id, Some("MTOM"), 20.0, Flexibility::Full)
+            .expect_err("unreachable total");
+        assert!(e.to_string().contains(says), "{e}");
+    }
+}
