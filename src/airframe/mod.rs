@@ -15,6 +15,7 @@ pub mod frf;
 pub mod geom;
 pub mod mass;
 pub mod modal;
+pub mod modal_file;
 pub mod structure;
 pub mod svg;
 
@@ -101,14 +102,34 @@ fn stations(def: &AirframeDef) -> Vec<(String, [f64; 3], bool)> {
         .collect()
 }
 
-fn from_modal(def: &AirframeDef, cutoff_hz: f64, flexible: Flexibility) -> Option<ModalBasis> {
+/// The basis of a modal-form airframe; a `file` (JSON, see [`modal_file`],
+/// read relative to the working directory) supplies the modes.
+fn from_modal(
+    def: &AirframeDef,
+    cutoff_hz: f64,
+    flexible: Flexibility,
+) -> Option<Result<ModalBasis, AirframeError>> {
     let m = def.modal.as_ref()?;
     let mut b = ModalBasis::from_modal_input(m);
+    if let Some(path) = &m.file {
+        let origin = path.display().to_string();
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => {
+                return Some(Err(AirframeError::Modal(format!(
+                    "cannot read `{origin}`: {e}"
+                ))))
+            }
+        };
+        if let Err(e) = modal_file::apply(&mut b, &text, &origin) {
+            return Some(Err(e));
+        }
+    }
     b.truncate(cutoff_hz);
     if flexible == Flexibility::Rigid {
         b = b.rigid();
     }
-    Some(b)
+    Some(Ok(b))
 }
 
 /// The modal basis of an airframe at its stations. `flexible` says which
@@ -123,7 +144,7 @@ pub fn modal_basis(
 ) -> Result<ModalBasis, AirframeError> {
     let def = airframe_def(model, airframe)?;
     if let Some(b) = from_modal(def, cutoff_hz, flexible) {
-        return Ok(b);
+        return b;
     }
     let opts = Options {
         config: config.map(str::to_string),
@@ -152,6 +173,7 @@ pub fn aircraft_basis(
     let def = airframe_def(model, a.airframe)?;
     let gears = gear_points(model, aircraft)?;
     if let Some(b) = from_modal(def, cutoff_hz, flexible) {
+        let b = b?;
         for (name, _) in &gears {
             if b.point(name).is_none() {
                 return Err(AirframeError::Modal(format!(
