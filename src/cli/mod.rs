@@ -9,6 +9,7 @@ mod check;
 mod explain;
 mod export;
 mod format;
+mod frf;
 mod lower;
 mod modes;
 mod lsp;
@@ -100,6 +101,8 @@ pub enum Command {
     Lsp(lsp::LspArgs),
     /// Simulate a touchdown: time series, energy budget, strut metrics, plots.
     Sim(sim::SimArgs),
+    /// Vertical-acceleration FRFs at the stations for a force at the main-gear attachments.
+    Frf(frf::FrfArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -115,5 +118,6 @@ pub fn run(cli: Cli) -> u8 {
         Command::Modes(a) => modes::run(a),
         Command::Lsp(a) => lsp::run(a),
         Command::Sim(a) => sim::run(a),
+        Command::Frf(a) => frf::run(a),
     }
 }
