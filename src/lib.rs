@@ -31,6 +31,7 @@ pub mod pr;
 pub mod resolve;
 pub mod source;
 pub mod syntax;
+pub mod synth;
 pub mod units;
 
 use std::path::PathBuf;

@@ -12,6 +12,7 @@ mod format;
 mod lower;
 mod output;
 pub mod sets;
+mod synth;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -91,6 +92,8 @@ pub enum Command {
     Explain(explain::ExplainArgs),
     /// Export a network: SPICE netlist of its electrical analogue
     Export(export::ExportArgs),
+    /// Synthesise a network of springs, dampers and inerters from a positive-real target.
+    Synth(synth::SynthArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -103,5 +106,6 @@ pub fn run(cli: Cli) -> u8 {
         Command::Fmt(a) => format::run(a),
         Command::Explain(a) => explain::run(a),
         Command::Export(a) => export::run(a),
+        Command::Synth(a) => synth::run(a),
     }
 }

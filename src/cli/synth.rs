@@ -1,0 +1,392 @@
+//! `lgnc synth FILE [NAME]` and `lgnc synth --expr EXPR`: certify the
+//! target positive-real (E0300 as in `lgnc check`), synthesise a network,
+//! re-derive its admittance with the network algebra and compare on the jω
+//! axis (a mismatch is E0604, exit 3), then print or write the `.lgn` text.
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use super::{CompileArgs, Reporter, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
+use crate::algebra::{Poly, Rational};
+use crate::diag::Diagnostic;
+use crate::model::{ItemDef, ParamDef};
+use crate::source::Span;
+use crate::synth::{self, Counts, ElementValue, Graph, Method, SynthParams};
+use crate::{compile_expr, compile_paths, network, pr, ExprMode, EXPR_ITEM};
+
+/// Synthesis methods on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    Auto,
+    Foster,
+    Cauer,
+    Brune,
+    BottDuffin,
+}
+
+/// Arguments of `lgnc synth`.
+#[derive(Debug, clap::Args)]
+pub struct SynthArgs {
+    /// The file defining the target (optional with --expr).
+    pub file: Option<PathBuf>,
+    /// The target or network to realise (default: the file's only target).
+    pub name: Option<String>,
+    /// Synthesise an admittance expression in `s` instead (SI).
+    #[arg(long, allow_hyphen_values = true)]
+    pub expr: Option<String>,
+    /// The method; auto takes the fewest elements of springs, dampers and inerters.
+    #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
+    pub method: MethodArg,
+    /// Allow levers (ideal transformers), needed by the Brune cycle.
+    #[arg(long)]
+    pub allow_levers: bool,
+    /// Parameter values: `--set a=2,w1=3` (bare numbers are SI).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub sets: Vec<String>,
+    /// Write the network's `.lgn` text to this file.
+    #[arg(short = 'o', long = "output", value_name = "OUT.lgn")]
+    pub output: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = super::OutputFormat::Text)]
+    pub format: super::OutputFormat,
+    /// Print the removal decisions and their tolerances (stderr).
+    #[arg(long, short = 'v')]
+    pub verbose: bool,
+    #[command(flatten)]
+    pub compile: CompileArgs,
+}
+
+/// The JSON result.
+#[derive(Debug, Serialize)]
+pub struct SynthReport {
+    pub target: String,
+    /// The network's `.lgn` text.
+    pub network: String,
+    /// The network's name in that text.
+    pub name: String,
+    pub method: String,
+    pub counts: Counts,
+    pub elements: Vec<ElementValue>,
+    pub graph: Graph,
+    pub max_relative_error: f64,
+    pub verification_points: usize,
+    pub omega_range_rad_s: [f64; 2],
+    pub steps: Vec<String>,
+}
+
+/// Runs `lgnc synth`.
+pub fn run(args: SynthArgs) -> u8 {
+    let reporter = Reporter::new(&args.compile);
+    let (compilation, name, sets) = match (&args.expr, &args.file, &args.name) {
+        (Some(expr), file, None) => (
+            compile_expr(expr, file.clone(), ExprMode::Target, &args.sets),
+            Some(EXPR_ITEM.to_string()),
+            Vec::new(),
+        ),
+        (None, Some(file), name) => {
+            if !file.is_file() {
+                eprintln!("error: cannot read `{}`: no such file", file.display());
+                return EXIT_USAGE;
+            }
+            (
+                compile_paths(std::slice::from_ref(file)),
+                name.clone(),
+                args.sets.clone(),
+            )
+        }
+        _ => {
+            eprintln!("error: give FILE [NAME], or --expr EXPR (see `lgnc synth --help`)");
+            return EXIT_USAGE;
+        }
+    };
+    if compilation.has_errors() {
+        reporter.emit(&compilation.diagnostics, &compilation.sources);
+        return EXIT_INPUT;
+    }
+    let model = &compilation.model;
+    let name = match name {
+        Some(n) => n,
+        None => {
+            let targets: Vec<&str> = model
+                .root_items()
+                .filter(|(_, it)| matches!(it.def, ItemDef::Target(_)))
+                .map(|(_, it)| it.name.as_str())
+                .collect();
+            match targets.as_slice() {
+                [one] => one.to_string(),
+                [] => {
+                    eprintln!("error: the file defines no target; name a network or target to synthesise");
+                    return EXIT_INPUT;
+                }
+                many => {
+                    eprintln!(
+                        "error: the file defines several targets ({}); name one",
+                        many.join(", ")
+                    );
+                    return EXIT_INPUT;
+                }
+            }
+        }
+    };
+    let Some(id) = model.find(&name) else {
+        eprintln!("error: no network or target named `{name}` in the file");
+        return EXIT_INPUT;
+    };
+    let item = model.item(id);
+    let (params, span): (&[ParamDef], Span) = match &item.def {
+        ItemDef::Network(n) => (&n.params, item.name_span),
+        ItemDef::Target(t) => (&t.params, t.expr_span),
+        other => {
+            eprintln!(
+                "error: `{name}` is a {}, not a network or target",
+                other.kind().keyword()
+            );
+            return EXIT_INPUT;
+        }
+    };
+    let values = match super::admittance::bind_sets(params, &sets) {
+        Ok(v) => v,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            return EXIT_INPUT;
+        }
+    };
+    let q = match &item.def {
+        ItemDef::Network(_) => network::network_admittance(model, id, &values),
+        ItemDef::Target(t) => network::target_rational(t, &values),
+        _ => return EXIT_INPUT,
+    };
+    let q = match q {
+        Ok(q) => q,
+        Err(network::NetError::Unbound { name: p }) => {
+            eprintln!(
+                "error: parameter `{p}` of `{name}` has no value; give it with --set {p}=VALUE"
+            );
+            return EXIT_INPUT;
+        }
+        Err(network::NetError::Nonlinear { .. }) => {
+            eprintln!("error: `{name}` contains a nonlinear element (orifice or gas spring); it has no admittance to synthesise");
+            return EXIT_INPUT;
+        }
+        Err(e) => {
+            eprintln!("error: the admittance of `{name}` could not be formed: {e:?}");
+            return EXIT_NUMERIC;
+        }
+    };
+    let certificate = match pr::certify(&q) {
+        Ok(c) => c,
+        Err(e) => {
+            let d = not_pr(&q, &e, span, item.name_span, &name);
+            reporter.emit(&[d], &compilation.sources);
+            return EXIT_INPUT;
+        }
+    };
+    let params = SynthParams {
+        method: match args.method {
+            MethodArg::Auto => Method::Auto,
+            MethodArg::Foster => Method::Foster,
+            MethodArg::Cauer => Method::Cauer,
+            MethodArg::Brune => Method::Brune,
+            MethodArg::BottDuffin => Method::BottDuffin,
+        },
+        allow_levers: args.allow_levers,
+        ..SynthParams::default()
+    };
+    let fail = |e: synth::SynthError| {
+        reporter.emit(&[e.to_diagnostic(span)], &compilation.sources);
+        if e.is_numerical() {
+            EXIT_NUMERIC
+        } else {
+            EXIT_INPUT
+        }
+    };
+    let real = match synth::synthesise(&certificate, &params) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    let check = match synth::verify(&real.tree, &certificate.q) {
+        Ok(v) => v,
+        Err(e) => return fail(e),
+    };
+    if args.verbose {
+        for s in &real.steps {
+            eprintln!("  step: {s}");
+        }
+    }
+    if !(check.max_relative_error <= params.tol.verify) {
+        return fail(synth::SynthError::Mismatch {
+            error: check.max_relative_error,
+            tolerance: params.tol.verify,
+        });
+    }
+    let net_name = if name == EXPR_ITEM {
+        "Synth".to_string()
+    } else {
+        format!("{name}Synth")
+    };
+    let counts = real.tree.counts();
+    let target_text = if name == EXPR_ITEM {
+        format!("`{}`", args.expr.as_deref().unwrap_or_default())
+    } else {
+        format!("`{name}`")
+    };
+    let doc = vec![
+        format!(
+            "Synthesised by `lgnc synth --method {}` ({}) from target {target_text}:",
+            args_method_name(args.method),
+            real.method
+        ),
+        format!(
+            "Q(s) = ({}) / ({}) N*s/m.",
+            poly_text(&certificate.q.num),
+            poly_text(&certificate.q.den)
+        ),
+        format!(
+            "{}; re-derived admittance within {:.2e} (relative) on {} points, {:.3e} to {:.3e} rad/s.",
+            counts_text(&counts),
+            check.max_relative_error,
+            check.points,
+            check.omega_min_rad_s,
+            check.omega_max_rad_s
+        ),
+    ];
+    let text = real.tree.to_lgn(&net_name, &doc);
+    if let Some(path) = &args.output {
+        if let Err(e) = write_atomic(path, &text) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return EXIT_USAGE;
+        }
+    }
+    match args.format {
+        super::OutputFormat::Json => {
+            let report = SynthReport {
+                target: name.clone(),
+                network: text,
+                name: net_name,
+                method: real.method.to_string(),
+                counts,
+                elements: real.tree.elements(),
+                graph: real.tree.graph(),
+                max_relative_error: check.max_relative_error,
+                verification_points: check.points,
+                omega_range_rad_s: [check.omega_min_rad_s, check.omega_max_rad_s],
+                steps: real.steps,
+            };
+            match serde_json::to_string_pretty(&report) {
+                Ok(s) => println!("{s}"),
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return EXIT_USAGE;
+                }
+            }
+        }
+        super::OutputFormat::Text => {
+            println!(
+                "synthesised {target_text} by {}: {}",
+                real.method,
+                counts_text(&counts)
+            );
+            println!(
+                "verification: max relative error {:.3e} on {} points, {:.3e} to {:.3e} rad/s (tolerance {:.0e})",
+                check.max_relative_error,
+                check.points,
+                check.omega_min_rad_s,
+                check.omega_max_rad_s,
+                params.tol.verify
+            );
+            if let Some(p) = &args.output {
+                println!("written to {}", p.display());
+            } else {
+                println!();
+                print!("{text}");
+            }
+        }
+    }
+    EXIT_OK
+}
+
+fn args_method_name(m: MethodArg) -> &'static str {
+    match m {
+        MethodArg::Auto => "auto",
+        MethodArg::Foster => "foster",
+        MethodArg::Cauer => "cauer",
+        MethodArg::Brune => "brune",
+        MethodArg::BottDuffin => "bott-duffin",
+    }
+}
+
+/// "6 elements: 3 springs, 1 damper, 2 inerters" (and levers when present).
+pub fn counts_text(c: &Counts) -> String {
+    let plural = |n: usize, w: &str| {
+        if n == 1 {
+            format!("1 {w}")
+        } else {
+            format!("{n} {w}s")
+        }
+    };
+    let mut s = format!(
+        "{}: {}, {}, {}",
+        plural(c.elements(), "element"),
+        plural(c.springs, "spring"),
+        plural(c.dampers, "damper"),
+        plural(c.inerters, "inerter")
+    );
+    if c.levers > 0 {
+        s.push_str(&format!(", and {}", plural(c.levers, "lever")));
+    }
+    s
+}
+
+fn poly_text(p: &Poly) -> String {
+    let mut terms = Vec::new();
+    for (i, c) in p.coeffs().iter().enumerate().rev() {
+        if *c == 0.0 {
+            continue;
+        }
+        terms.push(match i {
+            0 => format!("{c:.6e}"),
+            1 => format!("{c:.6e} s"),
+            _ => format!("{c:.6e} s^{i}"),
+        });
+    }
+    if terms.is_empty() {
+        "0".to_string()
+    } else {
+        terms.join(" + ").replace("+ -", "- ")
+    }
+}
+
+/// The E0300 diagnostic of `lgnc check` for a function bound with --set.
+fn not_pr(q: &Rational, e: &pr::PrError, span: Span, name_span: Span, name: &str) -> Diagnostic {
+    let (label, note) = pr::describe(e);
+    let hint = match e {
+        pr::PrError::NegativeRealPart { .. } => {
+            "a passive network dissipates energy at every frequency; raise the damping terms or move the zeros"
+        }
+        pr::PrError::DegreeDifference { .. } => {
+            "springs, dampers and inerters give admittances whose degrees differ by at most one"
+        }
+        _ => "a passive admittance has no poles or zeros in the right half-plane, and simple jω-axis poles with positive residues",
+    };
+    let mut d = Diagnostic::error("E0300", "target is not positive-real", span, label);
+    if name_span != span {
+        d = d.with_secondary(name_span, format!("target `{name}`"));
+    }
+    d = d.with_note(note);
+    if matches!(e, pr::PrError::NegativeRealPart { .. }) {
+        if let Some(cause) = pr::structural_cause(q) {
+            d = d.with_note(pr::describe(&cause).1);
+        }
+    }
+    d.with_hint(hint)
+}
+
+/// Writes through a temporary file and a rename, so a failure never leaves half a file.
+fn write_atomic(path: &std::path::Path, text: &str) -> std::io::Result<()> {
+    let tmp = path.with_extension("lgn.tmp");
+    std::fs::write(&tmp, text)?;
+    std::fs::rename(&tmp, path).inspect_err(|_| {
+        let _ = std::fs::remove_file(&tmp);
+    })
+}

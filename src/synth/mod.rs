@@ -1,0 +1,473 @@
+//! [`PositiveReal`] admittance → [`Realisation`]: a network of springs,
+//! dampers and inerters (and levers, when allowed) whose admittance equals
+//! the target, checked by [`verify`] through the existing network algebra.
+//!
+//! Methods (docs/synthesis.md has worked examples):
+//! - Foster I/II ([`foster`]): partial fractions of Q or 1/Q, for lossless
+//!   functions and the spring–damper and inerter–damper analogues of RL/RC.
+//! - Cauer I/II ([`cauer`]): continued fractions at ∞ or at 0.
+//! - The Brune preamble ([`preamble`]): removal of poles at 0, ∞ and ±jω from
+//!   Q or 1/Q, and of the minimum real part (a damper), until Q is a minimum
+//!   function (Brune 1931; Eq. 5.17–5.30 of the thesis).
+//! - The Brune cycle ([`brune`]): one section with a lever (ideal transformer).
+//! - Bott–Duffin ([`bott_duffin`]): transformerless, via Richards' theorem
+//!   (Bott & Duffin 1949).
+//! - `auto`: a bounded search over the choices of the preamble (which side a
+//!   pole or constant is removed from, Foster leaves, which cycle) for the
+//!   fewest parts.
+//!
+//! All numerics run on Q(ρ ŝ)/μ, normalised so that frequencies and values
+//! are near 1, which gives the tolerances in [`Tolerances`] an absolute
+//! meaning.
+
+pub mod bott_duffin;
+pub mod brune;
+pub mod cauer;
+mod error;
+pub mod foster;
+pub mod func;
+pub mod preamble;
+pub mod tree;
+
+use std::cell::{Cell, RefCell};
+
+pub use error::SynthError;
+pub use tree::{Counts, Edge, ElementValue, Graph, Section, Tree};
+
+use crate::algebra::{roots, Rational, C64};
+use crate::pr::PositiveReal;
+
+/// Synthesis methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    Auto,
+    Foster,
+    Cauer,
+    Brune,
+    BottDuffin,
+}
+
+impl Method {
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Auto => "auto",
+            Method::Foster => "foster",
+            Method::Cauer => "cauer",
+            Method::Brune => "brune",
+            Method::BottDuffin => "bott-duffin",
+        }
+    }
+}
+
+/// The decision tolerances, in the normalised variable (|Q̂| and the
+/// frequencies of interest near 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// A root r with |Re r| ≤ axis·|r| is on the jω axis; |r| ≤ axis·max|roots| is at 0.
+    pub axis: f64,
+    /// A minimum of Re Q̂(jω), or a reactance, at most `zero` times the function's
+    /// magnitude is zero.
+    pub zero: f64,
+    /// Largest relative mismatch of the re-derived admittance on the jω axis.
+    pub verify: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Tolerances {
+        Tolerances {
+            axis: 1e-6,
+            zero: 1e-9,
+            verify: 1e-8,
+        }
+    }
+}
+
+/// What to synthesise with.
+#[derive(Debug, Clone, Copy)]
+pub struct SynthParams {
+    pub method: Method,
+    pub allow_levers: bool,
+    pub tol: Tolerances,
+}
+
+impl Default for SynthParams {
+    fn default() -> SynthParams {
+        SynthParams {
+            method: Method::Auto,
+            allow_levers: false,
+            tol: Tolerances::default(),
+        }
+    }
+}
+
+/// A synthesised network before verification.
+#[derive(Debug, Clone)]
+pub struct Realisation {
+    pub tree: Tree,
+    /// The method that produced it (for `auto`, the one chosen).
+    pub method: &'static str,
+    /// The removal decisions, in order, for `--verbose`.
+    pub steps: Vec<String>,
+}
+
+/// Which side of the function the role-impedance F stands for: the
+/// admittance Q (sums of F are parallel connections) or the impedance 1/Q
+/// (sums are series connections).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    Admittance,
+    Impedance,
+}
+
+impl Side {
+    pub fn flip(self) -> Side {
+        match self {
+            Side::Admittance => Side::Impedance,
+            Side::Impedance => Side::Admittance,
+        }
+    }
+
+    pub fn letter(self) -> &'static str {
+        match self {
+            Side::Admittance => "Q",
+            Side::Impedance => "1/Q",
+        }
+    }
+
+    /// The network whose F is the sum of the parts' F.
+    pub fn sum(self, parts: Vec<Tree>) -> Tree {
+        match self {
+            Side::Admittance => Tree::parallel(parts),
+            Side::Impedance => Tree::series(parts),
+        }
+    }
+
+    /// The network whose 1/F is the sum of the parts' 1/F.
+    pub fn par(self, parts: Vec<Tree>) -> Tree {
+        self.flip().sum(parts)
+    }
+
+    /// F = L s.
+    pub fn l(self, l: f64) -> Tree {
+        match self {
+            Side::Admittance => Tree::Inerter(l),
+            Side::Impedance => Tree::Spring(1.0 / l),
+        }
+    }
+
+    /// F = 1/(C s).
+    pub fn c(self, c: f64) -> Tree {
+        match self {
+            Side::Admittance => Tree::Spring(1.0 / c),
+            Side::Impedance => Tree::Inerter(c),
+        }
+    }
+
+    /// F = R.
+    pub fn r(self, r: f64) -> Tree {
+        match self {
+            Side::Admittance => Tree::Damper(r),
+            Side::Impedance => Tree::Damper(1.0 / r),
+        }
+    }
+}
+
+/// Which cycle a minimum function gets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cycle {
+    BottDuffin,
+    Brune,
+    /// Either (search), Brune only with levers allowed.
+    Any,
+}
+
+/// State shared by one synthesis run.
+pub struct Ctx {
+    pub tol: Tolerances,
+    pub allow_levers: bool,
+    pub cycle: Cycle,
+    /// Whether to explore alternatives (auto) or take the first (greedy).
+    pub search: bool,
+    /// Remaining search expansions; greedy once spent.
+    pub budget: Cell<usize>,
+    /// Set when a minimum function needed a lever that was not allowed.
+    pub needed_lever: RefCell<bool>,
+}
+
+impl Ctx {
+    fn new(params: &SynthParams, cycle: Cycle, search: bool) -> Ctx {
+        Ctx {
+            tol: params.tol,
+            allow_levers: params.allow_levers,
+            cycle,
+            search,
+            budget: Cell::new(4000),
+            needed_lever: RefCell::new(false),
+        }
+    }
+
+    /// Whether alternatives are still explored.
+    pub fn exploring(&self) -> bool {
+        self.search && self.budget.get() > 0
+    }
+}
+
+/// A partial result: a network and the decisions that built it.
+#[derive(Debug, Clone)]
+pub struct Built {
+    pub tree: Tree,
+    pub steps: Vec<String>,
+    pub bott_duffin: usize,
+    pub brune: usize,
+}
+
+impl Built {
+    pub fn leaf(tree: Tree, step: String) -> Built {
+        Built {
+            tree,
+            steps: vec![step],
+            bott_duffin: 0,
+            brune: 0,
+        }
+    }
+
+    pub fn cost(&self) -> usize {
+        self.tree.counts().total()
+    }
+}
+
+/// Frequency and magnitude scales of `q`: ρ from the roots, μ = |Q(jρ)|.
+fn scales(q: &Rational) -> (f64, f64) {
+    let mut logs = Vec::new();
+    for z in roots(&q.num).into_iter().chain(roots(&q.den)) {
+        if z.norm() > 0.0 {
+            logs.push(z.norm().ln());
+        }
+    }
+    let rho = if logs.is_empty() {
+        1.0
+    } else {
+        (logs.iter().sum::<f64>() / logs.len() as f64).exp()
+    };
+    let mu = q.eval_c(C64::new(0.0, rho)).norm();
+    let mu = if mu.is_finite() && mu > 0.0 { mu } else { 1.0 };
+    (rho, mu)
+}
+
+/// Synthesises a positive-real admittance.
+pub fn synthesise(pr: &PositiveReal, params: &SynthParams) -> Result<Realisation, SynthError> {
+    let q = pr.q.cancel();
+    if q.num.is_zero() {
+        return Err(SynthError::Zero);
+    }
+    let (rho, mu) = scales(&q);
+    let qn = func::tidy(Rational::new(
+        q.num.scale_s(rho).scale(1.0 / mu),
+        q.den.scale_s(rho),
+    ));
+    let mut r = match params.method {
+        Method::Foster => foster::foster(&qn, &params.tol)?,
+        Method::Cauer => cauer::cauer(&qn, &params.tol)?,
+        Method::Brune => greedy(&qn, params, Cycle::Brune, Side::Impedance, "brune")?,
+        Method::BottDuffin => greedy(&qn, params, Cycle::BottDuffin, Side::Admittance, "bott-duffin")?,
+        Method::Auto => auto(&qn, params)?,
+    };
+    r.steps.insert(
+        0,
+        format!(
+            "normalised: s = {rho:e} ŝ, Q = {mu:e} Q̂; tolerances: axis root |Re r| ≤ {:e}·|r|, zero minimum or reactance ≤ {:e}·|Q̂|, verification ≤ {:e} relative",
+            params.tol.axis, params.tol.zero, params.tol.verify
+        ),
+    );
+    r.tree.map_values(&|kind, v| match kind {
+        "spring" => v * rho * mu,
+        "inerter" => v * mu / rho,
+        _ => v * mu,
+    });
+    if !r.tree.all_positive() {
+        return Err(SynthError::NonPositive {
+            method: r.method,
+        });
+    }
+    Ok(r)
+}
+
+fn greedy(
+    qn: &Rational,
+    params: &SynthParams,
+    cycle: Cycle,
+    side: Side,
+    name: &'static str,
+) -> Result<Realisation, SynthError> {
+    let ctx = Ctx::new(params, cycle, false);
+    let f = match side {
+        Side::Admittance => qn.clone(),
+        Side::Impedance => func::inv(qn),
+    };
+    let built = preamble::realise(&f, side, &ctx);
+    if *ctx.needed_lever.borrow() && built.is_err() {
+        return Err(SynthError::NeedsLever);
+    }
+    let built = built?.ok_or(SynthError::Zero)?;
+    let method = if built.brune > 0 || built.bott_duffin > 0 || cycle == Cycle::Brune {
+        name
+    } else {
+        "preamble"
+    };
+    Ok(Realisation {
+        tree: built.tree,
+        method: if method == "preamble" { name } else { method },
+        steps: built.steps,
+    })
+}
+
+fn auto(qn: &Rational, params: &SynthParams) -> Result<Realisation, SynthError> {
+    let mut candidates: Vec<Realisation> = Vec::new();
+    let mut first_err = None;
+    let ctx = Ctx::new(params, Cycle::Any, true);
+    match preamble::realise(qn, Side::Admittance, &ctx) {
+        Ok(Some(b)) => {
+            let method = if b.brune > 0 {
+                "brune"
+            } else if b.bott_duffin > 0 {
+                "bott-duffin"
+            } else {
+                "preamble"
+            };
+            candidates.push(Realisation {
+                tree: b.tree,
+                method,
+                steps: b.steps,
+            });
+        }
+        Ok(None) => {}
+        Err(e) => first_err = Some(e),
+    }
+    for r in [foster::foster(qn, &params.tol), cauer::cauer(qn, &params.tol)] {
+        match r {
+            Ok(r) => candidates.push(r),
+            Err(e) => {
+                first_err.get_or_insert(e);
+            }
+        }
+    }
+    candidates
+        .into_iter()
+        .filter(|c| c.tree.all_positive())
+        .min_by_key(|c| c.tree.counts().total())
+        .map(|mut c| {
+            c.steps.insert(0, format!("auto: chose {}", c.method));
+            c
+        })
+        .ok_or(first_err.unwrap_or(SynthError::Zero))
+}
+
+/// The verification of a built network against its target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verification {
+    /// max over the grid of |Q_built − Q| / max(|Q|, |Q_built|).
+    pub max_relative_error: f64,
+    pub points: usize,
+    pub omega_min_rad_s: f64,
+    pub omega_max_rad_s: f64,
+    /// The re-derived admittance.
+    pub built: Rational,
+}
+
+/// 200 logarithmically spaced frequencies spanning the target's poles and zeros.
+pub fn grid(q: &Rational, points: usize) -> Vec<f64> {
+    let mags: Vec<f64> = roots(&q.num)
+        .into_iter()
+        .chain(roots(&q.den))
+        .map(|z| z.norm())
+        .filter(|m| *m > 0.0 && m.is_finite())
+        .collect();
+    let lo = mags.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = mags.iter().copied().fold(0.0, f64::max);
+    let (lo, hi) = if mags.is_empty() {
+        (1e-2, 1e2)
+    } else {
+        (lo / 100.0, hi * 100.0)
+    };
+    (0..points)
+        .map(|i| lo * (hi / lo).powf(i as f64 / (points - 1) as f64))
+        .collect()
+}
+
+/// The largest relative mismatch between two admittances on `omegas`.
+pub fn max_relative_error(a: &Rational, b: &Rational, omegas: &[f64]) -> f64 {
+    omegas
+        .iter()
+        .map(|w| {
+            let (x, y) = (a.eval_jw(*w), b.eval_jw(*w));
+            let scale = x.norm().max(y.norm());
+            if scale == 0.0 {
+                0.0
+            } else {
+                (x - y).norm() / scale
+            }
+        })
+        .fold(0.0, |m, e| if e.is_nan() { f64::INFINITY } else { m.max(e) })
+}
+
+/// Re-derives the admittance of `tree` by compiling its `.lgn` text and
+/// analysing it with [`crate::network`], and compares it with `q`.
+pub fn verify(tree: &Tree, q: &Rational) -> Result<Verification, SynthError> {
+    let text = tree.to_lgn("Check", &[]);
+    let comp = crate::compile_text("<synthesised>", text, None);
+    if comp.has_errors() {
+        let msg = comp
+            .diagnostics
+            .first()
+            .map(|d| format!("{}: {}", d.code, d.title))
+            .unwrap_or_default();
+        return Err(SynthError::Rejected { message: msg });
+    }
+    let id = comp
+        .model
+        .find("Check")
+        .ok_or(SynthError::Rejected {
+            message: "network missing".into(),
+        })?;
+    let built = crate::network::network_admittance(&comp.model, id, &[])
+        .map_err(|e| SynthError::Rejected {
+            message: format!("{e:?}"),
+        })?;
+    // Not cancelled: common factors (hidden modes of bridges and
+    // Bott–Duffin sections) evaluate exactly, while cancelling them by
+    // root matching would cost digits.
+    let omegas = grid(q, 200);
+    let err = max_relative_error(&built, q, &omegas);
+    Ok(Verification {
+        max_relative_error: err,
+        points: omegas.len(),
+        omega_min_rad_s: omegas.first().copied().unwrap_or(0.0),
+        omega_max_rad_s: omegas.last().copied().unwrap_or(0.0),
+        built,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algebra::Poly;
+
+    fn biquad() -> Rational {
+        Rational::new(Poly::new(vec![1.0, 1.0, 1.0]), Poly::new(vec![4.0, 1.0, 1.0]))
+    }
+
+    #[test]
+    fn bott_duffin_biquad_debug() {
+        let q = biquad();
+        let pr = crate::pr::certify(&q).expect("PR");
+        let params = SynthParams {
+            method: Method::BottDuffin,
+            ..SynthParams::default()
+        };
+        let r = synthesise(&pr, &params).expect("synthesised");
+        eprintln!("{:#?}", r.tree);
+        let v = verify(&r.tree, &q).expect("verified");
+        eprintln!("{:?} {:?}", v.built, v.max_relative_error);
+    }
+}
