@@ -22,7 +22,7 @@ use super::{preamble, Built, Ctx, Side, SynthError};
 pub fn cycle(f: &Rational, side: Side, w0: f64, ctx: &Ctx) -> Result<Built, SynthError> {
     let x = f.eval_jw(w0).im;
     let l = x / w0;
-    let p = &f.num - &(&Poly::s() * &f.den).scale(l);
+    let p = func::csub(&f.num, &(&Poly::s() * &f.den).scale(l));
     let ks = func::positive_real_roots(&p);
     // Richards' theorem promises a positive root; prefer the one nearest ω0
     // (the best-conditioned division).
@@ -43,8 +43,8 @@ pub fn cycle(f: &Rational, side: Side, w0: f64, ctx: &Ctx) -> Result<Built, Synt
             step: format!("Bott–Duffin: F(k) = {fk:e} at k = {k:e} is not positive"),
         });
     }
-    let num_r = div_root(&(&f.num.scale(k) - &(&Poly::s() * &f.den).scale(fk)), k);
-    let den_r = div_root(&(&f.den.scale(k * fk) - &(&Poly::s() * &f.num)), k);
+    let num_r = div_root(&func::csub(&f.num.scale(k), &(&Poly::s() * &f.den).scale(fk)), k);
+    let den_r = div_root(&func::csub(&f.den.scale(k * fk), &(&Poly::s() * &f.num)), k);
     let g1 = func::tidy(Rational::new(num_r.scale(fk), den_r.clone()));
     let g2 = func::tidy(Rational::new(den_r.scale(fk), num_r));
     let b1 = preamble::realise(&g1, side, ctx)?;

@@ -23,7 +23,7 @@ pub fn cycle(z: &Rational, w0: f64, ctx: &Ctx) -> Result<Built, SynthError> {
     let jw = C64::new(0.0, w0);
     let x = z.eval_c(jw).im;
     let l1 = x / w0;
-    let n1 = &z.num - &(&Poly::s() * &z.den).scale(l1);
+    let n1 = func::csub(&z.num, &(&Poly::s() * &z.den).scale(l1));
     let m = div_pair(&n1, w0);
     let two_k = (z.den.eval_c(jw) / (jw * m.eval_c(jw))).re;
     if !(two_k > 0.0) {
@@ -31,7 +31,7 @@ pub fn cycle(z: &Rational, w0: f64, ctx: &Ctx) -> Result<Built, SynthError> {
     }
     let l2 = 1.0 / two_k;
     let c2 = two_k / (w0 * w0);
-    let p = div_pair(&(&z.den - &(&Poly::s() * &m).scale(two_k)), w0);
+    let p = div_pair(&func::csub(&z.den, &(&Poly::s() * &m).scale(two_k)), w0);
     let mut pc = p.coeffs().to_vec();
     pc.truncate(deg(&m));
     let p = Poly::new(pc);
@@ -39,10 +39,10 @@ pub fn cycle(z: &Rational, w0: f64, ctx: &Ctx) -> Result<Built, SynthError> {
         return Err(fail("the series remainder vanished"));
     }
     let l3 = m.leading() / p.leading();
-    let mut z3c = (&m - &(&Poly::s() * &p).scale(l3)).coeffs().to_vec();
+    let mut z3c = func::csub(&m, &(&Poly::s() * &p).scale(l3)).coeffs().to_vec();
     z3c.truncate(deg(&p) + 1);
     let z3 = func::tidy(Rational::new(
-        func::clean(&Poly::new(z3c), m.norm_inf(), 1e-12),
+        Poly::new(z3c),
         p,
     ));
     let (lp, ls, mu) = (l1 + l2, l2 + l3, l2);

@@ -42,27 +42,97 @@ pub fn tidy(f: Rational) -> Rational {
     }
 }
 
-/// Drops end coefficients below `tol` times `scale` (rounding residue of an
-/// exact cancellation).
-pub fn clean(p: &Poly, scale: f64, tol: f64) -> Poly {
-    let mut c = p.coeffs().to_vec();
-    while c.last().is_some_and(|x| x.abs() <= tol * scale) {
-        c.pop();
-    }
-    if c.first().is_some_and(|x| x.abs() <= tol * scale) {
-        c[0] = 0.0;
-    }
-    Poly::new(c)
+/// Relative size of a difference of two coefficients taken as an exact cancellation.
+pub const CANCEL: f64 = 1e-13;
+
+/// a − b, where a coefficient that cancels to within [`CANCEL`] of the
+/// terms' size is exactly zero (so rounding never leaves a spurious tiny
+/// leading coefficient, i.e. a fake pole or zero at ∞ or 0).
+pub fn csub(a: &Poly, b: &Poly) -> Poly {
+    let (x, y) = (a.coeffs(), b.coeffs());
+    let n = x.len().max(y.len());
+    Poly::new(
+        (0..n)
+            .map(|i| {
+                let (u, v) = (
+                    x.get(i).copied().unwrap_or(0.0),
+                    y.get(i).copied().unwrap_or(0.0),
+                );
+                let d = u - v;
+                if d.abs() <= CANCEL * u.abs().max(v.abs()) {
+                    0.0
+                } else {
+                    d
+                }
+            })
+            .collect(),
+    )
 }
 
 /// p / (s² + w²), dropping the remainder (known to vanish).
 pub fn div_pair(p: &Poly, w: f64) -> Poly {
-    p.div_rem(&Poly::new(vec![w * w, 0.0, 1.0])).0
+    deflate(p, &[w * w, 0.0, 1.0])
 }
 
 /// p / (s − k), dropping the remainder (known to vanish).
 pub fn div_root(p: &Poly, k: f64) -> Poly {
-    p.div_rem(&Poly::new(vec![-k, 1.0])).0
+    deflate(p, &[-k, 1.0])
+}
+
+/// p / d for a divisor d of p (d(0) ≠ 0), by composite deflation: the low
+/// coefficients of the quotient from division upwards from s⁰, the high ones
+/// from ordinary division downwards, split where the residual is least.
+/// Dividing downwards alone loses digits when d's roots are large (and
+/// upwards when they are small): a factor (s − 87) would cost eight.
+pub fn deflate(p: &Poly, d: &[f64]) -> Poly {
+    let pc = p.coeffs();
+    let m = d.len() - 1;
+    if pc.len() <= m || d[0] == 0.0 {
+        return p.div_rem(&Poly::new(d.to_vec())).0;
+    }
+    let nq = pc.len() - m;
+    let mut down = vec![0.0; nq];
+    for i in (0..nq).rev() {
+        let mut acc = pc[i + m];
+        for (j, dj) in d.iter().enumerate().take(m) {
+            if let Some(q) = down.get(i + m - j) {
+                acc -= dj * q;
+            }
+        }
+        down[i] = acc / d[m];
+    }
+    let mut up = vec![0.0; nq];
+    for i in 0..nq {
+        let mut acc = pc[i];
+        for j in 1..=m.min(i) {
+            acc -= d[j] * up[i - j];
+        }
+        up[i] = acc / d[0];
+    }
+    let mut best = (f64::INFINITY, down.clone());
+    for split in 0..=nq {
+        let q: Vec<f64> = (0..nq)
+            .map(|i| if i < split { up[i] } else { down[i] })
+            .collect();
+        let mut worst: f64 = 0.0;
+        for (i, pi) in pc.iter().enumerate() {
+            let mut e = *pi;
+            let mut scale = pi.abs();
+            for (j, dj) in d.iter().enumerate() {
+                if i >= j && i - j < nq {
+                    e -= dj * q[i - j];
+                    scale += (dj * q[i - j]).abs();
+                }
+            }
+            if scale > 0.0 {
+                worst = worst.max(e.abs() / scale);
+            }
+        }
+        if worst < best.0 {
+            best = (worst, q);
+        }
+    }
+    Poly::new(best.1)
 }
 
 /// The axis poles of F (within `tol.axis`).
@@ -91,6 +161,7 @@ pub fn axis_poles(f: &Rational, tol: &Tolerances) -> AxisPoles {
         let d1 = Poly::new(c).shift_down(1);
         out.zero = Some(f.num.eval(0.0) / d1.eval(0.0));
     }
+    out.pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
     for (w, res) in out.pairs.iter_mut() {
         let d1 = div_pair(&f.den, *w);
         let jw = C64::new(0.0, *w);
@@ -102,10 +173,9 @@ pub fn axis_poles(f: &Rational, tol: &Tolerances) -> AxisPoles {
 /// F − b s (the pole at ∞ removed).
 pub fn remove_infinity(f: &Rational, b: f64) -> Rational {
     let bsd = (&Poly::s() * &f.den).scale(b);
-    let mut c = (&f.num - &bsd).coeffs().to_vec();
+    let mut c = csub(&f.num, &bsd).coeffs().to_vec();
     c.truncate(deg(&f.den) + 1);
-    let scale = f.num.norm_inf();
-    tidy(Rational::new(clean(&Poly::new(c), scale, 1e-12), f.den.clone()))
+    tidy(Rational::new(Poly::new(c), f.den.clone()))
 }
 
 /// F − k/s (the pole at 0 removed).
@@ -114,27 +184,25 @@ pub fn remove_zero(f: &Rational) -> Rational {
     c[0] = 0.0;
     let d1 = Poly::new(c).shift_down(1);
     let k = f.num.eval(0.0) / d1.eval(0.0);
-    let mut n = (&f.num - &d1.scale(k)).coeffs().to_vec();
+    let mut n = csub(&f.num, &d1.scale(k)).coeffs().to_vec();
     if !n.is_empty() {
         n[0] = 0.0;
     }
     let n1 = Poly::new(n).shift_down(1);
-    let scale = f.num.norm_inf();
-    tidy(Rational::new(clean(&n1, scale, 1e-12), d1))
+    tidy(Rational::new(n1, d1))
 }
 
 /// F − 2K s/(s² + ω²) (a pole pair removed).
 pub fn remove_pair(f: &Rational, w: f64, k2: f64) -> Rational {
     let d1 = div_pair(&f.den, w);
-    let n = &f.num - &(&Poly::s() * &d1).scale(k2);
+    let n = csub(&f.num, &(&Poly::s() * &d1).scale(k2));
     let n1 = div_pair(&n, w);
-    let scale = f.num.norm_inf();
-    tidy(Rational::new(clean(&n1, scale, 1e-12), d1))
+    tidy(Rational::new(n1, d1))
 }
 
 /// F − r, with the coefficient that must cancel (at ω = 0 or ∞) set to zero.
 pub fn remove_constant(f: &Rational, r: f64, at: Extremum) -> Rational {
-    let mut c = (&f.num - &f.den.scale(r)).coeffs().to_vec();
+    let mut c = csub(&f.num, &f.den.scale(r)).coeffs().to_vec();
     match at {
         Extremum::Zero => {
             if !c.is_empty() {
@@ -144,8 +212,7 @@ pub fn remove_constant(f: &Rational, r: f64, at: Extremum) -> Rational {
         Extremum::Infinity => c.truncate(deg(&f.den)),
         Extremum::Interior(_) => {}
     }
-    let scale = f.num.norm_inf().max(r * f.den.norm_inf());
-    tidy(Rational::new(clean(&Poly::new(c), scale, 1e-12), f.den.clone()))
+    tidy(Rational::new(Poly::new(c), f.den.clone()))
 }
 
 /// Where Re F(jω) is least.

@@ -310,14 +310,9 @@ fn greedy(
         return Err(SynthError::NeedsLever);
     }
     let built = built?.ok_or(SynthError::Zero)?;
-    let method = if built.brune > 0 || built.bott_duffin > 0 || cycle == Cycle::Brune {
-        name
-    } else {
-        "preamble"
-    };
     Ok(Realisation {
         tree: built.tree,
-        method: if method == "preamble" { name } else { method },
+        method: name,
         steps: built.steps,
     })
 }
@@ -333,7 +328,7 @@ fn auto(qn: &Rational, params: &SynthParams) -> Result<Realisation, SynthError> 
             } else if b.bott_duffin > 0 {
                 "bott-duffin"
             } else {
-                "preamble"
+                "brune-preamble"
             };
             candidates.push(Realisation {
                 tree: b.tree,
