@@ -130,11 +130,11 @@ fn check(q: &Rational, tally: &mut Tally, label: &str) {
     }
     tally.targets += 1;
     let methods = [
-        (Method::Auto, false),
         (Method::Foster, false),
         (Method::Cauer, false),
         (Method::BottDuffin, false),
         (Method::Brune, true),
+        (Method::Auto, false),
     ];
     for (method, allow_levers) in methods {
         let params = SynthParams {
@@ -161,7 +161,8 @@ fn check(q: &Rational, tally: &mut Tally, label: &str) {
         let v = synth::verify(&r.tree, &pr.q).expect("the built network compiles");
         assert!(
             v.max_relative_error <= 1e-8,
-            "{label}: {method:?} mismatch {:e} on {q:?}: {:?}",
+            "{label}: {method:?} ({}) mismatch {:e} on {q:?}: {:?}",
+            r.method,
             v.max_relative_error,
             r.tree
         );
@@ -224,13 +225,31 @@ fn random_positive_real_functions_are_realised_exactly() {
 #[ignore]
 fn debug_case() {
     let q = Rational::new(
-        Poly::new(vec![1.3998582592712603, 37.01544124612836, 239.96569256202784, 807.1771002500278, 1417.4106039676503, 1556.8213061265787, 1185.6974083192579, 443.74188922200653, 20.92362777034304]),
-        Poly::new(vec![0.0, 0.5871781665403726, 15.283802184975132, 90.4468268124457, 223.18475714863874, 237.77145942172908, 91.71391468979351, 4.518380046172669]),
+        Poly::new(vec![5.714355427136171, 18.53865682098297, 1.2972010434751524, 1.3730730763494847e-7]),
+        Poly::new(vec![1.5390228418390859, 6.013824933108442, 4.384098613590542, 0.3069709758444557]),
     );
     let pr = lgnc::pr::certify(&q).expect("pr");
-    let params = SynthParams { method: Method::BottDuffin, ..SynthParams::default() };
-    let r = synth::synthesise(&pr, &params).expect("ok");
-    for s in &r.steps { eprintln!("{s}"); }
-    eprintln!("{:?}", lgnc::algebra::roots(&q.num));
-    eprintln!("{:?}", lgnc::algebra::roots(&q.den));
+    for m in [Method::BottDuffin, Method::Foster, Method::Cauer, Method::Auto] {
+        let params = SynthParams { method: m, ..SynthParams::default() };
+        match synth::synthesise(&pr, &params) {
+            Ok(r) => {
+                let v = synth::verify(&r.tree, &pr.q).expect("v");
+                eprintln!("{m:?} {} err {:e} {:?}", r.method, v.max_relative_error, r.tree);
+                for s in &r.steps { eprintln!("   {s}"); }
+                let (rho, mu) = (5.485652113507818e-2, 4.205359411870651e1);
+                let mut t = r.tree.clone();
+                t.map_values(&|k, v| match k { "spring" => v / (rho * mu), "inerter" => v * rho / mu, _ => v / mu });
+                let qn = Rational::new(pr.q.num.scale_s(rho).scale(1.0 / mu), pr.q.den.scale_s(rho));
+                for w in synth::grid(&qn, 200).iter().step_by(20) {
+                    let y = synth::polish::eval(&t, lgnc::algebra::C64::new(0.0, *w)).expect("e");
+                    eprintln!(" N {w:e} {y} {}", qn.eval_jw(*w));
+                }
+                for w in synth::grid(&pr.q, 200).iter().step_by(20) {
+                    let y = synth::polish::eval(&r.tree, lgnc::algebra::C64::new(0.0, *w)).expect("e");
+                    eprintln!("  {w:e} {y} {} {}", pr.q.eval_jw(*w), v.built.eval_jw(*w));
+                }
+            }
+            Err(e) => eprintln!("{m:?} {e:?}"),
+        }
+    }
 }

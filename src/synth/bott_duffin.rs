@@ -45,27 +45,56 @@ pub fn cycle(f: &Rational, side: Side, w0: f64, ctx: &Ctx) -> Result<Built, Synt
     }
     let num_r = div_root(&func::csub(&f.num.scale(k), &(&Poly::s() * &f.den).scale(fk)), k);
     let den_r = div_root(&func::csub(&f.den.scale(k * fk), &(&Poly::s() * &f.num)), k);
-    let g1 = func::tidy(Rational::new(num_r.scale(fk), den_r.clone()));
-    let g2 = func::tidy(Rational::new(den_r.scale(fk), num_r));
-    let b1 = preamble::realise(&g1, side, ctx)?;
-    let b2 = preamble::realise(&g2, side, ctx)?;
-    let (Some(b1), Some(b2)) = (b1, b2) else {
+    // R's numerator has the factor s² + ω0²: divide it out here, at the known
+    // ω0, and remove the pole pair of F(k)/R and of 1/(F(k) R) directly
+    // rather than from re-computed roots (which lie off the axis by about
+    // √ε, the conditioning of the double root of Re F at ω0).
+    let p = func::div_pair(&num_r, w0);
+    let jw = crate::algebra::C64::new(0.0, w0);
+    let ratio = den_r.eval_c(jw) / (jw * p.eval_c(jw));
+    let (k2_g2, k2_g1inv) = (fk * ratio.re, ratio.re / fk);
+    if !(k2_g2 > 0.0 && k2_g1inv > 0.0) {
         return Err(SynthError::Numerical {
-            step: "Bott–Duffin: a remainder vanished".to_string(),
+            step: format!("Bott–Duffin: the residues at ±j{w0:e} are not positive"),
         });
+    }
+    let pair = |s: Side, k2: f64| s.par(vec![s.l(k2 / (w0 * w0)), s.c(1.0 / k2)]);
+    let sp = &Poly::s() * &p;
+    // F(k)/R − 2K s/(s² + ω0²) and R/F(k) − 2K' s/(s² + ω0²), over P.
+    let rest2 = func::tidy(Rational::new(
+        func::div_pair(&func::csub(&den_r.scale(fk), &sp.scale(k2_g2)), w0),
+        p.clone(),
+    ));
+    let rest1 = func::tidy(Rational::new(
+        func::div_pair(&func::csub(&den_r, &sp.scale(k2_g1inv * fk)), w0),
+        p.scale(fk),
+    ));
+    let b1 = preamble::realise(&rest1, side.flip(), ctx)?;
+    let b2 = preamble::realise(&rest2, side, ctx)?;
+    let join = |s: Side, k2: f64, b: &Option<Built>| match b {
+        Some(b) => s.sum(vec![pair(s, k2), b.tree.clone()]),
+        None => pair(s, k2),
     };
+    let t1 = join(side.flip(), k2_g1inv, &b1);
+    let t2 = join(side, k2_g2, &b2);
+    let (b1, b2) = (
+        b1.unwrap_or_else(|| Built::leaf(t1.clone(), String::new())),
+        b2.unwrap_or_else(|| Built::leaf(t2.clone(), String::new())),
+    );
     let c = 1.0 / (k * fk);
     let lp = fk / k;
     let tree = side.sum(vec![
-        side.par(vec![b1.tree, side.c(c)]),
-        side.par(vec![b2.tree, side.l(lp)]),
+        side.par(vec![t1, side.c(c)]),
+        side.par(vec![t2, side.l(lp)]),
     ]);
     let mut steps = vec![format!(
         "{}: Bott–Duffin with L = {l:e}, k = {k:e}, F(k) = {fk:e}",
         side.letter()
     )];
-    steps.extend(b1.steps);
-    steps.extend(b2.steps);
+    steps.push(format!("{}: poles at ±j{w0:e}, 2K = {k2_g1inv:e}", side.flip().letter()));
+    steps.extend(b1.steps.into_iter().filter(|s| !s.is_empty()));
+    steps.push(format!("{}: poles at ±j{w0:e}, 2K = {k2_g2:e}", side.letter()));
+    steps.extend(b2.steps.into_iter().filter(|s| !s.is_empty()));
     Ok(Built {
         tree,
         steps,

@@ -146,10 +146,10 @@ pub fn axis_poles(f: &Rational, tol: &Tolerances) -> AxisPoles {
         out.infinity = Some(f.num.leading() / f.den.leading());
     }
     let r = roots(&f.den);
-    let rho = r.iter().map(|z| z.norm()).fold(0.0, f64::max).max(1.0);
     let mut has_zero = false;
     for z in &r {
-        if z.norm() <= tol.axis * rho {
+        // In the normalised variable frequencies of interest are near 1.
+        if z.norm() <= tol.axis {
             has_zero = true;
         } else if z.im > 0.0 && z.re.abs() <= tol.axis * z.norm() {
             out.pairs.push((z.norm(), 0.0));

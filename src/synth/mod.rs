@@ -26,6 +26,7 @@ pub mod cauer;
 mod error;
 pub mod foster;
 pub mod func;
+pub mod polish;
 pub mod preamble;
 pub mod tree;
 
@@ -64,7 +65,7 @@ impl Method {
 /// frequencies of interest near 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
-    /// A root r with |Re r| ≤ axis·|r| is on the jω axis; |r| ≤ axis·max|roots| is at 0.
+    /// A root r with |Re r| ≤ axis·|r| is on the jω axis; |r| ≤ axis is at 0.
     pub axis: f64,
     /// A minimum of Re Q̂(jω), or a reactance, at most `zero` times the function's
     /// magnitude is zero.
@@ -257,7 +258,7 @@ fn scales(q: &Rational) -> (f64, f64) {
 
 /// Synthesises a positive-real admittance.
 pub fn synthesise(pr: &PositiveReal, params: &SynthParams) -> Result<Realisation, SynthError> {
-    let q = pr.q.cancel();
+    let q = pr.q.clone();
     if q.num.is_zero() {
         return Err(SynthError::Zero);
     }
@@ -276,10 +277,17 @@ pub fn synthesise(pr: &PositiveReal, params: &SynthParams) -> Result<Realisation
     r.steps.insert(
         0,
         format!(
-            "normalised: s = {rho:e} ŝ, Q = {mu:e} Q̂; tolerances: axis root |Re r| ≤ {:e}·|r|, zero minimum or reactance ≤ {:e}·|Q̂|, verification ≤ {:e} relative",
+            "normalised: s = {rho:e} ŝ, Q = {mu:e} Q̂; tolerances: axis root |Re r| ≤ {:e}·|r| (|r| ≤ that: at 0), zero minimum or reactance ≤ {:e}·|Q̂|, verification ≤ {:e} relative",
             params.tol.axis, params.tol.zero, params.tol.verify
         ),
     );
+    let omegas = grid(&qn, 200);
+    let before = max_relative_error_tree(&r.tree, &qn, &omegas);
+    if let (Some(e0), Some(e1)) = (before, polish::polish(&mut r.tree, &qn, &omegas)) {
+        r.steps.push(format!(
+            "polish (least squares on element values): max relative error {e0:.3e} → {e1:.3e}"
+        ));
+    }
     r.tree.map_values(&|kind, v| match kind {
         "spring" => v * rho * mu,
         "inerter" => v * mu / rho,
@@ -339,7 +347,15 @@ fn auto(qn: &Rational, params: &SynthParams) -> Result<Realisation, SynthError> 
         Ok(None) => {}
         Err(e) => first_err = Some(e),
     }
-    for r in [foster::foster(qn, &params.tol), cauer::cauer(qn, &params.tol)] {
+    let mut others = vec![
+        foster::foster(qn, &params.tol),
+        cauer::cauer(qn, &params.tol),
+        greedy(qn, params, Cycle::BottDuffin, Side::Admittance, "bott-duffin"),
+    ];
+    if params.allow_levers {
+        others.push(greedy(qn, params, Cycle::Brune, Side::Impedance, "brune"));
+    }
+    for r in others {
         match r {
             Ok(r) => candidates.push(r),
             Err(e) => {
@@ -347,6 +363,10 @@ fn auto(qn: &Rational, params: &SynthParams) -> Result<Realisation, SynthError> 
             }
         }
     }
+    // A candidate whose own evaluation misses the target by more than
+    // rounding is dropped here (the verification would refuse it).
+    let omegas = grid(qn, 200);
+    candidates.retain(|c| max_relative_error_tree(&c.tree, qn, &omegas).is_some_and(|e| e < 1e-6));
     candidates
         .into_iter()
         .filter(|c| c.tree.all_positive())
@@ -404,6 +424,16 @@ pub fn max_relative_error(a: &Rational, b: &Rational, omegas: &[f64]) -> f64 {
             }
         })
         .fold(0.0, |m, e| if e.is_nan() { f64::INFINITY } else { m.max(e) })
+}
+
+fn max_relative_error_tree(t: &Tree, q: &Rational, omegas: &[f64]) -> Option<f64> {
+    let mut worst: f64 = 0.0;
+    for w in omegas {
+        let y = polish::eval(t, C64::new(0.0, *w))?;
+        let x = q.eval_jw(*w);
+        worst = worst.max((y - x).norm() / x.norm().max(y.norm()));
+    }
+    Some(worst)
 }
 
 /// Re-derives the admittance of `tree` by compiling its `.lgn` text and

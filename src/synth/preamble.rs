@@ -85,13 +85,35 @@ pub fn realise(f: &Rational, side: Side, ctx: &Ctx) -> Result<Option<Built>, Syn
                 });
             }
             let Extremum::Interior(w0) = at else {
-                return Err(SynthError::Numerical {
-                    step: format!(
-                        "Re {}(jω) vanishes at ω = {} without an axis zero there",
-                        side.letter(),
-                        if at == Extremum::Zero { "0" } else { "∞" }
-                    ),
-                });
+                // F(0) or F(∞) is zero within tolerance: a zero the degree
+                // count missed (a rounded-off coefficient). Make it exact
+                // and remove the pole of 1/F there.
+                let mut c = f.num.coeffs().to_vec();
+                if at == Extremum::Zero {
+                    c[0] = 0.0;
+                } else {
+                    c.truncate(func::deg(&f.den));
+                }
+                let g = func::inv(&Rational::new(Poly::new(c), f.den.clone()));
+                let poles = func::axis_poles(&g, &ctx.tol);
+                if poles.is_empty() {
+                    return Err(SynthError::Numerical {
+                        step: format!("Re {}(jω) vanishes at an end of the axis", side.letter()),
+                    });
+                }
+                let mut b = remove_axis(&g, side.flip(), &poles, ctx)?;
+                if let Some(b) = b.as_mut() {
+                    b.steps.insert(
+                        0,
+                        format!(
+                            "{}: |F| ≤ {:e}·|F| at ω = {}: taken as a zero there",
+                            side.letter(),
+                            ctx.tol.zero,
+                            if at == Extremum::Zero { "0" } else { "∞" }
+                        ),
+                    );
+                }
+                return Ok(b);
             };
             return cycle(f, side, w0, ctx);
         }
