@@ -246,9 +246,23 @@ pub fn min_real_part(f: &Rational) -> (f64, Extremum) {
     let e = &(&f.num * &f.den.neg_s()) + &(&f.num.neg_s() * &f.den);
     let a = even_in_x(&e).scale(0.5);
     let b = even_in_x(&(&f.den * &f.den.neg_s()));
+    let first = minimum_of(&a, &b);
+    // Again on A − r₁B: where Re F is nearly flat, A′B − AB′ is a
+    // difference of nearly equal products and its roots lose digits; on
+    // A − r₁B the cancellation happens once, in the coefficients.
+    let ac = csub(&a, &b.scale(first.0));
+    let (r2, at) = minimum_of(&ac, &b);
+    if at == Extremum::Infinity && deg(&ac) < deg(&b) && first.1 != Extremum::Infinity {
+        return first;
+    }
+    (first.0 + r2, at)
+}
+
+/// The least of A(x)/B(x) over x ≥ 0 and where (as ω = √x).
+fn minimum_of(a: &Poly, b: &Poly) -> (f64, Extremum) {
     let g = |x: f64| a.eval(x) / b.eval(x);
     let mut best = (g(0.0), Extremum::Zero);
-    let at_inf = if deg(&a) == deg(&b) {
+    let at_inf = if deg(a) == deg(b) {
         a.leading() / b.leading()
     } else {
         0.0
@@ -256,7 +270,7 @@ pub fn min_real_part(f: &Rational) -> (f64, Extremum) {
     if at_inf < best.0 {
         best = (at_inf, Extremum::Infinity);
     }
-    let h = &(&a.derivative() * &b) - &(&a * &b.derivative());
+    let h = &(&a.derivative() * b) - &(a * &b.derivative());
     let dh = h.derivative();
     for z in roots(&h) {
         if z.re <= 0.0 || z.im.abs() > 1e-6 * z.re {

@@ -77,7 +77,7 @@ pub struct Tolerances {
 impl Default for Tolerances {
     fn default() -> Tolerances {
         Tolerances {
-            axis: 1e-6,
+            axis: 1e-8,
             zero: 1e-9,
             verify: 1e-8,
         }
@@ -203,7 +203,7 @@ impl Ctx {
             allow_levers: params.allow_levers,
             cycle,
             search,
-            budget: Cell::new(4000),
+            budget: Cell::new(150),
             needed_lever: RefCell::new(false),
         }
     }
@@ -308,21 +308,45 @@ fn greedy(
     side: Side,
     name: &'static str,
 ) -> Result<Realisation, SynthError> {
-    let ctx = Ctx::new(params, cycle, false);
-    let f = match side {
-        Side::Admittance => qn.clone(),
-        Side::Impedance => func::inv(qn),
-    };
-    let built = preamble::realise(&f, side, &ctx);
-    if *ctx.needed_lever.borrow() && built.is_err() {
-        return Err(SynthError::NeedsLever);
+    // The preamble from `side` first; if rounding in a removal decision
+    // (a flat minimum of Re, a root near the axis) spoiled that result, from
+    // the other side.
+    let omegas = grid(qn, 200);
+    let mut fallback = None;
+    for start in [side, side.flip()] {
+        let ctx = Ctx::new(params, cycle, false);
+        let f = match start {
+            Side::Admittance => qn.clone(),
+            Side::Impedance => func::inv(qn),
+        };
+        let built = preamble::realise(&f, start, &ctx);
+        if *ctx.needed_lever.borrow() && built.is_err() {
+            return Err(SynthError::NeedsLever);
+        }
+        let r = built.and_then(|b| b.ok_or(SynthError::Zero)).map(|b| Realisation {
+            tree: b.tree,
+            method: name,
+            steps: b.steps,
+        });
+        match r {
+            Ok(r) => {
+                let e = max_relative_error_tree(&r.tree, qn, &omegas).unwrap_or(f64::INFINITY);
+                if e < 1e-10 {
+                    return Ok(r);
+                }
+                match &fallback {
+                    Some((fe, Ok(_))) if *fe <= e => {}
+                    _ => fallback = Some((e, Ok(r))),
+                }
+            }
+            Err(e) => {
+                if fallback.is_none() {
+                    fallback = Some((f64::INFINITY, Err(e)));
+                }
+            }
+        }
     }
-    let built = built?.ok_or(SynthError::Zero)?;
-    Ok(Realisation {
-        tree: built.tree,
-        method: name,
-        steps: built.steps,
-    })
+    fallback.map(|f| f.1).unwrap_or(Err(SynthError::Zero))
 }
 
 fn auto(qn: &Rational, params: &SynthParams) -> Result<Realisation, SynthError> {
@@ -410,12 +434,32 @@ pub fn grid(q: &Rational, points: usize) -> Vec<f64> {
         .collect()
 }
 
+/// N(z)/D(z) without overflow: for |z| > 1 from the reversed polynomials
+/// at 1/z (uncancelled admittances of large networks have high degree).
+pub fn eval_ratio(q: &Rational, z: C64) -> C64 {
+    if z.norm() <= 1.0 {
+        return q.eval_c(z);
+    }
+    let rev = |p: &crate::algebra::Poly| {
+        let mut acc = C64::new(0.0, 0.0);
+        let u = 1.0 / z;
+        for c in p.coeffs() {
+            acc = acc * u + c;
+        }
+        acc
+    };
+    let dn = q.num.degree().unwrap_or(0) as i32;
+    let dd = q.den.degree().unwrap_or(0) as i32;
+    rev(&q.num) / rev(&q.den) * z.powi(dn - dd)
+}
+
 /// The largest relative mismatch between two admittances on `omegas`.
 pub fn max_relative_error(a: &Rational, b: &Rational, omegas: &[f64]) -> f64 {
     omegas
         .iter()
         .map(|w| {
-            let (x, y) = (a.eval_jw(*w), b.eval_jw(*w));
+            let z = C64::new(0.0, *w);
+            let (x, y) = (eval_ratio(a, z), eval_ratio(b, z));
             let scale = x.norm().max(y.norm());
             if scale == 0.0 {
                 0.0
@@ -438,8 +482,22 @@ fn max_relative_error_tree(t: &Tree, q: &Rational, omegas: &[f64]) -> Option<f64
 
 /// Re-derives the admittance of `tree` by compiling its `.lgn` text and
 /// analysing it with [`crate::network`], and compares it with `q`.
+///
+/// Both are first normalised exactly as for synthesis (s = ρ ŝ, Q = μ Q̂;
+/// the relative error is unchanged): the network algebra's series/parallel
+/// form does not cancel common factors, so a large Bott–Duffin tree has an
+/// admittance polynomial of high degree whose coefficients, in SI units,
+/// can overflow.
 pub fn verify(tree: &Tree, q: &Rational) -> Result<Verification, SynthError> {
-    let text = tree.to_lgn("Check", &[]);
+    let (rho, mu) = scales(q);
+    let mut tn = tree.clone();
+    tn.map_values(&|kind, v| match kind {
+        "spring" => v / (rho * mu),
+        "inerter" => v * rho / mu,
+        _ => v / mu,
+    });
+    let qn = Rational::new(q.num.scale_s(rho).scale(1.0 / mu), q.den.scale_s(rho));
+    let text = tn.to_lgn("Check", &[]);
     let comp = crate::compile_text("<synthesised>", text, None);
     if comp.has_errors() {
         let msg = comp
@@ -449,50 +507,24 @@ pub fn verify(tree: &Tree, q: &Rational) -> Result<Verification, SynthError> {
             .unwrap_or_default();
         return Err(SynthError::Rejected { message: msg });
     }
-    let id = comp
-        .model
-        .find("Check")
-        .ok_or(SynthError::Rejected {
-            message: "network missing".into(),
-        })?;
-    let built = crate::network::network_admittance(&comp.model, id, &[])
-        .map_err(|e| SynthError::Rejected {
+    let id = comp.model.find("Check").ok_or(SynthError::Rejected {
+        message: "network missing".into(),
+    })?;
+    let built = crate::network::network_admittance(&comp.model, id, &[]).map_err(|e| {
+        SynthError::Rejected {
             message: format!("{e:?}"),
-        })?;
+        }
+    })?;
     // Not cancelled: common factors (hidden modes of bridges and
     // Bott–Duffin sections) evaluate exactly, while cancelling them by
     // root matching would cost digits.
-    let omegas = grid(q, 200);
-    let err = max_relative_error(&built, q, &omegas);
+    let omegas = grid(&qn, 200);
+    let err = max_relative_error(&built, &qn, &omegas);
     Ok(Verification {
         max_relative_error: err,
         points: omegas.len(),
-        omega_min_rad_s: omegas.first().copied().unwrap_or(0.0),
-        omega_max_rad_s: omegas.last().copied().unwrap_or(0.0),
-        built,
+        omega_min_rad_s: omegas.first().copied().unwrap_or(0.0) * rho,
+        omega_max_rad_s: omegas.last().copied().unwrap_or(0.0) * rho,
+        built: Rational::new(built.num.scale_s(1.0 / rho).scale(mu), built.den.scale_s(1.0 / rho)),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::algebra::Poly;
-
-    fn biquad() -> Rational {
-        Rational::new(Poly::new(vec![1.0, 1.0, 1.0]), Poly::new(vec![4.0, 1.0, 1.0]))
-    }
-
-    #[test]
-    fn bott_duffin_biquad_debug() {
-        let q = biquad();
-        let pr = crate::pr::certify(&q).expect("PR");
-        let params = SynthParams {
-            method: Method::BottDuffin,
-            ..SynthParams::default()
-        };
-        let r = synthesise(&pr, &params).expect("synthesised");
-        eprintln!("{:#?}", r.tree);
-        let v = verify(&r.tree, &q).expect("verified");
-        eprintln!("{:?} {:?}", v.built, v.max_relative_error);
-    }
 }

@@ -3,7 +3,8 @@
 //! cancelling poles and zeros, lightly damped pairs) can leave 1e-8 errors.
 //! Gauss–Newton on the logarithms of the values (so they stay positive;
 //! lever ratios are kept) against Q on the verification grid; kept only if
-//! the error falls, and only from an error below 1e-6 (a rounding error).
+//! the error falls, and only from an error below 1e-3 (the topology is right
+//! and the values are near: a flat minimum of Re Q located to √ε, say).
 
 use crate::algebra::{Rational, C64};
 
@@ -145,8 +146,8 @@ pub fn polish(tree: &mut Tree, q: &Rational, omegas: &[f64]) -> Option<f64> {
     let target: Vec<C64> = omegas.iter().map(|w| q.eval_jw(*w)).collect();
     let mut r = residuals(tree, &target, omegas)?;
     let mut err = worst(&r);
-    if err > 1e-6 {
-        // Not a rounding error: leave it for the verification to report.
+    if err > 1e-3 {
+        // Not an error of the values: leave it for the verification to report.
         return Some(err);
     }
     let mut v = Vec::new();
@@ -155,8 +156,8 @@ pub fn polish(tree: &mut Tree, q: &Rational, omegas: &[f64]) -> Option<f64> {
     if n == 0 || n > 400 {
         return Some(err);
     }
-    for _ in 0..4 {
-        if err < 1e-13 {
+    for _ in 0..8 {
+        if err < 1e-11 {
             break;
         }
         // Jacobian in log values by forward differences.

@@ -26,6 +26,18 @@ pub fn magnitude(f: &Rational) -> f64 {
 
 /// Realises F on `side`; `None` when F ≡ 0 (nothing to add to the role sum).
 pub fn realise(f: &Rational, side: Side, ctx: &Ctx) -> Result<Option<Built>, SynthError> {
+    realise_at(f, side, ctx, None)
+}
+
+/// [`realise`], where `minimum` is the ω at which a just-removed minimum of
+/// Re F(jω) was taken: Re F(jω) = 0 there to rounding, and re-locating it
+/// from the remainder would cost digits (a flat minimum is ill-conditioned).
+fn realise_at(
+    f: &Rational,
+    side: Side,
+    ctx: &Ctx,
+    minimum: Option<f64>,
+) -> Result<Option<Built>, SynthError> {
     ctx.budget.set(ctx.budget.get().saturating_sub(1));
     if f.num.is_zero() {
         return Ok(None);
@@ -55,6 +67,9 @@ pub fn realise(f: &Rational, side: Side, ctx: &Ctx) -> Result<Option<Built>, Syn
         options.push(Box::new(move || remove_axis(&g, side.flip(), &other, ctx)));
     }
     if options.is_empty() {
+        if let Some(w0) = minimum {
+            return cycle(f, side, w0, ctx);
+        }
         if ctx.exploring() {
             options.push(Box::new(move || Ok(foster::real_poles(f, side, &ctx.tol))));
             let g = g.clone();
@@ -245,7 +260,11 @@ fn remove_min(
             ctx.tol.zero
         ),
     );
-    if let Some(rb) = realise(&rest, side, ctx)? {
+    let hint = match at {
+        Extremum::Interior(w) => Some(w),
+        _ => None,
+    };
+    if let Some(rb) = realise_at(&rest, side, ctx, hint)? {
         built.tree = side.sum(vec![built.tree, rb.tree]);
         built.steps.extend(rb.steps);
         built.bott_duffin += rb.bott_duffin;
