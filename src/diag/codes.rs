@@ -126,6 +126,29 @@ codes! {
     "E0500", "cannot read file",
         "A source or property file could not be read. The note gives the operating system's \
          reason.";
+    "E0600", "target is zero",
+        "The target admittance is identically zero: an open circuit. There is no network of \
+         springs, dampers and inerters to synthesise for it.";
+    "E0601", "synthesis method does not apply",
+        "The chosen --method cannot realise this target: Foster forms need Q or 1/Q to be a \
+         sum of positive partial fractions (lossless, spring-damper-only or inerter-damper-only \
+         functions), and Cauer forms need every continued-fraction step to be positive. \
+         `--method auto`, `brune` and `bott-duffin` realise every positive-real target.";
+    "E0602", "a Brune cycle needs a lever",
+        "After the Brune preamble (removing poles and zeros on the jw axis, at 0 and at \
+         infinity, and the minimum real part) a minimum function remains. Brune's cycle \
+         realises it with an ideal transformer, which mechanically is a lever. Pass \
+         --allow-levers, or use --method bott-duffin for a network of springs, dampers and \
+         inerters only.";
+    "E0603", "synthesis failed numerically",
+        "A removal step could not be carried out in floating point (for example a residue \
+         that should be positive came out negative because the target is nearly degenerate). \
+         The note names the step. Try another --method.";
+    "E0604", "synthesised network does not match the target",
+        "lgnc re-derives the admittance of every network it synthesises, with the same \
+         network algebra as `lgnc admittance`, and compares it with the target at 200 \
+         frequencies on the jw axis. A relative mismatch above 1e-8 is reported instead of a \
+         wrong network (exit code 3).";
     "W0001", "unused design variable",
         "A `vary` statement declares a design variable that no override, constraint or \
          objective of the study uses, so varying it changes nothing. Remove it, or use it, \
