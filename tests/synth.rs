@@ -48,7 +48,11 @@ fn canon(t: &Tree) -> String {
         Tree::Series(p) | Tree::Parallel(p) => {
             let mut parts: Vec<String> = p.iter().map(canon).collect();
             parts.sort();
-            let op = if matches!(t, Tree::Series(_)) { "S" } else { "P" };
+            let op = if matches!(t, Tree::Series(_)) {
+                "S"
+            } else {
+                "P"
+            };
             format!("{op}({})", parts.join(","))
         }
         Tree::Section(_) => "section".to_string(),
@@ -127,7 +131,10 @@ fn section8_network(notes: &str, label: &str) -> String {
 }
 
 fn biquad_z() -> Rational {
-    Rational::new(Poly::new(vec![1.0, 1.0, 1.0]), Poly::new(vec![4.0, 1.0, 1.0]))
+    Rational::new(
+        Poly::new(vec![1.0, 1.0, 1.0]),
+        Poly::new(vec![4.0, 1.0, 1.0]),
+    )
 }
 
 #[test]
@@ -182,7 +189,11 @@ fn brune_reproduces_the_coupled_form_of_section_8() {
         panic!("a Brune section: {tree:?}")
     };
     assert_eq!(s.levers.len(), 1);
-    assert!((s.levers[0].0 - lp / m).abs() < 1e-12, "ratio {}", s.levers[0].0);
+    assert!(
+        (s.levers[0].0 - lp / m).abs() < 1e-12,
+        "ratio {}",
+        s.levers[0].0
+    );
     let els = tree.elements();
     let find = |k: &str| els.iter().find(|e| e.kind == k).expect("element").value;
     assert!((find("spring") - 1.0 / lp).abs() < 1e-12);
@@ -321,12 +332,7 @@ fn section_5_3_target_gives_syn1_of_figure_5_6() {
 
 #[test]
 fn cli_synthesises_the_syn1_example() {
-    let (code, out, err) = common::lgnc(&[
-        "synth",
-        "examples/syn1_target.lgn",
-        "--format",
-        "json",
-    ]);
+    let (code, out, err) = common::lgnc(&["synth", "examples/syn1_target.lgn", "--format", "json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     assert!(v["max_relative_error"].as_f64().expect("error") < 1e-9);
@@ -426,7 +432,9 @@ fn layout_elements(model: &lgnc::model::Model, net: &lgnc::model::Net) -> usize 
     use lgnc::model::NetKind;
     match &net.kind {
         NetKind::Spring(_) | NetKind::Damper(_) | NetKind::Inerter(_) => 1,
-        NetKind::Series(v) | NetKind::Parallel(v) => v.iter().map(|n| layout_elements(model, n)).sum(),
+        NetKind::Series(v) | NetKind::Parallel(v) => {
+            v.iter().map(|n| layout_elements(model, n)).sum()
+        }
         NetKind::Instance { network, .. } => {
             layout_elements(model, &model.network(*network).expect("network").body)
         }

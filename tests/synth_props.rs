@@ -72,7 +72,10 @@ fn random_lossless(rng: &mut Rng, pairs: usize) -> Rational {
         ));
     }
     if rng.next() < 0.5 {
-        q = q.add(&Rational::poly(Poly::monomial(rng.log_uniform(0.2, 5.0), 1)));
+        q = q.add(&Rational::poly(Poly::monomial(
+            rng.log_uniform(0.2, 5.0),
+            1,
+        )));
     }
     if rng.next() < 0.5 || q.is_zero() {
         q = q.add(&Rational::new(

@@ -116,7 +116,9 @@ pub fn run(args: SynthArgs) -> u8 {
             match targets.as_slice() {
                 [one] => one.to_string(),
                 [] => {
-                    eprintln!("error: the file defines no target; name a network or target to synthesise");
+                    eprintln!(
+                        "error: the file defines no target; name a network or target to synthesise"
+                    );
                     return EXIT_INPUT;
                 }
                 many => {
@@ -214,7 +216,7 @@ pub fn run(args: SynthArgs) -> u8 {
             eprintln!("  step: {s}");
         }
     }
-    if !(check.max_relative_error <= params.tol.verify) {
+    if check.max_relative_error.is_nan() || check.max_relative_error > params.tol.verify {
         return fail(synth::SynthError::Mismatch {
             error: check.max_relative_error,
             tolerance: params.tol.verify,

@@ -43,7 +43,10 @@ pub fn cycle(f: &Rational, side: Side, w0: f64, ctx: &Ctx) -> Result<Built, Synt
             step: format!("Bott–Duffin: F(k) = {fk:e} at k = {k:e} is not positive"),
         });
     }
-    let num_r = div_root(&func::csub(&f.num.scale(k), &(&Poly::s() * &f.den).scale(fk)), k);
+    let num_r = div_root(
+        &func::csub(&f.num.scale(k), &(&Poly::s() * &f.den).scale(fk)),
+        k,
+    );
     let den_r = div_root(&func::csub(&f.den.scale(k * fk), &(&Poly::s() * &f.num)), k);
     // R's numerator has the factor s² + ω0²: divide it out here, at the known
     // ω0, and remove the pole pair of F(k)/R and of 1/(F(k) R) directly
@@ -91,9 +94,15 @@ pub fn cycle(f: &Rational, side: Side, w0: f64, ctx: &Ctx) -> Result<Built, Synt
         "{}: Bott–Duffin with L = {l:e}, k = {k:e}, F(k) = {fk:e}",
         side.letter()
     )];
-    steps.push(format!("{}: poles at ±j{w0:e}, 2K = {k2_g1inv:e}", side.flip().letter()));
+    steps.push(format!(
+        "{}: poles at ±j{w0:e}, 2K = {k2_g1inv:e}",
+        side.flip().letter()
+    ));
     steps.extend(b1.steps.into_iter().filter(|s| !s.is_empty()));
-    steps.push(format!("{}: poles at ±j{w0:e}, 2K = {k2_g2:e}", side.letter()));
+    steps.push(format!(
+        "{}: poles at ±j{w0:e}, 2K = {k2_g2:e}",
+        side.letter()
+    ));
     steps.extend(b2.steps.into_iter().filter(|s| !s.is_empty()));
     Ok(Built {
         tree,

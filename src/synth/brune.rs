@@ -26,7 +26,7 @@ pub fn cycle(z: &Rational, w0: f64, ctx: &Ctx) -> Result<Built, SynthError> {
     let n1 = func::csub(&z.num, &(&Poly::s() * &z.den).scale(l1));
     let m = div_pair(&n1, w0);
     let two_k = (z.den.eval_c(jw) / (jw * m.eval_c(jw))).re;
-    if !(two_k > 0.0) {
+    if !func::positive(two_k) {
         return Err(fail("the shunt residue is not positive"));
     }
     let l2 = 1.0 / two_k;
@@ -39,14 +39,13 @@ pub fn cycle(z: &Rational, w0: f64, ctx: &Ctx) -> Result<Built, SynthError> {
         return Err(fail("the series remainder vanished"));
     }
     let l3 = m.leading() / p.leading();
-    let mut z3c = func::csub(&m, &(&Poly::s() * &p).scale(l3)).coeffs().to_vec();
+    let mut z3c = func::csub(&m, &(&Poly::s() * &p).scale(l3))
+        .coeffs()
+        .to_vec();
     z3c.truncate(deg(&p) + 1);
-    let z3 = func::tidy(Rational::new(
-        Poly::new(z3c),
-        p,
-    ));
+    let z3 = func::tidy(Rational::new(Poly::new(z3c), p));
     let (lp, ls, mu) = (l1 + l2, l2 + l3, l2);
-    if !(lp > 0.0 && ls > 0.0) {
+    if !(func::positive(lp) && func::positive(ls)) {
         return Err(fail("the coupled inductances are not positive"));
     }
     let rest = preamble::realise(&z3, Side::Impedance, ctx)?;

@@ -55,7 +55,7 @@ fn ladder(
     }
     let l = side.letter();
     if let Some(c) = func::constant_value(f) {
-        if !(c > 0.0) {
+        if !func::positive(c) {
             return Err(());
         }
         steps.push(format!("{l} = {c:e}"));

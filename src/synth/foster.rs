@@ -129,9 +129,7 @@ pub fn real_poles(f: &Rational, side: Side, tol: &Tolerances) -> Option<Built> {
         }
         return Some(Built {
             tree: side.sum(parts),
-            steps: vec![format!(
-                "{l}/s: real poles {sigmas:.6?}, residues {kb:.6?}"
-            )],
+            steps: vec![format!("{l}/s: real poles {sigmas:.6?}, residues {kb:.6?}")],
             bott_duffin: 0,
             brune: 0,
         });

@@ -23,6 +23,12 @@ impl AxisPoles {
     }
 }
 
+/// Whether x is positive and finite (false for NaN).
+pub fn positive(x: f64) -> bool {
+    x > 0.0 && x.is_finite()
+}
+
+/// The degree (0 for the zero polynomial).
 pub fn deg(p: &Poly) -> usize {
     p.degree().unwrap_or(0)
 }
@@ -289,7 +295,7 @@ fn minimum_of(a: &Poly, b: &Poly) -> (f64, Extremum) {
             }
             x -= step;
         }
-        if !(x > 0.0) {
+        if !positive(x) {
             continue;
         }
         let v = g(x);

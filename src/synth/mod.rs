@@ -271,7 +271,13 @@ pub fn synthesise(pr: &PositiveReal, params: &SynthParams) -> Result<Realisation
         Method::Foster => foster::foster(&qn, &params.tol)?,
         Method::Cauer => cauer::cauer(&qn, &params.tol)?,
         Method::Brune => greedy(&qn, params, Cycle::Brune, Side::Impedance, "brune")?,
-        Method::BottDuffin => greedy(&qn, params, Cycle::BottDuffin, Side::Admittance, "bott-duffin")?,
+        Method::BottDuffin => greedy(
+            &qn,
+            params,
+            Cycle::BottDuffin,
+            Side::Admittance,
+            "bott-duffin",
+        )?,
         Method::Auto => auto(&qn, params)?,
     };
     r.steps.insert(
@@ -294,9 +300,7 @@ pub fn synthesise(pr: &PositiveReal, params: &SynthParams) -> Result<Realisation
         _ => v * mu,
     });
     if !r.tree.all_positive() {
-        return Err(SynthError::NonPositive {
-            method: r.method,
-        });
+        return Err(SynthError::NonPositive { method: r.method });
     }
     Ok(r)
 }
@@ -323,11 +327,13 @@ fn greedy(
         if *ctx.needed_lever.borrow() && built.is_err() {
             return Err(SynthError::NeedsLever);
         }
-        let r = built.and_then(|b| b.ok_or(SynthError::Zero)).map(|b| Realisation {
-            tree: b.tree,
-            method: name,
-            steps: b.steps,
-        });
+        let r = built
+            .and_then(|b| b.ok_or(SynthError::Zero))
+            .map(|b| Realisation {
+                tree: b.tree,
+                method: name,
+                steps: b.steps,
+            });
         match r {
             Ok(r) => {
                 let e = max_relative_error_tree(&r.tree, qn, &omegas).unwrap_or(f64::INFINITY);
@@ -374,7 +380,13 @@ fn auto(qn: &Rational, params: &SynthParams) -> Result<Realisation, SynthError> 
     let mut others = vec![
         foster::foster(qn, &params.tol),
         cauer::cauer(qn, &params.tol),
-        greedy(qn, params, Cycle::BottDuffin, Side::Admittance, "bott-duffin"),
+        greedy(
+            qn,
+            params,
+            Cycle::BottDuffin,
+            Side::Admittance,
+            "bott-duffin",
+        ),
     ];
     if params.allow_levers {
         others.push(greedy(qn, params, Cycle::Brune, Side::Impedance, "brune"));
@@ -467,7 +479,10 @@ pub fn max_relative_error(a: &Rational, b: &Rational, omegas: &[f64]) -> f64 {
                 (x - y).norm() / scale
             }
         })
-        .fold(0.0, |m, e| if e.is_nan() { f64::INFINITY } else { m.max(e) })
+        .fold(
+            0.0,
+            |m, e| if e.is_nan() { f64::INFINITY } else { m.max(e) },
+        )
 }
 
 fn max_relative_error_tree(t: &Tree, q: &Rational, omegas: &[f64]) -> Option<f64> {
@@ -525,6 +540,9 @@ pub fn verify(tree: &Tree, q: &Rational) -> Result<Verification, SynthError> {
         points: omegas.len(),
         omega_min_rad_s: omegas.first().copied().unwrap_or(0.0) * rho,
         omega_max_rad_s: omegas.last().copied().unwrap_or(0.0) * rho,
-        built: Rational::new(built.num.scale_s(1.0 / rho).scale(mu), built.den.scale_s(1.0 / rho)),
+        built: Rational::new(
+            built.num.scale_s(1.0 / rho).scale(mu),
+            built.den.scale_s(1.0 / rho),
+        ),
     })
 }

@@ -86,11 +86,12 @@ fn solve_c(mut a: Vec<Vec<C64>>) -> Option<Vec<C64>> {
         if d.norm() == 0.0 || !d.is_finite() {
             return None;
         }
-        for i in c + 1..n {
-            let f = a[i][c] / d;
-            for k in c..=n {
-                let v = a[c][k];
-                a[i][k] -= f * v;
+        let (top, rest) = a.split_at_mut(c + 1);
+        let pivot = &top[c];
+        for row in rest {
+            let f = row[c] / d;
+            for (x, p) in row[c..].iter_mut().zip(&pivot[c..]) {
+                *x -= f * p;
             }
         }
     }
@@ -120,7 +121,10 @@ fn set_values(t: &mut Tree, v: &[f64], at: &mut usize) {
             *at += 1;
         }
         Tree::Series(p) | Tree::Parallel(p) => p.iter_mut().for_each(|x| set_values(x, v, at)),
-        Tree::Section(s) => s.edges.iter_mut().for_each(|(x, _, _)| set_values(x, v, at)),
+        Tree::Section(s) => s
+            .edges
+            .iter_mut()
+            .for_each(|(x, _, _)| set_values(x, v, at)),
     }
 }
 
@@ -136,9 +140,7 @@ fn residuals(t: &Tree, q: &[C64], omegas: &[f64]) -> Option<Vec<f64>> {
 }
 
 fn worst(r: &[f64]) -> f64 {
-    r.chunks(2)
-        .map(|c| c[0].hypot(c[1]))
-        .fold(0.0, f64::max)
+    r.chunks(2).map(|c| c[0].hypot(c[1])).fold(0.0, f64::max)
 }
 
 /// Polishes `tree` toward `q` on `omegas`; returns the final max relative error.
@@ -161,12 +163,12 @@ pub fn polish(tree: &mut Tree, q: &Rational, omegas: &[f64]) -> Option<f64> {
             break;
         }
         // Jacobian in log values by forward differences.
-        let h = 1e-7;
+        let h: f64 = 1e-7;
         let mut jac = vec![vec![0.0; r.len()]; n];
         for j in 0..n {
             let mut trial = tree.clone();
             let mut vj = v.clone();
-            vj[j] *= (h as f64).exp();
+            vj[j] *= h.exp();
             set_values(&mut trial, &vj, &mut 0);
             let rj = residuals(&trial, &target, omegas)?;
             for (i, x) in rj.iter().enumerate() {
@@ -193,7 +195,7 @@ pub fn polish(tree: &mut Tree, q: &Rational, omegas: &[f64]) -> Option<f64> {
         set_values(&mut trial, &vn, &mut 0);
         let rn = residuals(&trial, &target, omegas)?;
         let en = worst(&rn);
-        if !(en < err) {
+        if en.is_nan() || en >= err {
             break;
         }
         *tree = trial;
@@ -214,11 +216,13 @@ fn solve(mut a: Vec<Vec<f64>>) -> Option<Vec<f64>> {
         if d == 0.0 || !d.is_finite() {
             return None;
         }
-        for i in c + 1..n {
-            let f = a[i][c] / d;
+        let (top, rest) = a.split_at_mut(c + 1);
+        let pivot = &top[c];
+        for row in rest {
+            let f = row[c] / d;
             if f != 0.0 {
-                for k in c..=n {
-                    a[i][k] -= f * a[c][k];
+                for (x, p) in row[c..].iter_mut().zip(&pivot[c..]) {
+                    *x -= f * p;
                 }
             }
         }

@@ -56,7 +56,7 @@ fn realise_at(
     let own = func::axis_poles(f, &ctx.tol);
     let g = func::inv(f);
     let other = func::axis_poles(&g, &ctx.tol);
-    let mut options: Vec<Box<dyn Fn() -> Result<Option<Built>, SynthError> + '_>> = Vec::new();
+    let mut options: Vec<Choice<'_>> = Vec::new();
     if !own.is_empty() {
         let own = own.clone();
         options.push(Box::new(move || remove_axis(f, side, &own, ctx)));
@@ -136,11 +136,12 @@ fn realise_at(
     choose(options, ctx)
 }
 
-type Option_<'a> = Box<dyn Fn() -> Result<Option<Built>, SynthError> + 'a>;
+/// One way to continue: a deferred removal.
+type Choice<'a> = Box<dyn Fn() -> Result<Option<Built>, SynthError> + 'a>;
 
 /// Runs the first option (greedy) or all of them (search), keeping the
 /// cheapest success; options that return `None` do not apply.
-fn choose(options: Vec<Option_<'_>>, ctx: &Ctx) -> Result<Option<Built>, SynthError> {
+fn choose(options: Vec<Choice<'_>>, ctx: &Ctx) -> Result<Option<Built>, SynthError> {
     let mut best: Option<Built> = None;
     let mut first_err = None;
     for opt in &options {
@@ -205,7 +206,7 @@ pub fn axis_terms(
     let mut steps = Vec::new();
     let l = side.letter();
     if let Some(b) = poles.infinity {
-        if !(b > 0.0) {
+        if !func::positive(b) {
             return Err(bad("∞".into()));
         }
         parts.push(side.l(b));
@@ -218,7 +219,7 @@ pub fn axis_terms(
             c[0] = 0.0;
             Poly::new(c).shift_down(1).eval(0.0)
         };
-        if !(k > 0.0) {
+        if !func::positive(k) {
             return Err(bad("0".into()));
         }
         parts.push(side.c(1.0 / k));
@@ -226,7 +227,7 @@ pub fn axis_terms(
         f = func::remove_zero(&f);
     }
     for (w, k2) in &poles.pairs {
-        if !(*k2 > 0.0) {
+        if !func::positive(*k2) {
             return Err(bad(format!("±j{w:e}")));
         }
         parts.push(side.par(vec![side.l(k2 / (w * w)), side.c(1.0 / k2)]));
@@ -292,11 +293,14 @@ fn cycle(f: &Rational, side: Side, w0: f64, ctx: &Ctx) -> Result<Option<Built>, 
         let poles = func::axis_poles(&g, &ctx.tol);
         let mut b = remove_axis(&g, side.flip(), &poles, ctx)?;
         if let Some(b) = b.as_mut() {
-            b.steps.insert(0, format!("{note}: |X| ≤ {:e}·|F|, a zero pair", ctx.tol.zero));
+            b.steps.insert(
+                0,
+                format!("{note}: |X| ≤ {:e}·|F|, a zero pair", ctx.tol.zero),
+            );
         }
         return Ok(b);
     }
-    let mut options: Vec<Option_<'_>> = Vec::new();
+    let mut options: Vec<Choice<'_>> = Vec::new();
     if ctx.cycle != Cycle::Brune {
         options.push(Box::new(move || {
             let r = if fw.im > 0.0 {
@@ -312,10 +316,7 @@ fn cycle(f: &Rational, side: Side, w0: f64, ctx: &Ctx) -> Result<Option<Built>, 
     }
     if ctx.cycle != Cycle::BottDuffin {
         if ctx.allow_levers {
-            let note = format!(
-                "{}: minimum function, Re = 0 at ω0 = {w0:e}",
-                side.letter()
-            );
+            let note = format!("{}: minimum function, Re = 0 at ω0 = {w0:e}", side.letter());
             options.push(Box::new(move || {
                 let r = match side {
                     Side::Impedance => brune::cycle(f, w0, ctx),
