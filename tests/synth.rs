@@ -484,3 +484,37 @@ fn candidate_layouts_are_synthesised_back_with_no_more_elements() {
     }
     assert!(done >= 8, "layouts synthesised: {done}");
 }
+
+/// The degree-10 minimum function of benches/synth.rs.
+fn minimum_degree_ten() -> Rational {
+    let mut den = Poly::constant(1.0);
+    let mut num = Poly::constant(1.0);
+    for k in 1..=5 {
+        let w = k as f64 * 3.0;
+        den = &den * &Poly::new(vec![w * w, 0.2 * w, 1.0]);
+        num = &num * &Poly::new(vec![1.2 * w * w, 0.5 * w, 1.0]);
+    }
+    let q = Rational::new(num, den);
+    let (r, _) = synth::func::min_real_part(&q);
+    Rational::new(synth::func::csub(&q.num, &q.den.scale(r)), q.den)
+}
+
+#[test]
+fn degree_ten_minimum_function_by_brune_and_auto() {
+    let q = minimum_degree_ten();
+    let (tree, err) = run(&q, Method::Brune, true);
+    assert!(err < 1e-8, "Brune error {err:e}");
+    assert!(tree.counts().levers >= 1);
+    let (tree, err) = run(&q, Method::Auto, false);
+    assert!(err < 1e-8, "auto error {err:e}");
+    assert_eq!(tree.counts().levers, 0);
+    eprintln!("auto: {:?}", tree.counts());
+}
+
+#[test]
+fn degree_ten_minimum_function_by_bott_duffin() {
+    let q = minimum_degree_ten();
+    let (tree, err) = run(&q, Method::BottDuffin, false);
+    eprintln!("{:?} error {err:e}", tree.counts());
+    assert!(err < 1e-8, "error {err:e}");
+}

@@ -251,7 +251,7 @@ fn random_positive_real_functions_are_realised_exactly() {
     }
     eprintln!("{tally:?}; lossless {lossless}, minimum {minimum}");
     assert!(
-        tally.cycle_misses.len() <= 4,
+        tally.cycle_misses.is_empty(),
         "too many large cycle trees missed 1e-8: {:?}",
         tally.cycle_misses
     );

@@ -303,6 +303,38 @@ fn minimum_of(a: &Poly, b: &Poly) -> (f64, Extremum) {
             best = (v, Extremum::Interior(x.sqrt()));
         }
     }
+    // A safeguard for clustered critical points, whose roots of h come out
+    // complex: a log-spaced scan of g, refined by golden sections.
+    let (lo, hi) = (1e-6f64, 1e6f64);
+    let n = 400;
+    let xs: Vec<f64> = (0..n)
+        .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
+        .collect();
+    let (mut i_best, mut v_best) = (0, f64::INFINITY);
+    for (i, x) in xs.iter().enumerate() {
+        let v = g(*x);
+        if v < v_best {
+            (i_best, v_best) = (i, v);
+        }
+    }
+    if v_best < best.0 - 1e-12 * best.0.abs().max(1e-300) && i_best > 0 && i_best + 1 < n {
+        let (mut a_, mut b_) = (xs[i_best - 1].ln(), xs[i_best + 1].ln());
+        let phi = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..100 {
+            let c = b_ - phi * (b_ - a_);
+            let d = a_ + phi * (b_ - a_);
+            if g(c.exp()) < g(d.exp()) {
+                b_ = d;
+            } else {
+                a_ = c;
+            }
+        }
+        let x = (0.5 * (a_ + b_)).exp();
+        let v = g(x);
+        if v < best.0 {
+            best = (v, Extremum::Interior(x.sqrt()));
+        }
+    }
     best
 }
 

@@ -422,8 +422,8 @@ pub struct Verification {
     pub points: usize,
     pub omega_min_rad_s: f64,
     pub omega_max_rad_s: f64,
-    /// The re-derived admittance.
-    pub built: Rational,
+    /// The re-derived admittance (when analysed in one piece).
+    pub built: Option<Rational>,
 }
 
 /// 200 logarithmically spaced frequencies spanning the target's poles and zeros.
@@ -499,10 +499,13 @@ fn max_relative_error_tree(t: &Tree, q: &Rational, omegas: &[f64]) -> Option<f64
 /// analysing it with [`crate::network`], and compares it with `q`.
 ///
 /// Both are first normalised exactly as for synthesis (s = ρ ŝ, Q = μ Q̂;
-/// the relative error is unchanged): the network algebra's series/parallel
-/// form does not cancel common factors, so a large Bott–Duffin tree has an
-/// admittance polynomial of high degree whose coefficients, in SI units,
-/// can overflow.
+/// the relative error is unchanged). The network algebra's series/parallel
+/// form does not cancel common factors, so the admittance polynomial of a
+/// large Bott–Duffin tree has a degree near its element count and cannot be
+/// evaluated to 1e-8; a tree of more than [`PIECE`] parts is therefore
+/// re-derived piece by piece (each child subtree compiled and analysed on
+/// its own), the pieces' values combined at each frequency by the
+/// series/parallel rule.
 pub fn verify(tree: &Tree, q: &Rational) -> Result<Verification, SynthError> {
     let (rho, mu) = scales(q);
     let mut tn = tree.clone();
@@ -512,7 +515,60 @@ pub fn verify(tree: &Tree, q: &Rational) -> Result<Verification, SynthError> {
         _ => v / mu,
     });
     let qn = Rational::new(q.num.scale_s(rho).scale(1.0 / mu), q.den.scale_s(rho));
-    let text = tn.to_lgn("Check", &[]);
+    let omegas = grid(&qn, 200);
+    let (values, whole) = rederive(&tn, &omegas)?;
+    let mut err: f64 = 0.0;
+    for (w, y) in omegas.iter().zip(&values) {
+        let x = eval_ratio(&qn, C64::new(0.0, *w));
+        let scale = x.norm().max(y.norm());
+        let e = if scale == 0.0 { 0.0 } else { (x - y).norm() / scale };
+        err = if e.is_nan() { f64::INFINITY } else { err.max(e) };
+    }
+    Ok(Verification {
+        max_relative_error: err,
+        points: omegas.len(),
+        omega_min_rad_s: omegas.first().copied().unwrap_or(0.0) * rho,
+        omega_max_rad_s: omegas.last().copied().unwrap_or(0.0) * rho,
+        built: whole.map(|b| {
+            Rational::new(b.num.scale_s(1.0 / rho).scale(mu), b.den.scale_s(1.0 / rho))
+        }),
+    })
+}
+
+/// Parts above which [`verify`] re-derives a tree piece by piece.
+pub const PIECE: usize = 24;
+
+/// The admittance of `t` at j·omegas from the network algebra (and the
+/// rational function, when `t` was analysed whole).
+fn rederive(t: &Tree, omegas: &[f64]) -> Result<(Vec<C64>, Option<Rational>), SynthError> {
+    match t {
+        Tree::Series(parts) | Tree::Parallel(parts) if t.counts().total() > PIECE => {
+            let mut acc = vec![C64::new(0.0, 0.0); omegas.len()];
+            for p in parts {
+                let (v, _) = rederive(p, omegas)?;
+                for (a, y) in acc.iter_mut().zip(v) {
+                    *a += if matches!(t, Tree::Series(_)) { 1.0 / y } else { y };
+                }
+            }
+            if matches!(t, Tree::Series(_)) {
+                acc.iter_mut().for_each(|a| *a = 1.0 / *a);
+            }
+            Ok((acc, None))
+        }
+        _ => {
+            let built = analyse(t)?;
+            let v = omegas
+                .iter()
+                .map(|w| eval_ratio(&built, C64::new(0.0, *w)))
+                .collect();
+            Ok((v, Some(built)))
+        }
+    }
+}
+
+/// Compiles a tree's `.lgn` text and forms its admittance with [`crate::network`].
+fn analyse(t: &Tree) -> Result<Rational, SynthError> {
+    let text = t.to_lgn("Check", &[]);
     let comp = crate::compile_text("<synthesised>", text, None);
     if comp.has_errors() {
         let msg = comp
@@ -525,24 +581,11 @@ pub fn verify(tree: &Tree, q: &Rational) -> Result<Verification, SynthError> {
     let id = comp.model.find("Check").ok_or(SynthError::Rejected {
         message: "network missing".into(),
     })?;
-    let built = crate::network::network_admittance(&comp.model, id, &[]).map_err(|e| {
+    // Not cancelled: common factors (hidden modes of Bott–Duffin sections)
+    // evaluate exactly, while cancelling them by root matching costs digits.
+    crate::network::network_admittance(&comp.model, id, &[]).map_err(|e| {
         SynthError::Rejected {
             message: format!("{e:?}"),
         }
-    })?;
-    // Not cancelled: common factors (hidden modes of bridges and
-    // Bott–Duffin sections) evaluate exactly, while cancelling them by
-    // root matching would cost digits.
-    let omegas = grid(&qn, 200);
-    let err = max_relative_error(&built, &qn, &omegas);
-    Ok(Verification {
-        max_relative_error: err,
-        points: omegas.len(),
-        omega_min_rad_s: omegas.first().copied().unwrap_or(0.0) * rho,
-        omega_max_rad_s: omegas.last().copied().unwrap_or(0.0) * rho,
-        built: Rational::new(
-            built.num.scale_s(1.0 / rho).scale(mu),
-            built.den.scale_s(1.0 / rho),
-        ),
     })
 }
