@@ -129,8 +129,6 @@ struct Tally {
     runs: usize,
     not_applicable: usize,
     elements_max: usize,
-    /// Cycle-method runs whose large trees missed 1e-8 (see the assertion).
-    cycle_misses: Vec<(String, f64, usize)>,
 }
 
 fn check(q: &Rational, tally: &mut Tally, label: &str) {
@@ -172,24 +170,6 @@ fn check(q: &Rational, tally: &mut Tally, label: &str) {
             r.tree
         );
         let v = synth::verify(&r.tree, &pr.q).expect("the built network compiles");
-        let parts = r.tree.counts().total();
-        if v.max_relative_error > 1e-8
-            && matches!(method, Method::BottDuffin | Method::Brune)
-            && parts > 40
-            && v.max_relative_error < 1e-5
-        {
-            // Known limitation (docs/synthesis.md): nested Bott–Duffin
-            // sections of degree-8 minimum functions can lose digits in the
-            // removal decisions; `lgnc synth` refuses such a result (E0604).
-            eprintln!(
-                "MISS {label}: {method:?} {parts} parts, error {:e}",
-                v.max_relative_error
-            );
-            tally
-                .cycle_misses
-                .push((format!("{method:?}"), v.max_relative_error, parts));
-            continue;
-        }
         assert!(
             v.max_relative_error <= 1e-8,
             "{label}: {method:?} ({}, {:?}, after {tally:?}) mismatch {:e} on {q:?}: {:?}",
@@ -250,10 +230,6 @@ fn random_positive_real_functions_are_realised_exactly() {
         }
     }
     eprintln!("{tally:?}; lossless {lossless}, minimum {minimum}");
-    assert!(
-        tally.cycle_misses.is_empty(),
-        "too many large cycle trees missed 1e-8: {:?}",
-        tally.cycle_misses
-    );
+
     assert!(lossless >= 100 && minimum >= 300, "{tally:?}");
 }

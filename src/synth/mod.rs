@@ -521,17 +521,24 @@ pub fn verify(tree: &Tree, q: &Rational) -> Result<Verification, SynthError> {
     for (w, y) in omegas.iter().zip(&values) {
         let x = eval_ratio(&qn, C64::new(0.0, *w));
         let scale = x.norm().max(y.norm());
-        let e = if scale == 0.0 { 0.0 } else { (x - y).norm() / scale };
-        err = if e.is_nan() { f64::INFINITY } else { err.max(e) };
+        let e = if scale == 0.0 {
+            0.0
+        } else {
+            (x - y).norm() / scale
+        };
+        err = if e.is_nan() {
+            f64::INFINITY
+        } else {
+            err.max(e)
+        };
     }
     Ok(Verification {
         max_relative_error: err,
         points: omegas.len(),
         omega_min_rad_s: omegas.first().copied().unwrap_or(0.0) * rho,
         omega_max_rad_s: omegas.last().copied().unwrap_or(0.0) * rho,
-        built: whole.map(|b| {
-            Rational::new(b.num.scale_s(1.0 / rho).scale(mu), b.den.scale_s(1.0 / rho))
-        }),
+        built: whole
+            .map(|b| Rational::new(b.num.scale_s(1.0 / rho).scale(mu), b.den.scale_s(1.0 / rho))),
     })
 }
 
@@ -547,7 +554,11 @@ fn rederive(t: &Tree, omegas: &[f64]) -> Result<(Vec<C64>, Option<Rational>), Sy
             for p in parts {
                 let (v, _) = rederive(p, omegas)?;
                 for (a, y) in acc.iter_mut().zip(v) {
-                    *a += if matches!(t, Tree::Series(_)) { 1.0 / y } else { y };
+                    *a += if matches!(t, Tree::Series(_)) {
+                        1.0 / y
+                    } else {
+                        y
+                    };
                 }
             }
             if matches!(t, Tree::Series(_)) {
@@ -583,9 +594,7 @@ fn analyse(t: &Tree) -> Result<Rational, SynthError> {
     })?;
     // Not cancelled: common factors (hidden modes of Bott–Duffin sections)
     // evaluate exactly, while cancelling them by root matching costs digits.
-    crate::network::network_admittance(&comp.model, id, &[]).map_err(|e| {
-        SynthError::Rejected {
-            message: format!("{e:?}"),
-        }
+    crate::network::network_admittance(&comp.model, id, &[]).map_err(|e| SynthError::Rejected {
+        message: format!("{e:?}"),
     })
 }
