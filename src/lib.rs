@@ -36,6 +36,7 @@ pub mod sim;
 pub mod source;
 pub mod syntax;
 pub mod tyre;
+pub mod synth;
 pub mod units;
 
 use std::path::PathBuf;

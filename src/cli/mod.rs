@@ -16,6 +16,7 @@ mod lsp;
 mod output;
 pub mod sets;
 mod sim;
+mod synth;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -103,6 +104,8 @@ pub enum Command {
     Sim(sim::SimArgs),
     /// Vertical-acceleration FRFs at the stations for a force at the main-gear attachments.
     Frf(frf::FrfArgs),
+    /// Synthesise a network of springs, dampers and inerters from a positive-real target.
+    Synth(synth::SynthArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -119,5 +122,6 @@ pub fn run(cli: Cli) -> u8 {
         Command::Lsp(a) => lsp::run(a),
         Command::Sim(a) => sim::run(a),
         Command::Frf(a) => frf::run(a),
+        Command::Synth(a) => synth::run(a),
     }
 }
