@@ -27,6 +27,7 @@ pub mod fmt;
 pub mod lower;
 pub mod model;
 pub mod network;
+pub mod optimise;
 pub mod pr;
 pub mod resolve;
 pub mod source;

@@ -1,0 +1,113 @@
+//! Evaluation with a cache, a history and parallel batches.
+
+use std::collections::HashMap;
+
+use rayon::prelude::*;
+
+use super::{Objective, Outcome, Space};
+
+/// Cache keys quantise normalised coordinates to 2⁻⁴⁰ (≈ 1e-12): far below
+/// any mesh or simplex tolerance, so points a search revisits by different
+/// floating-point paths share one evaluation.
+const KEY_SCALE: f64 = (1u64 << 40) as f64;
+
+/// One evaluation as it happened (cache hits are not repeated).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    /// Physical values.
+    pub x: Vec<f64>,
+    pub outcome: Outcome,
+}
+
+/// Evaluates points of a [`Space`] through an [`Objective`].
+pub struct Evaluator<'a> {
+    pub space: &'a Space,
+    objective: &'a dyn Objective,
+    cache: HashMap<Vec<i64>, Outcome>,
+    /// New evaluations, in a deterministic order.
+    pub history: Vec<Record>,
+    /// Stop evaluating new points after this many.
+    pub max_evaluations: usize,
+}
+
+impl<'a> Evaluator<'a> {
+    pub fn new(space: &'a Space, objective: &'a dyn Objective) -> Self {
+        Evaluator {
+            space,
+            objective,
+            cache: HashMap::new(),
+            history: Vec::new(),
+            max_evaluations: usize::MAX,
+        }
+    }
+
+    /// Number of distinct objective evaluations so far.
+    pub fn evaluations(&self) -> usize {
+        self.history.len()
+    }
+
+    pub fn exhausted(&self) -> bool {
+        self.history.len() >= self.max_evaluations
+    }
+
+    fn key(u: &[f64]) -> Vec<i64> {
+        u.iter().map(|&u| (u * KEY_SCALE).round() as i64).collect()
+    }
+
+    /// Evaluates one normalised point.
+    pub fn eval(&mut self, u: &[f64]) -> Outcome {
+        self.eval_batch(&[u.to_vec()]).remove(0)
+    }
+
+    /// Evaluates normalised points, new ones in parallel; the outcomes and
+    /// the history follow the order of `us`. Points outside the space are
+    /// infeasible without an evaluation; once the evaluation budget is
+    /// spent, new points are infeasible too ("evaluation limit").
+    pub fn eval_batch(&mut self, us: &[Vec<f64>]) -> Vec<Outcome> {
+        let mut todo: Vec<(usize, Vec<i64>, Vec<f64>)> = Vec::new();
+        let mut out: Vec<Option<Outcome>> = vec![None; us.len()];
+        let mut pending: HashMap<Vec<i64>, usize> = HashMap::new();
+        for (i, u) in us.iter().enumerate() {
+            if let Err(reason) = self.space.admits(u) {
+                out[i] = Some(Outcome::Infeasible { reason });
+                continue;
+            }
+            let key = Self::key(u);
+            if let Some(o) = self.cache.get(&key) {
+                out[i] = Some(o.clone());
+            } else if !pending.contains_key(&key) {
+                if self.history.len() + todo.len() >= self.max_evaluations {
+                    out[i] = Some(Outcome::Infeasible {
+                        reason: "evaluation limit reached".into(),
+                    });
+                    continue;
+                }
+                pending.insert(key.clone(), i);
+                todo.push((i, key, self.space.to_physical(u)));
+            }
+        }
+        let objective = self.objective;
+        let results: Vec<Outcome> = todo
+            .par_iter()
+            .map(|(_, _, x)| objective.evaluate(x))
+            .collect();
+        for ((_, key, x), outcome) in todo.into_iter().zip(results) {
+            self.cache.insert(key, outcome.clone());
+            self.history.push(Record { x, outcome });
+        }
+        us.iter()
+            .zip(out)
+            .map(|(u, o)| match o {
+                Some(o) => o,
+                None => {
+                    self.cache
+                        .get(&Self::key(u))
+                        .cloned()
+                        .unwrap_or_else(|| Outcome::Infeasible {
+                            reason: "evaluation limit reached".into(),
+                        })
+                }
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,149 @@
+//! Optimisers and sampling over design variables: Nelder–Mead (MATLAB
+//! fminsearch's rules), generalised pattern search (MATLAB patternsearch's
+//! semantics), an augmented-Lagrangian wrapper for nonlinear constraints,
+//! multi-start and full-factorial grids.
+//!
+//! The algorithms see a [`Problem`]: bounds, optional log scaling, linear
+//! inequalities and an [`Objective`] whose evaluation may fail. A failed or
+//! infeasible evaluation is an [`Outcome::Infeasible`] with its reason; the
+//! searches rank it after every feasible point and never give it a finite cost.
+//!
+//! All searches run in *normalised coordinates*: each variable's bounds map to
+//! [0, 1] (log10-linearly for `log` variables), so tolerances are fractions of
+//! the range and a stiffness spanning 6e5 .. 1e9 N/m is searched evenly.
+//! Batches of points are evaluated in parallel and consumed in a fixed order,
+//! so a result depends on the seed, never on the number of threads.
+
+mod auglag;
+mod evaluator;
+mod grid;
+mod multistart;
+mod nelder_mead;
+mod pattern;
+mod rng;
+mod space;
+
+pub use auglag::InnerSearch;
+pub use auglag::{augmented_lagrangian, AugLagOptions};
+pub use evaluator::{Evaluator, Record};
+pub use grid::{full_factorial, grid_axis};
+pub use multistart::{latin_hypercube, multi_start};
+pub use nelder_mead::{nelder_mead, NelderMeadOptions};
+pub use pattern::{pattern_search, PatternOptions};
+pub use rng::SplitMix64;
+pub use space::{LinearConstraint, Space, Variable};
+
+/// The result of evaluating the objective at one point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// A finite cost and the nonlinear constraint values (`g_i(x) <= 0` is satisfied).
+    Feasible { cost: f64, constraints: Vec<f64> },
+    /// No usable cost: the simulation failed, the strut bottomed, a bound or a
+    /// linear constraint was violated. The reason is kept for reports.
+    Infeasible { reason: String },
+}
+
+impl Outcome {
+    /// The cost, if feasible.
+    pub fn cost(&self) -> Option<f64> {
+        match self {
+            Outcome::Feasible { cost, .. } => Some(*cost),
+            Outcome::Infeasible { .. } => None,
+        }
+    }
+
+    /// Largest constraint violation (0 when every `g_i <= 0`), if feasible.
+    pub fn violation(&self) -> Option<f64> {
+        match self {
+            Outcome::Feasible { constraints, .. } => {
+                Some(constraints.iter().fold(0.0_f64, |m, &g| m.max(g)))
+            }
+            Outcome::Infeasible { .. } => None,
+        }
+    }
+}
+
+/// What an optimiser minimises: called with physical (not normalised) values.
+pub trait Objective: Sync {
+    fn evaluate(&self, x: &[f64]) -> Outcome;
+}
+
+impl<F: Fn(&[f64]) -> Outcome + Sync> Objective for F {
+    fn evaluate(&self, x: &[f64]) -> Outcome {
+        self(x)
+    }
+}
+
+/// A search problem: the space plus the objective.
+pub struct Problem<'a> {
+    pub space: Space,
+    pub objective: &'a dyn Objective,
+}
+
+/// The best point a search found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Best {
+    /// Physical values.
+    pub x: Vec<f64>,
+    pub outcome: Outcome,
+}
+
+/// Why a search stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// Step and function tolerances met.
+    Converged,
+    /// The mesh (pattern search) shrank below its tolerance.
+    MeshTolerance,
+    MaxIterations,
+    MaxEvaluations,
+    /// No feasible point was ever found.
+    NoFeasiblePoint,
+}
+
+impl Stop {
+    pub fn describe(self) -> &'static str {
+        match self {
+            Stop::Converged => "step and function tolerances met",
+            Stop::MeshTolerance => "mesh size below tolerance",
+            Stop::MaxIterations => "iteration limit reached",
+            Stop::MaxEvaluations => "evaluation limit reached",
+            Stop::NoFeasiblePoint => "no feasible point found",
+        }
+    }
+}
+
+/// A finished search.
+#[derive(Debug, Clone)]
+pub struct SearchResult {
+    /// `None` when no feasible point was found.
+    pub best: Option<Best>,
+    pub iterations: usize,
+    pub stop: Stop,
+}
+
+/// Ranks outcomes: feasible before infeasible; among feasible, lower
+/// violation of the nonlinear constraints first, then lower cost.
+pub(crate) fn better(a: &Outcome, b: &Outcome) -> bool {
+    match (a, b) {
+        (Outcome::Feasible { .. }, Outcome::Infeasible { .. }) => true,
+        (Outcome::Infeasible { .. }, _) => false,
+        (Outcome::Feasible { cost: ca, .. }, Outcome::Feasible { cost: cb, .. }) => {
+            let (va, vb) = (a.violation().unwrap_or(0.0), b.violation().unwrap_or(0.0));
+            if va > 0.0 || vb > 0.0 {
+                va < vb || (va == vb && ca < cb)
+            } else {
+                ca < cb
+            }
+        }
+    }
+}
+
+/// The merit of a search without multipliers (extreme barrier): the cost
+/// of a point that satisfies every constraint, +∞ otherwise.
+pub fn extreme_barrier(o: &Outcome) -> f64 {
+    match o.violation() {
+        Some(v) if v <= 0.0 => o.cost().unwrap_or(f64::INFINITY),
+        _ => f64::INFINITY,
+    }
+}

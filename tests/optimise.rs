@@ -1,0 +1,270 @@
+//! The optimisers on standard test problems with known optima.
+
+use lgnc::optimise::{
+    augmented_lagrangian, extreme_barrier, full_factorial, latin_hypercube, multi_start,
+    nelder_mead, pattern_search, AugLagOptions, Evaluator, LinearConstraint, NelderMeadOptions,
+    Outcome, PatternOptions, SearchResult, Space, Variable,
+};
+
+fn var(name: &str, lo: f64, hi: f64) -> Variable {
+    Variable {
+        name: name.into(),
+        lo,
+        hi,
+        log: false,
+    }
+}
+
+fn plain(cost: f64) -> Outcome {
+    Outcome::Feasible {
+        cost,
+        constraints: Vec::new(),
+    }
+}
+
+fn rosenbrock(x: &[f64]) -> Outcome {
+    plain(100.0 * (x[1] - x[0] * x[0]).powi(2) + (1.0 - x[0]).powi(2))
+}
+
+fn best_x(r: &SearchResult) -> Vec<f64> {
+    r.best.as_ref().expect("a feasible optimum").x.clone()
+}
+
+fn assert_near(x: &[f64], want: &[f64], tol: f64) {
+    for (a, b) in x.iter().zip(want) {
+        assert!((a - b).abs() <= tol, "{x:?} vs {want:?} (tol {tol})");
+    }
+}
+
+#[test]
+fn nelder_mead_finds_the_rosenbrock_valley_minimum() {
+    let space = Space::new(vec![var("x", -2.0, 2.0), var("y", -2.0, 2.0)]);
+    let f = rosenbrock;
+    let mut ev = Evaluator::new(&space, &f);
+    let opts = NelderMeadOptions {
+        tol_x: 1e-9,
+        tol_fun: 1e-12,
+        max_iterations: Some(2000),
+        max_evaluations: Some(4000),
+        ..Default::default()
+    };
+    let u0 = space.to_unit(&[-1.2, 1.0]);
+    let r = nelder_mead(&mut ev, &u0, &opts, &extreme_barrier);
+    // tol_x 1e-9 of a range of 4: the minimum (1, 1) to 1e-6.
+    assert_near(&best_x(&r), &[1.0, 1.0], 1e-6);
+}
+
+#[test]
+fn nelder_mead_defaults_stop_at_fminsearch_tolerances() {
+    let space = Space::new(vec![var("x", -2.0, 2.0), var("y", -2.0, 2.0)]);
+    let f = |x: &[f64]| plain((x[0] - 0.3).powi(2) + (x[1] + 0.4).powi(2));
+    let mut ev = Evaluator::new(&space, &f);
+    let r = nelder_mead(
+        &mut ev,
+        &[0.5, 0.5],
+        &NelderMeadOptions::default(),
+        &extreme_barrier,
+    );
+    // TolX 1e-4 in normalised units is 4e-4 here.
+    assert_near(&best_x(&r), &[0.3, -0.4], 4e-4);
+    assert!(ev.evaluations() <= 400, "200·n evaluations at most");
+}
+
+#[test]
+fn pattern_search_stops_on_an_active_bound() {
+    let space = Space::new(vec![var("x", 0.0, 2.0), var("y", 0.0, 2.0)]);
+    let f = |x: &[f64]| plain((x[0] - 3.0).powi(2) + (x[1] + 1.0).powi(2));
+    let mut ev = Evaluator::new(&space, &f);
+    let r = pattern_search(
+        &mut ev,
+        &[0.3, 0.7],
+        &PatternOptions::default(),
+        &extreme_barrier,
+    );
+    // The lattice from (0.3, 0.7) need not contain the bound; the search stops
+    // within two final meshes (< 2 · 1e-6 normalised, 4e-6 here) of it.
+    assert_near(&best_x(&r), &[2.0, 0.0], 4e-6);
+}
+
+#[test]
+fn pattern_search_slides_along_a_linear_constraint() {
+    let mut space = Space::new(vec![var("x", 0.0, 3.0), var("y", 0.0, 3.0)]);
+    space.linear.push(LinearConstraint {
+        coeffs: vec![1.0, 1.0],
+        bound: 2.0,
+    });
+    let f = |x: &[f64]| plain((x[0] - 2.0).powi(2) + (x[1] - 2.0).powi(2));
+    let mut ev = Evaluator::new(&space, &f);
+    let u0 = space.to_unit(&[0.2, 0.1]);
+    let r = pattern_search(&mut ev, &u0, &PatternOptions::default(), &extreme_barrier);
+    assert_near(&best_x(&r), &[1.0, 1.0], 1e-4);
+}
+
+#[test]
+fn augmented_lagrangian_meets_an_active_nonlinear_constraint() {
+    // min x + y subject to x² + y² <= 1: optimum (−1/√2, −1/√2).
+    let space = Space::new(vec![var("x", -2.0, 2.0), var("y", -2.0, 2.0)]);
+    let f = |x: &[f64]| Outcome::Feasible {
+        cost: x[0] + x[1],
+        constraints: vec![x[0] * x[0] + x[1] * x[1] - 1.0],
+    };
+    let want = -std::f64::consts::FRAC_1_SQRT_2;
+    let inner_gps = |ev: &mut Evaluator<'_>, u: &[f64], m: &dyn Fn(&Outcome) -> f64| {
+        pattern_search(ev, u, &PatternOptions::default(), m)
+    };
+    let inner_nm = |ev: &mut Evaluator<'_>, u: &[f64], m: &dyn Fn(&Outcome) -> f64| {
+        let o = NelderMeadOptions {
+            tol_x: 1e-8,
+            tol_fun: 1e-10,
+            ..Default::default()
+        };
+        nelder_mead(ev, u, &o, m)
+    };
+    for inner in [
+        &inner_gps as &dyn Fn(&mut Evaluator<'_>, &[f64], &dyn Fn(&Outcome) -> f64) -> SearchResult,
+        &inner_nm,
+    ] {
+        let mut ev = Evaluator::new(&space, &f);
+        let r = augmented_lagrangian(&mut ev, &[0.6, 0.7], &AugLagOptions::default(), inner);
+        let x = best_x(&r);
+        assert_near(&x, &[want, want], 2e-3);
+        let g = x[0] * x[0] + x[1] * x[1] - 1.0;
+        assert!(g <= 1e-6, "returned point is feasible: g = {g}");
+    }
+}
+
+#[test]
+fn infeasible_points_never_win() {
+    // The unconstrained minimum (0.5, 0.5) lies where the "simulation fails".
+    let space = Space::new(vec![var("x", 0.0, 1.0), var("y", 0.0, 1.0)]);
+    let f = |x: &[f64]| {
+        if (x[0] - 0.5).hypot(x[1] - 0.5) < 0.2 {
+            Outcome::Infeasible {
+                reason: "strut bottomed".into(),
+            }
+        } else {
+            plain((x[0] - 0.5).powi(2) + (x[1] - 0.5).powi(2))
+        }
+    };
+    let mut ev = Evaluator::new(&space, &f);
+    let r = pattern_search(
+        &mut ev,
+        &[0.05, 0.5],
+        &PatternOptions::default(),
+        &extreme_barrier,
+    );
+    let x = best_x(&r);
+    assert!((x[0] - 0.5).hypot(x[1] - 0.5) >= 0.2 - 1e-9, "{x:?}");
+    assert!(r.best.as_ref().is_some_and(|b| b.outcome.cost().is_some()));
+    assert!(ev.history.iter().any(
+        |r| matches!(&r.outcome, Outcome::Infeasible { reason } if reason == "strut bottomed")
+    ));
+}
+
+#[test]
+fn the_cache_never_evaluates_a_point_twice() {
+    let space = Space::new(vec![var("x", -1.0, 1.0), var("y", -1.0, 1.0)]);
+    let f = |x: &[f64]| plain(x[0].abs() + 2.0 * x[1].abs());
+    let mut ev = Evaluator::new(&space, &f);
+    pattern_search(
+        &mut ev,
+        &[0.9, 0.2],
+        &PatternOptions::default(),
+        &extreme_barrier,
+    );
+    let mut keys: Vec<Vec<u64>> = ev
+        .history
+        .iter()
+        .map(|r| {
+            space
+                .to_unit(&r.x)
+                .iter()
+                .map(|u| (u * 2f64.powi(40)).round() as u64)
+                .collect()
+        })
+        .collect();
+    let n = keys.len();
+    keys.sort();
+    keys.dedup();
+    assert_eq!(keys.len(), n, "duplicate evaluations in the history");
+}
+
+fn himmelblau(x: &[f64]) -> Outcome {
+    plain((x[0] * x[0] + x[1] - 11.0).powi(2) + (x[0] + x[1] * x[1] - 7.0).powi(2))
+}
+
+fn run_multistart(threads: usize) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+    pool.install(|| {
+        let space = Space::new(vec![var("x", -5.0, 5.0), var("y", -5.0, 5.0)]);
+        let f = himmelblau;
+        let starts = latin_hypercube(&space, 8, 42);
+        let search = |ev: &mut Evaluator<'_>, u: &[f64]| {
+            pattern_search(ev, u, &PatternOptions::default(), &extreme_barrier)
+        };
+        let (runs, best) = multi_start(&space, &f, &starts, &search);
+        let best = best.expect("a best run");
+        let x = runs[best].result.best.as_ref().expect("feasible").x.clone();
+        let hist = runs
+            .iter()
+            .flat_map(|r| r.history.iter().map(|h| h.x.clone()))
+            .collect();
+        (x, hist)
+    })
+}
+
+#[test]
+fn multi_start_is_deterministic_whatever_the_thread_count() {
+    let (x1, h1) = run_multistart(1);
+    let (x2, h2) = run_multistart(2);
+    assert_eq!(x1, x2);
+    assert_eq!(h1, h2);
+    // One of Himmelblau's four minima (all with f = 0).
+    assert!(himmelblau(&x1).cost().is_some_and(|c| c < 1e-8), "{x1:?}");
+}
+
+#[test]
+fn latin_hypercube_has_one_point_per_stratum() {
+    let space = Space::new(vec![
+        var("a", 0.0, 1.0),
+        var("b", 0.0, 1.0),
+        var("c", 0.0, 1.0),
+    ]);
+    let pts = latin_hypercube(&space, 10, 7);
+    assert_eq!(pts.len(), 10);
+    for d in 0..3 {
+        let mut strata: Vec<usize> = pts.iter().map(|p| (p[d] * 10.0).floor() as usize).collect();
+        strata.sort();
+        assert_eq!(strata, (0..10).collect::<Vec<_>>());
+    }
+    assert_ne!(latin_hypercube(&space, 10, 8), pts, "the seed matters");
+}
+
+#[test]
+fn log_variables_are_spread_geometrically() {
+    let space = Space::new(vec![Variable {
+        name: "k".into(),
+        lo: 6e5,
+        hi: 1e9,
+        log: true,
+    }]);
+    let mid = space.to_physical(&[0.5])[0];
+    assert!((mid / (6e5f64 * 1e9).sqrt() - 1.0).abs() < 1e-12);
+    let grid = full_factorial(&space, &[3]);
+    let xs: Vec<f64> = grid.iter().map(|u| space.to_physical(u)[0]).collect();
+    assert!((xs[0] / 6e5 - 1.0).abs() < 1e-12 && (xs[2] / 1e9 - 1.0).abs() < 1e-12);
+    assert!((space.to_unit(&[mid])[0] - 0.5).abs() < 1e-12);
+}
+
+#[test]
+fn full_factorial_enumerates_every_combination() {
+    let space = Space::new(vec![var("a", 0.0, 1.0), var("b", 0.0, 1.0)]);
+    let g = full_factorial(&space, &[25, 25]);
+    assert_eq!(g.len(), 625);
+    assert_eq!(g[0], vec![0.0, 0.0]);
+    assert_eq!(g[1], vec![0.0, 1.0 / 24.0]);
+    assert_eq!(g[624], vec![1.0, 1.0]);
+}
