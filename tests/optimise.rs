@@ -268,3 +268,80 @@ fn full_factorial_enumerates_every_combination() {
     assert_eq!(g[1], vec![0.0, 1.0 / 24.0]);
     assert_eq!(g[624], vec![1.0, 1.0]);
 }
+
+mod studies {
+    use lgnc::model::{ItemDef, Metric, StudyDef};
+    use lgnc::optimise::{MetricValues, StudyProblem};
+
+    fn study(text: &str) -> StudyDef {
+        let c = lgnc::compile_text("study.lgn", text.to_string(), None);
+        assert!(!c.has_errors(), "{:?}", c.diagnostics);
+        let found = c.model.root_items().find_map(|(_, it)| match &it.def {
+            ItemDef::Study(s) => Some(s.clone()),
+            _ => None,
+        });
+        found.expect("a study")
+    }
+
+    struct Fixed(f64);
+    impl MetricValues for Fixed {
+        fn metric(&self, m: Metric) -> Option<f64> {
+            match m {
+                Metric::PeakForce => Some(self.0),
+                Metric::Cost => Some(-1.0),
+                _ => Some(0.5),
+            }
+        }
+    }
+
+    const SYN1: &str = include_str!("../examples/syn1_study.lgn");
+
+    #[test]
+    fn syn1_constraints_are_nonlinear_and_scaled() {
+        let p = StudyProblem::new(&study(SYN1));
+        assert_eq!(p.space.dim(), 6);
+        assert!(p.space.linear.is_empty());
+        assert_eq!(p.nonlinear.len(), 6, "three chains of two links");
+        // k1 = k2 = k3 = 3 · 620 000 N/m gives a static stiffness of 620 000 N/m,
+        // inside 598 410 .. 673 211; b1 with k1/b1 = (2π · 4 Hz)²; b2 at 9 Hz.
+        let k = 3.0 * 620_000.0;
+        let w1 = (2.0 * std::f64::consts::PI * 4.0f64).powi(2);
+        let w2 = (2.0 * std::f64::consts::PI * 9.0f64).powi(2);
+        let x = [k, k, k, 1e4, k / w1, k / w2];
+        let g = p.constraints(&x, None);
+        assert!(g.iter().all(|&g| g < 0.0), "{g:?}");
+        // The lower static-stiffness link, scaled by its constant 598 410 N/m.
+        let want = (598_410.0 - 620_000.0) / 598_410.0;
+        assert!((g[0] - want).abs() < 1e-12, "{} vs {want}", g[0]);
+        // Stiffer springs break the upper link.
+        let x = [2.0 * k, k, k, 1e4, k / w1, k / w2];
+        assert!(p.constraints(&x, None)[1] > 0.0);
+        // The objective: peak_force / 58740 N + dri − 2 · stroke_efficiency.
+        let cost = p.cost(&x, &Fixed(58_740.0)).expect("cost");
+        assert!((cost - (1.0 + 0.5 - 1.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn affine_design_constraints_become_linear_and_metric_ones_stay_nonlinear() {
+        let p = StudyProblem::new(&study(
+            "use std::a220_300::a220_300;\nuse std::cases::case4;\nuse std::layouts::L2;\n\
+             study s {\n    aircraft = a220_300 with mlg.strut = L2(c1, b1);\n    case = case4;\n\
+             vary c1 in 1e3 N*s/m .. 1e6 N*s/m;\n    vary b1 in 10 kg .. 1e4 kg;\n\
+             subject to 2 * c1 - 3 N*s/m >= c1 + 100 N*s/m;\n    subject to peak_force < 400 kN;\n}\n",
+        ));
+        assert_eq!(p.space.linear.len(), 1);
+        let lin = &p.space.linear[0];
+        // −(2 c1 − 3 − c1 − 100) <= 0  ⇔  −c1 <= −103.
+        assert_eq!(lin.coeffs, vec![-1.0, 0.0]);
+        assert!((lin.bound + 103.0).abs() < 1e-9);
+        assert_eq!(p.nonlinear.len(), 1);
+        assert!(p.nonlinear[0].uses_metrics());
+        let g = p.constraints(&[1e4, 100.0], Some(&Fixed(440e3)));
+        assert!((g[0] - 0.1).abs() < 1e-12, "(440 − 400) / 400 = {}", g[0]);
+        assert_eq!(
+            p.cost(&[1e4, 100.0], &Fixed(1.0)),
+            Some(-1.0),
+            "Eq. 3.36 by default"
+        );
+    }
+}

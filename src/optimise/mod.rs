@@ -22,6 +22,7 @@ mod nelder_mead;
 mod pattern;
 mod rng;
 mod space;
+mod study;
 
 pub use auglag::InnerSearch;
 pub use auglag::{augmented_lagrangian, AugLagOptions};
@@ -32,6 +33,7 @@ pub use nelder_mead::{nelder_mead, NelderMeadOptions};
 pub use pattern::{pattern_search, PatternOptions};
 pub use rng::SplitMix64;
 pub use space::{LinearConstraint, Space, Variable};
+pub use study::{MetricValues, NonlinearConstraint, StudyProblem};
 
 /// The result of evaluating the objective at one point.
 #[derive(Debug, Clone, PartialEq)]
