@@ -21,6 +21,7 @@ mod multistart;
 mod nelder_mead;
 mod pattern;
 mod rng;
+mod run;
 mod space;
 mod study;
 
@@ -32,6 +33,7 @@ pub use multistart::{latin_hypercube, multi_start};
 pub use nelder_mead::{nelder_mead, NelderMeadOptions};
 pub use pattern::{pattern_search, PatternOptions};
 pub use rng::SplitMix64;
+pub use run::{run_study, StudyRun};
 pub use space::{LinearConstraint, Space, Variable};
 pub use study::{MetricValues, NonlinearConstraint, StudyProblem};
 
