@@ -22,6 +22,7 @@ mod nelder_mead;
 mod pattern;
 mod rng;
 mod run;
+mod shard;
 mod space;
 mod study;
 
@@ -34,6 +35,7 @@ pub use nelder_mead::{nelder_mead, NelderMeadOptions};
 pub use pattern::{pattern_search, PatternOptions};
 pub use rng::SplitMix64;
 pub use run::{run_study, StudyRun};
+pub use shard::Shard;
 pub use space::{LinearConstraint, Space, Variable};
 pub use study::{MetricValues, NonlinearConstraint, StudyProblem};
 
