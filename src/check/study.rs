@@ -463,11 +463,36 @@ impl Checker<'_> {
             c.constant(&x)
         };
         match name.name.as_str() {
+            "grid" if args.len() == 1 && args[0].name.is_none() => {
+                let inner = self.method_expr(&args[0].value.expr, module)?;
+                if !matches!(inner, Method::NelderMead(_) | Method::PatternSearch(_)) {
+                    self.report(Diagnostic::error(
+                        "E0122",
+                        "invalid value",
+                        args[0].value.span,
+                        "the refining method must be nelder_mead or pattern_search",
+                    ));
+                    return None;
+                }
+                Some(Method::GridRefine(Box::new(inner)))
+            }
             "simulate" | "grid" if args.is_empty() => Some(if name.name == "grid" {
                 Method::Grid
             } else {
                 Method::Simulate
             }),
+            "simulate" | "grid" => {
+                self.report(
+                    Diagnostic::error(
+                        "E0110",
+                        "wrong number of arguments",
+                        e.span,
+                        format!("invalid arguments for `{}`", name.name),
+                    )
+                    .with_hint("`simulate` takes none; `grid` takes at most a refining method: `grid(pattern_search)`"),
+                );
+                None
+            }
             "nelder_mead" | "pattern_search" => {
                 let mut o = SearchOptions::default();
                 for a in args {
@@ -585,30 +610,32 @@ impl Checker<'_> {
                 );
                 None
             }
-            Method::Grid => match vars.iter().find(|v| v.points.is_none()) {
-                Some(v) => {
-                    self.report(
-                        Diagnostic::error(
+            Method::Grid | Method::GridRefine(_) => {
+                match vars.iter().find(|v| v.points.is_none()) {
+                    Some(v) => {
+                        self.report(
+                            Diagnostic::error(
+                                "E0121",
+                                "missing field",
+                                v.span,
+                                format!("`{}` has no grid size", v.name),
+                            )
+                            .with_hint("add `points 25` to the `vary` statement"),
+                        );
+                        None
+                    }
+                    None if vars.is_empty() => {
+                        self.report(Diagnostic::error(
                             "E0121",
                             "missing field",
-                            v.span,
-                            format!("`{}` has no grid size", v.name),
-                        )
-                        .with_hint("add `points 25` to the `vary` statement"),
-                    );
-                    None
+                            name,
+                            "a grid needs `vary` statements",
+                        ));
+                        None
+                    }
+                    None => Some(()),
                 }
-                None if vars.is_empty() => {
-                    self.report(Diagnostic::error(
-                        "E0121",
-                        "missing field",
-                        name,
-                        "a grid needs `vary` statements",
-                    ));
-                    None
-                }
-                None => Some(()),
-            },
+            }
             Method::NelderMead(_) | Method::PatternSearch(_) | Method::MultiStart { .. }
                 if vars.is_empty() =>
             {

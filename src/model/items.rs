@@ -154,6 +154,9 @@ pub enum Method {
     Simulate,
     /// A full-factorial grid over the design variables.
     Grid,
+    /// The grid, then the local method from its best point (Section 5.1's
+    /// DOE refined by pattern search).
+    GridRefine(Box<Method>),
     NelderMead(SearchOptions),
     PatternSearch(SearchOptions),
     MultiStart {

@@ -35,11 +35,13 @@ pub fn run_study(study: &StudyDef, problem: &StudyProblem, objective: &dyn Objec
             .collect();
         let u = problem.space.to_unit(&x);
         // Variables without `start` begin mid-range (normalised 0.5).
-        u.iter().map(|u| if u.is_finite() { *u } else { 0.5 }).collect()
+        u.iter()
+            .map(|u| if u.is_finite() { *u } else { 0.5 })
+            .collect()
     };
     let constrained = !problem.nonlinear.is_empty();
     match &study.method {
-        Method::Simulate | Method::Grid => {
+        Method::Simulate | Method::Grid | Method::GridRefine(_) => {
             let points: Vec<usize> = study.vars.iter().map(|v| v.points.unwrap_or(1)).collect();
             let grid = if study.vars.is_empty() {
                 vec![Vec::new()]
@@ -48,16 +50,29 @@ pub fn run_study(study: &StudyDef, problem: &StudyProblem, objective: &dyn Objec
             };
             let mut ev = Evaluator::new(&problem.space, objective);
             ev.eval_batch(&grid);
-            let best = best_of(&ev.history);
+            let mut best = best_of(&ev.history);
+            let mut stop = if best.is_some() {
+                Stop::Converged
+            } else {
+                Stop::NoFeasiblePoint
+            };
+            let mut iterations = 1;
+            if let (Method::GridRefine(inner), Some(b)) = (&study.method, &best) {
+                let u0 = problem.space.to_unit(&b.x);
+                let r = local(inner, constrained, &mut ev, &u0);
+                iterations += r.iterations;
+                stop = r.stop;
+                if let Some(rb) = r.best {
+                    if better(&rb.outcome, &b.outcome) {
+                        best = Some(rb);
+                    }
+                }
+            }
             StudyRun {
-                stop: if best.is_some() {
-                    Stop::Converged
-                } else {
-                    Stop::NoFeasiblePoint
-                },
                 best,
                 history: ev.history,
-                iterations: 1,
+                stop,
+                iterations,
             }
         }
         Method::NelderMead(_) | Method::PatternSearch(_) => {
