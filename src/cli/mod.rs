@@ -10,8 +10,12 @@ mod explain;
 mod export;
 mod format;
 mod lower;
+mod merge;
 mod output;
 pub mod sets;
+mod study;
+mod study_sim;
+mod study_table;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -91,6 +95,12 @@ pub enum Command {
     Explain(explain::ExplainArgs),
     /// Export a network: SPICE netlist of its electrical analogue
     Export(export::ExportArgs),
+    /// Run a file's optimisation studies (Nelder–Mead, pattern search, multi-start) in parallel.
+    Opt(study::StudyArgs),
+    /// Run a file's grid studies (design of experiments) in parallel: tables, CSV, contour plots.
+    Sweep(study::StudyArgs),
+    /// Merge the JSON lines of `--shard K/N` runs into one result.
+    Merge(merge::MergeArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -103,5 +113,8 @@ pub fn run(cli: Cli) -> u8 {
         Command::Fmt(a) => format::run(a),
         Command::Explain(a) => explain::run(a),
         Command::Export(a) => export::run(a),
+        Command::Opt(a) => study::run(a, study::Mode::Opt),
+        Command::Sweep(a) => study::run(a, study::Mode::Sweep),
+        Command::Merge(a) => merge::run(a),
     }
 }

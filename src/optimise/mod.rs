@@ -19,7 +19,10 @@ mod evaluator;
 mod grid;
 mod multistart;
 mod nelder_mead;
+mod objective;
 mod pattern;
+mod plot;
+mod report;
 mod rng;
 mod run;
 mod shard;
@@ -32,9 +35,15 @@ pub use evaluator::{Evaluator, Record};
 pub use grid::{full_factorial, grid_axis};
 pub use multistart::{latin_hypercube, multi_start};
 pub use nelder_mead::{nelder_mead, NelderMeadOptions};
+pub use objective::{JsonMetrics, Simulate, StudyObjective};
 pub use pattern::{pattern_search, PatternOptions};
+pub use plot::{marching_squares, sweep_svg};
+pub use report::{
+    aggregate_starts, json_number, merge_lines, OptReport, PointReport, RunReport, ShardLine,
+    SweepReport,
+};
 pub use rng::SplitMix64;
-pub use run::{run_study, StudyRun};
+pub use run::{local_search, run_study, StudyRun};
 pub use shard::Shard;
 pub use space::{LinearConstraint, Space, Variable};
 pub use study::{MetricValues, NonlinearConstraint, StudyProblem};

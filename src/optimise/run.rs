@@ -59,7 +59,7 @@ pub fn run_study(study: &StudyDef, problem: &StudyProblem, objective: &dyn Objec
             let mut iterations = 1;
             if let (Method::GridRefine(inner), Some(b)) = (&study.method, &best) {
                 let u0 = problem.space.to_unit(&b.x);
-                let r = local(inner, constrained, &mut ev, &u0);
+                let r = local_search(inner, constrained, &mut ev, &u0);
                 iterations += r.iterations;
                 stop = r.stop;
                 if let Some(rb) = r.best {
@@ -77,7 +77,7 @@ pub fn run_study(study: &StudyDef, problem: &StudyProblem, objective: &dyn Objec
         }
         Method::NelderMead(_) | Method::PatternSearch(_) => {
             let mut ev = Evaluator::new(&problem.space, objective);
-            let r = local(&study.method, constrained, &mut ev, &start);
+            let r = local_search(&study.method, constrained, &mut ev, &start);
             StudyRun {
                 best: r.best,
                 history: ev.history,
@@ -91,7 +91,8 @@ pub fn run_study(study: &StudyDef, problem: &StudyProblem, objective: &dyn Objec
             seed,
         } => {
             let us = latin_hypercube(&problem.space, *starts, *seed);
-            let search = |ev: &mut Evaluator<'_>, u: &[f64]| local(inner, constrained, ev, u);
+            let search =
+                |ev: &mut Evaluator<'_>, u: &[f64]| local_search(inner, constrained, ev, u);
             let (runs, best) = multi_start(&problem.space, objective, &us, &search);
             let iterations = runs.iter().map(|r| r.result.iterations).sum();
             let best_run = best.and_then(|i| runs[i].result.best.clone());
@@ -110,7 +111,12 @@ pub fn run_study(study: &StudyDef, problem: &StudyProblem, objective: &dyn Objec
 }
 
 /// One local search, through the augmented Lagrangian when constrained.
-fn local(method: &Method, constrained: bool, ev: &mut Evaluator<'_>, u0: &[f64]) -> SearchResult {
+pub fn local_search(
+    method: &Method,
+    constrained: bool,
+    ev: &mut Evaluator<'_>,
+    u0: &[f64],
+) -> SearchResult {
     let search = |ev: &mut Evaluator<'_>, u: &[f64], merit: &dyn Fn(&Outcome) -> f64| match method {
         Method::NelderMead(o) => nelder_mead(ev, u, &nm_options(o), merit),
         _ => {

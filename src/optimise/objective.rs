@@ -1,0 +1,109 @@
+//! A study's objective: one simulation per design point, its metrics turned
+//! into a cost and constraint values, kept for reports, counted for progress
+//! and stoppable (Ctrl-C).
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use serde_json::{Map, Value};
+
+use crate::model::Metric;
+
+use super::{MetricValues, Objective, Outcome, StudyProblem};
+
+/// Simulates one design point: the metrics object of `lgnc sim`'s JSON, or
+/// why the point has no result (integrator failure, bottoming, ...).
+pub trait Simulate: Sync {
+    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, String>;
+}
+
+impl<F: Fn(&[f64]) -> Result<Map<String, Value>, String> + Sync> Simulate for F {
+    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, String> {
+        self(x)
+    }
+}
+
+/// Metric values read from a metrics object by their names in `lgnc sim`'s JSON.
+pub struct JsonMetrics<'a>(pub &'a Map<String, Value>);
+
+impl MetricValues for JsonMetrics<'_> {
+    fn metric(&self, m: Metric) -> Option<f64> {
+        self.0.get(m.name()).and_then(Value::as_f64)
+    }
+}
+
+/// The objective of a study over a simulator.
+pub struct StudyObjective<'a> {
+    pub problem: &'a StudyProblem,
+    pub sim: &'a dyn Simulate,
+    /// Set by Ctrl-C: new evaluations become infeasible ("interrupted").
+    pub interrupted: &'a AtomicBool,
+    /// Called after each simulation (progress).
+    pub on_done: &'a (dyn Fn() + Sync),
+    metrics: Mutex<HashMap<Vec<u64>, Map<String, Value>>>,
+    pub simulations: AtomicUsize,
+}
+
+impl<'a> StudyObjective<'a> {
+    pub fn new(
+        problem: &'a StudyProblem,
+        sim: &'a dyn Simulate,
+        interrupted: &'a AtomicBool,
+        on_done: &'a (dyn Fn() + Sync),
+    ) -> Self {
+        StudyObjective {
+            problem,
+            sim,
+            interrupted,
+            on_done,
+            metrics: Mutex::new(HashMap::new()),
+            simulations: AtomicUsize::new(0),
+        }
+    }
+
+    fn key(x: &[f64]) -> Vec<u64> {
+        x.iter().map(|v| v.to_bits()).collect()
+    }
+
+    /// The metrics simulated at `x`, if any.
+    pub fn metrics_at(&self, x: &[f64]) -> Option<Map<String, Value>> {
+        let map = self.metrics.lock().unwrap_or_else(|e| e.into_inner());
+        map.get(&Self::key(x)).cloned()
+    }
+}
+
+impl Objective for StudyObjective<'_> {
+    fn evaluate(&self, x: &[f64]) -> Outcome {
+        if self.interrupted.load(Ordering::Relaxed) {
+            return Outcome::Infeasible {
+                reason: "interrupted".into(),
+            };
+        }
+        let result = self.sim.simulate(x);
+        self.simulations.fetch_add(1, Ordering::Relaxed);
+        (self.on_done)();
+        let metrics = match result {
+            Ok(m) => m,
+            Err(reason) => return Outcome::Infeasible { reason },
+        };
+        let values = JsonMetrics(&metrics);
+        let cost = self.problem.cost(x, &values);
+        let constraints = self.problem.constraints(x, Some(&values));
+        {
+            let mut map = self.metrics.lock().unwrap_or_else(|e| e.into_inner());
+            map.insert(Self::key(x), metrics);
+        }
+        match cost {
+            Some(c) if c.is_finite() && constraints.iter().all(|g| g.is_finite()) => {
+                Outcome::Feasible {
+                    cost: c,
+                    constraints,
+                }
+            }
+            _ => Outcome::Infeasible {
+                reason: "the cost or a constraint is not a finite number".into(),
+            },
+        }
+    }
+}
