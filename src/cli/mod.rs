@@ -10,9 +10,12 @@ mod explain;
 mod export;
 mod format;
 mod lower;
+mod lsp;
 mod merge;
+mod modes;
 mod output;
 pub mod sets;
+mod sim;
 mod study;
 mod study_sim;
 mod study_table;
@@ -101,6 +104,12 @@ pub enum Command {
     Sweep(study::StudyArgs),
     /// Merge the JSON lines of `--shard K/N` runs into one result.
     Merge(merge::MergeArgs),
+    /// Modal analysis of an airframe or aircraft: modes, mass, CG, inertia.
+    Modes(modes::ModesArgs),
+    /// Run the language server on stdin/stdout (diagnostics, hover, definitions, formatting).
+    Lsp(lsp::LspArgs),
+    /// Simulate a touchdown: time series, energy budget, strut metrics, plots.
+    Sim(sim::SimArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -116,5 +125,8 @@ pub fn run(cli: Cli) -> u8 {
         Command::Opt(a) => study::run(a, study::Mode::Opt),
         Command::Sweep(a) => study::run(a, study::Mode::Sweep),
         Command::Merge(a) => merge::run(a),
+        Command::Modes(a) => modes::run(a),
+        Command::Lsp(a) => lsp::run(a),
+        Command::Sim(a) => sim::run(a),
     }
 }

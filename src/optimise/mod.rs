@@ -15,6 +15,7 @@
 //! so a result depends on the seed, never on the number of threads.
 
 mod auglag;
+mod design;
 mod evaluator;
 mod grid;
 mod multistart;
@@ -31,6 +32,7 @@ mod study;
 
 pub use auglag::InnerSearch;
 pub use auglag::{augmented_lagrangian, AugLagOptions};
+pub use design::bind_design;
 pub use evaluator::{Evaluator, Record};
 pub use grid::{full_factorial, grid_axis};
 pub use multistart::{latin_hypercube, multi_start};

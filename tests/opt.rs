@@ -1,0 +1,168 @@
+//! `lgnc opt`, `lgnc sweep` and `lgnc merge` over real (short, rigid)
+//! simulations: determinism across thread counts, shards merged back into
+//! the single-run result, tables, CSV and contour plots, usage errors.
+
+mod common;
+
+use common::lgnc;
+use serde_json::Value;
+
+const FILE: &str = "tests/opt/rigid_studies.lgn";
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("lgnc-opt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name)
+}
+
+fn json(args: &[&str]) -> Value {
+    let (code, out, err) = lgnc(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: {e}\n{out}"))
+}
+
+#[test]
+fn a_sweep_covers_its_grid_and_marks_the_point_order() {
+    let doc = json(&[
+        "sweep", FILE, "--study", "op_grid", "--format", "json", "-q",
+    ]);
+    let s = &doc["studies"][0];
+    assert_eq!(s["name"], "op_grid");
+    assert_eq!(s["shape"], serde_json::json!([3, 3]));
+    let points = s["points"].as_array().expect("points");
+    assert_eq!(points.len(), 9);
+    // The last variable varies fastest, both in SI.
+    assert_eq!(points[0]["parameters"]["F0"], 8000.0);
+    assert_eq!(points[1]["parameters"]["C0"], 27500.0);
+    assert_eq!(points[8]["parameters"]["F0"], 16000.0);
+    for p in points {
+        let cost = p["cost"].as_f64().expect("a feasible cost");
+        let m = &p["metrics"];
+        let want = m["peak_force"].as_f64().expect("peak force") / 58740.0
+            - 2.0 * m["stroke_efficiency"].as_f64().expect("efficiency");
+        assert!(
+            (cost - want).abs() < 1e-12 * want.abs().max(1.0),
+            "{cost} vs {want}"
+        );
+    }
+    // More damping, less stroke at the same F0 (physics, not a snapshot).
+    let stroke = |i: usize| {
+        points[i]["metrics"]["max_stroke"]
+            .as_f64()
+            .unwrap_or(f64::NAN)
+    };
+    assert!(
+        stroke(2) < stroke(0),
+        "C0 40000 vs 15000: {} vs {}",
+        stroke(2),
+        stroke(0)
+    );
+}
+
+#[test]
+fn results_do_not_depend_on_the_number_of_threads() {
+    let one = json(&[
+        "opt", FILE, "--study", "op_multi", "--format", "json", "-j", "1", "-q",
+    ]);
+    let two = json(&[
+        "opt", FILE, "--study", "op_multi", "--format", "json", "-j", "2", "-q",
+    ]);
+    assert_eq!(one, two);
+    let s = &one["studies"][0];
+    assert!(s["evaluations"].as_u64().is_some_and(|n| n >= 2));
+    assert_eq!(s["starts"].as_array().map(Vec::len), Some(2));
+    assert!(s["best"]["cost"].as_f64().is_some());
+    assert!(s["history"].as_array().is_some_and(|h| !h.is_empty()));
+}
+
+#[test]
+fn shards_merge_into_the_single_run_result() {
+    for (cmd, study) in [("sweep", "op_grid"), ("opt", "op_multi")] {
+        let single = json(&[cmd, FILE, "--study", study, "--format", "json", "-q"]);
+        let mut parts = Vec::new();
+        for k in 1..=2 {
+            let out = temp(&format!("{study}-{k}.jsonl"));
+            let shard = format!("{k}/2");
+            let o = out.display().to_string();
+            let (code, _, err) = lgnc(&[
+                cmd, FILE, "--study", study, "--shard", &shard, "-o", &o, "-q",
+            ]);
+            assert_eq!(code, 0, "{err}");
+            parts.push(o);
+        }
+        let mut args = vec!["merge"];
+        args.extend(parts.iter().map(String::as_str));
+        assert_eq!(
+            json(&args),
+            single,
+            "{study}: merged shards differ from one run"
+        );
+        // One shard alone is incomplete, and says so.
+        let (code, _, err) = lgnc(&["merge", &parts[0]]);
+        assert_eq!(code, 1);
+        assert!(err.contains("incomplete"), "{err}");
+    }
+}
+
+#[test]
+fn a_pattern_search_improves_on_its_start_and_reports_its_stop() {
+    let doc = json(&["opt", FILE, "--study", "op_c0", "--format", "json", "-q"]);
+    let s = &doc["studies"][0];
+    let history = s["history"].as_array().expect("history");
+    let start = history[0]["cost"].as_f64().expect("start cost");
+    let best = s["best"]["cost"].as_f64().expect("best cost");
+    assert!(best <= start, "{best} > {start}");
+    assert_eq!(history[0]["parameters"]["C0"], 25294.0, "starts at `start`");
+    assert_eq!(s["stop"], "iteration limit reached");
+    assert!(s["best"]["metrics"]["peak_force"].as_f64().is_some());
+}
+
+#[test]
+fn sweeps_write_tables_csv_and_contour_plots() {
+    let svg = temp("grid.svg");
+    let csv = temp("grid.csv");
+    let (code, out, err) = lgnc(&[
+        "sweep",
+        FILE,
+        "--study",
+        "op_grid",
+        "--plot",
+        &svg.display().to_string(),
+        "--csv",
+        &csv.display().to_string(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("| F0 [N] | C0 [N*s^2/m^2] | cost |"), "{out}");
+    assert_eq!(
+        out.lines()
+            .filter(|l| l.starts_with("| 8000")
+                || l.starts_with("| 12000")
+                || l.starts_with("| 16000"))
+            .count(),
+        9
+    );
+    let svg = std::fs::read_to_string(&svg).expect("svg");
+    assert!(svg.starts_with("<svg") && svg.contains("stroke efficiency"));
+    let csv = std::fs::read_to_string(&csv).expect("csv");
+    assert_eq!(csv.lines().count(), 10, "header and nine points");
+    assert!(csv.starts_with("study,F0,C0,cost,"));
+}
+
+#[test]
+fn usage_errors_are_reported() {
+    let (code, _, err) = lgnc(&["opt", FILE, "--study", "nope", "-q"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("no study `nope`") && err.contains("op_grid"),
+        "{err}"
+    );
+    let (code, _, err) = lgnc(&["sweep", FILE, "--study", "op_c0", "-q"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("points"), "{err}");
+    let (code, _, err) = lgnc(&["sweep", FILE, "--shard", "3/2", "-q"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = lgnc(&["opt", "examples/layouts.lgn", "-q"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no study to run"), "{err}");
+}
