@@ -124,9 +124,11 @@ fn execute(args: &StudyArgs, mode: Mode) -> Result<u8, u8> {
     let mut opts = Vec::new();
     let mut sweeps = Vec::new();
     let mut lines = Vec::new();
+    let mut bases = super::study_sim::BasisCache::default();
     for (id, name, study) in &studies {
         let problem = StudyProblem::new(study);
-        let sim = super::study_sim::simulator(model, *id).map_err(|m| fail(EXIT_INPUT, m))?;
+        let sim =
+            super::study_sim::simulator(model, *id, &mut bases).map_err(|m| fail(EXIT_INPUT, m))?;
         let bar = progress(show, name);
         let tick = || bar.inc(1);
         let objective = StudyObjective::new(&problem, sim.as_ref(), &INTERRUPTED, &tick);

@@ -5,10 +5,19 @@
 use serde_json::{Map, Value};
 
 use crate::airframe::ModalBasis;
-use crate::model::{ItemDef, ItemId, Model, StudyDef};
+use crate::model::{Flexibility, ItemDef, ItemId, Model, StudyDef};
 use crate::optimise::{bind_design, Simulate};
 use crate::sim::output::metrics_json;
 use crate::sim::{prepare_def, study_basis, SimOptions};
+
+/// Modal bases already computed in this run, by aircraft and settings: the
+/// studies of a file usually share one airframe, whose eigen-solution is the
+/// expensive part (about a second for the A220 stick model).
+#[derive(Default)]
+pub struct BasisCache(Vec<(BasisKey, (ModalBasis, Vec<String>))>);
+
+/// Aircraft, landing case (its mass configuration), flexibility, cut-off.
+type BasisKey = (ItemId, ItemId, Flexibility, Option<u64>);
 
 /// One study's simulator.
 struct StudySim<'m> {
@@ -34,13 +43,30 @@ impl Simulate for StudySim<'_> {
 }
 
 /// The simulator for the study `id`: design values → `lgnc sim`'s metrics.
-pub fn simulator<'m>(model: &'m Model, id: ItemId) -> Result<Box<dyn Simulate + 'm>, String> {
+pub fn simulator<'m>(
+    model: &'m Model,
+    id: ItemId,
+    cache: &mut BasisCache,
+) -> Result<Box<dyn Simulate + 'm>, String> {
     let item = model.item(id);
     let ItemDef::Study(study) = &item.def else {
         return Err(format!("`{}` is not a study", item.name));
     };
-    let basis = study_basis(model, study, &SimOptions::default())
-        .map_err(|e| format!("study `{}`: {e}", item.name))?;
+    let key: BasisKey = (
+        study.aircraft.aircraft,
+        study.case,
+        study.flexibility,
+        study.cutoff_hz.map(f64::to_bits),
+    );
+    let basis = match cache.0.iter().find(|(k, _)| *k == key) {
+        Some((_, b)) => b.clone(),
+        None => {
+            let b = study_basis(model, study, &SimOptions::default())
+                .map_err(|e| format!("study `{}`: {e}", item.name))?;
+            cache.0.push((key, b.clone()));
+            b
+        }
+    };
     Ok(Box::new(StudySim {
         model,
         study,
