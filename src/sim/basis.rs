@@ -3,7 +3,9 @@
 //! attachments (named by gear; a mirrored gear gives `NAME.right` at y > 0
 //! and `NAME.left` at y < 0).
 //!
-//! Only the plain modal form is handled here. Mode shapes at an attachment
+//! A stick model goes through [`crate::airframe::aircraft_basis`] (its
+//! modal analysis for the landing case's mass configuration). For the plain
+//! modal form, mode shapes at an attachment
 //! or station come from the modal point of the same name (`mlg_right` for
 //! `mlg.right`, as point names cannot contain dots), else they are zero and
 //! a warning says so.
@@ -17,6 +19,7 @@ use super::SimError;
 pub fn aircraft_basis(
     model: &Model,
     aircraft: ItemId,
+    config: Option<&str>,
     cutoff_hz: f64,
     flexible: Flexibility,
 ) -> Result<(ModalBasis, Vec<String>), SimError> {
@@ -34,10 +37,11 @@ pub fn aircraft_basis(
         )));
     };
     let Some(modal) = &af.modal else {
-        return Err(SimError::Setup(format!(
-            "airframe `{}` is a stick model; this build simulates airframes in the modal form only (the stick-model modal analysis is not merged yet)",
-            af_item.name
-        )));
+        // A stick model: its modal analysis, with the gear attachments as
+        // points and the gear masses left to the simulator.
+        let basis = crate::airframe::aircraft_basis(model, aircraft, config, cutoff_hz, flexible)
+            .map_err(|e| SimError::Setup(e.to_string()))?;
+        return Ok((basis, Vec::new()));
     };
     if !matches!(flexible, Flexibility::Rigid | Flexibility::Full) {
         return Err(SimError::Setup(format!(

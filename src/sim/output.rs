@@ -9,34 +9,101 @@ use plotters::prelude::*;
 use serde_json::{json, Value};
 
 use super::SimResult;
+use crate::metrics::{
+    cost_eq_3_36, mean_over_stations, station_metrics, ComfortOptions, MetricsError, PsdWindow,
+    StationMetrics, StationSeries,
+};
 
 /// Acceleration of gravity used to express accelerations in g.
 const G0: f64 = 9.80665;
 
-/// The metrics object (`--format json`, `metrics.json`). Comfort fields are
-/// null until the comfort metrics are computed.
+/// The comfort options for a record: the library's defaults with the PSD
+/// force window fitted to the record (its length plus its 10 % taper fill
+/// the simulated time), so the window is the same for every design of a
+/// study, as the density comparison needs.
+pub fn comfort_options(duration_s: f64) -> ComfortOptions {
+    let mut o = ComfortOptions::default();
+    if let PsdWindow::Force {
+        length_s,
+        taper_fraction,
+    } = o.psd.window
+    {
+        let fit = duration_s / (1.0 + taper_fraction) * (1.0 - 1e-9);
+        o.psd.window = PsdWindow::Force {
+            length_s: length_s.min(fit),
+            taper_fraction,
+        };
+    }
+    o
+}
+
+/// The comfort metrics of every station and their mean (Section 3.10.1).
+pub fn comfort(r: &SimResult) -> Result<(Vec<StationMetrics>, StationMetrics), MetricsError> {
+    let (dt, duration) = match r.time_s.as_slice() {
+        [t0, t1, .., tn] => (t1 - t0, tn - t0),
+        _ => (f64::NAN, 0.0),
+    };
+    let fs_hz = 1.0 / dt;
+    let o = comfort_options(duration);
+    let per: Vec<StationMetrics> = r
+        .stations
+        .iter()
+        .map(|(_, a)| {
+            let s = StationSeries {
+                fs_hz,
+                accel_m_s2: [&a[0], &a[1], &a[2]],
+            };
+            station_metrics(&s, &o)
+        })
+        .collect::<Result<_, _>>()?;
+    if per.is_empty() {
+        return Err(MetricsError::TooShort {
+            samples: 0,
+            min: 1,
+            why: "no station to take comfort metrics at",
+        });
+    }
+    let mean = mean_over_stations(&per);
+    Ok((per, mean))
+}
+
+/// The metrics object (`--format json`, `metrics.json`): strut and energy
+/// results, the comfort metrics per station and their means, and the cost
+/// of Eq. 3.36. When the comfort metrics cannot be computed (e.g. a record
+/// too short for the filters), they are null and `comfort_error` says why.
 pub fn metrics_json(r: &SimResult, case: &str) -> Value {
     let per_gear: serde_json::Map<String, Value> = r
         .gears
         .iter()
         .map(|g| (g.name.clone(), json!(g.peak_force_n)))
         .collect();
+    let (per, mean, comfort_error) = match comfort(r) {
+        Ok((per, mean)) => (Some(per), Some(mean), None),
+        Err(e) => (None, None, Some(e.to_string())),
+    };
+    let field = |f: fn(&StationMetrics) -> f64| mean.as_ref().map_or(Value::Null, |m| json!(f(m)));
     let stations: Vec<Value> = r
         .stations
         .iter()
-        .map(|(name, a)| {
+        .enumerate()
+        .map(|(i, (name, a))| {
             let peak_z = a[2].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let m = per.as_ref().map(|p| p[i]);
+            let f = |g: fn(&StationMetrics) -> f64| m.as_ref().map_or(Value::Null, |m| json!(g(m)));
             json!({
                 "name": name,
                 "peak_vertical_accel_g": peak_z / G0,
-                "dri": Value::Null,
-                "peak_seat_accel_g": Value::Null,
-                "peak_lumbar_accel_g": Value::Null,
-                "bl_psd_g2_per_hz": Value::Null,
-                "avg_jerk_g_per_s": Value::Null,
+                "dri": f(|m| m.dri),
+                "peak_seat_accel_g": f(|m| m.peak_seat_accel_g),
+                "peak_lumbar_accel_g": f(|m| m.peak_lumbar_accel_g),
+                "bl_psd_g2_per_hz": f(|m| m.bl_psd_g2_per_hz),
+                "avg_jerk_g_per_s": f(|m| m.avg_jerk_g_per_s),
             })
         })
         .collect();
+    let cost = mean.as_ref().map_or(Value::Null, |m| {
+        json!(cost_eq_3_36(r.peak_force_n, m.dri, r.stroke_efficiency))
+    });
     json!({
         "case": case,
         "peak_force": r.peak_force_n,
@@ -44,12 +111,14 @@ pub fn metrics_json(r: &SimResult, case: &str) -> Value {
         "energy": r.energy,
         "max_stroke": r.max_stroke_m,
         "stroke_efficiency": r.stroke_efficiency,
-        "dri": Value::Null,
-        "peak_seat_accel_g": Value::Null,
-        "peak_lumbar_accel_g": Value::Null,
-        "bl_psd_g2_per_hz": Value::Null,
-        "avg_jerk_g_per_s": Value::Null,
-        "cost": Value::Null,
+        "peak_strain_energy": r.energy.peak_strain_energy_j,
+        "dri": field(|m| m.dri),
+        "peak_seat_accel_g": field(|m| m.peak_seat_accel_g),
+        "peak_lumbar_accel_g": field(|m| m.peak_lumbar_accel_g),
+        "bl_psd_g2_per_hz": field(|m| m.bl_psd_g2_per_hz),
+        "avg_jerk_g_per_s": field(|m| m.avg_jerk_g_per_s),
+        "cost": cost,
+        "comfort_error": comfort_error,
         "stations": stations,
         "gears": r.gears,
         "integrator": r.info,

@@ -47,7 +47,23 @@ pub fn study_basis(
 ) -> Result<(ModalBasis, Vec<String>), SimError> {
     let flexibility = o.flexibility.unwrap_or(sd.flexibility);
     let cutoff_hz = o.cutoff_hz.or(sd.cutoff_hz).unwrap_or(100.0);
-    aircraft_basis(model, sd.aircraft.aircraft, cutoff_hz, flexibility)
+    let case_id = match &o.case {
+        Some(name) => model
+            .find(name)
+            .ok_or_else(|| SimError::Setup(format!("no landing case named `{name}`")))?,
+        None => sd.case,
+    };
+    let config = match &model.item(case_id).def {
+        ItemDef::Landing(c) => c.config.clone(),
+        _ => None,
+    };
+    aircraft_basis(
+        model,
+        sd.aircraft.aircraft,
+        config.as_deref(),
+        cutoff_hz,
+        flexibility,
+    )
 }
 
 /// Builds the system of a study definition (e.g. one whose struts carry a
@@ -99,7 +115,7 @@ pub fn prepare_def(
     };
     let (basis, mut warnings) = match basis {
         Some((b, w)) => (b.clone(), w.clone()),
-        None => aircraft_basis(model, ac_id, cutoff_hz, flexibility)?,
+        None => aircraft_basis(model, ac_id, case.config.as_deref(), cutoff_hz, flexibility)?,
     };
     let overrides: BTreeMap<ItemId, &crate::model::Net> = sd
         .aircraft
