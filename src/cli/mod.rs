@@ -11,12 +11,16 @@ mod export;
 mod format;
 mod frf;
 mod lower;
-mod modes;
 mod lsp;
+mod merge;
+mod modes;
 mod output;
 pub mod sets;
 mod sim;
 mod synth;
+mod study;
+mod study_sim;
+mod study_table;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -96,6 +100,12 @@ pub enum Command {
     Explain(explain::ExplainArgs),
     /// Export a network: SPICE netlist of its electrical analogue
     Export(export::ExportArgs),
+    /// Run a file's optimisation studies (Nelder–Mead, pattern search, multi-start) in parallel.
+    Opt(study::StudyArgs),
+    /// Run a file's grid studies (design of experiments) in parallel: tables, CSV, contour plots.
+    Sweep(study::StudyArgs),
+    /// Merge the JSON lines of `--shard K/N` runs into one result.
+    Merge(merge::MergeArgs),
     /// Modal analysis of an airframe or aircraft: modes, mass, CG, inertia.
     Modes(modes::ModesArgs),
     /// Run the language server on stdin/stdout (diagnostics, hover, definitions, formatting).
@@ -118,6 +128,9 @@ pub fn run(cli: Cli) -> u8 {
         Command::Fmt(a) => format::run(a),
         Command::Explain(a) => explain::run(a),
         Command::Export(a) => export::run(a),
+        Command::Opt(a) => study::run(a, study::Mode::Opt),
+        Command::Sweep(a) => study::run(a, study::Mode::Sweep),
+        Command::Merge(a) => merge::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Lsp(a) => lsp::run(a),
         Command::Sim(a) => sim::run(a),

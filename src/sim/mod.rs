@@ -17,7 +17,7 @@ pub mod system;
 
 pub use integrator::{IntegratorError, IntegratorInfo, IntegratorParams};
 pub use result::{EnergyBudget, GearMetrics, SimResult};
-pub use setup::{prepare, Prepared};
+pub use setup::{prepare, prepare_def, study_basis, Prepared};
 
 use crate::model::Flexibility;
 

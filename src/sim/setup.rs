@@ -10,7 +10,8 @@ use super::basis::aircraft_basis;
 use super::integrator::{IntegratorParams, OdeSystem};
 use super::system::{rotation, Aircraft, GearSlot, StationSlot, G};
 use super::{SimError, SimOptions};
-use crate::model::{Flexibility, ItemDef, ItemId, LandingDef, Model, RoadDef};
+use crate::airframe::ModalBasis;
+use crate::model::{Flexibility, ItemDef, ItemId, LandingDef, Model, RoadDef, StudyDef};
 use crate::tyre::TyreOptions;
 
 /// Everything a run needs.
@@ -30,11 +31,50 @@ pub struct Prepared {
 
 /// Builds the system of a study.
 pub fn prepare(model: &Model, study: ItemId, o: &SimOptions) -> Result<Prepared, SimError> {
-    let setup = |m: String| SimError::Setup(m);
     let item = model.item(study);
     let ItemDef::Study(sd) = &item.def else {
-        return Err(setup(format!("`{}` is not a study", item.name)));
+        return Err(SimError::Setup(format!("`{}` is not a study", item.name)));
     };
+    prepare_def(model, sd, o, None)
+}
+
+/// The airframe's modal basis for a study's settings, with warnings: the
+/// expensive part of [`prepare`], which an optimisation computes once.
+pub fn study_basis(
+    model: &Model,
+    sd: &StudyDef,
+    o: &SimOptions,
+) -> Result<(ModalBasis, Vec<String>), SimError> {
+    let flexibility = o.flexibility.unwrap_or(sd.flexibility);
+    let cutoff_hz = o.cutoff_hz.or(sd.cutoff_hz).unwrap_or(100.0);
+    let case_id = match &o.case {
+        Some(name) => model
+            .find(name)
+            .ok_or_else(|| SimError::Setup(format!("no landing case named `{name}`")))?,
+        None => sd.case,
+    };
+    let config = match &model.item(case_id).def {
+        ItemDef::Landing(c) => c.config.clone(),
+        _ => None,
+    };
+    aircraft_basis(
+        model,
+        sd.aircraft.aircraft,
+        config.as_deref(),
+        cutoff_hz,
+        flexibility,
+    )
+}
+
+/// Builds the system of a study definition (e.g. one whose struts carry a
+/// design point), reusing `basis` from [`study_basis`] when given.
+pub fn prepare_def(
+    model: &Model,
+    sd: &StudyDef,
+    o: &SimOptions,
+    basis: Option<&(ModalBasis, Vec<String>)>,
+) -> Result<Prepared, SimError> {
+    let setup = |m: String| SimError::Setup(m);
     let case_id = match &o.case {
         Some(name) => model
             .find(name)
@@ -73,7 +113,10 @@ pub fn prepare(model: &Model, study: ItemId, o: &SimOptions) -> Result<Prepared,
             model.item(ac_id).name
         )));
     };
-    let (basis, mut warnings) = aircraft_basis(model, ac_id, cutoff_hz, flexibility)?;
+    let (basis, mut warnings) = match basis {
+        Some((b, w)) => (b.clone(), w.clone()),
+        None => aircraft_basis(model, ac_id, case.config.as_deref(), cutoff_hz, flexibility)?,
+    };
     let overrides: BTreeMap<ItemId, &crate::model::Net> = sd
         .aircraft
         .overrides
