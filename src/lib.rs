@@ -36,8 +36,8 @@ pub mod resolve;
 pub mod sim;
 pub mod source;
 pub mod syntax;
-pub mod tyre;
 pub mod synth;
+pub mod tyre;
 pub mod units;
 
 use std::path::PathBuf;

@@ -15,12 +15,13 @@ mod lsp;
 mod merge;
 mod modes;
 mod output;
+mod report;
 pub mod sets;
 mod sim;
-mod synth;
 mod study;
 mod study_sim;
 mod study_table;
+mod synth;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -106,6 +107,8 @@ pub enum Command {
     Sweep(study::StudyArgs),
     /// Merge the JSON lines of `--shard K/N` runs into one result.
     Merge(merge::MergeArgs),
+    /// Run the thesis study (examples/thesis) and write docs/thesis-reproduction.md.
+    Report(report::ReportArgs),
     /// Modal analysis of an airframe or aircraft: modes, mass, CG, inertia.
     Modes(modes::ModesArgs),
     /// Run the language server on stdin/stdout (diagnostics, hover, definitions, formatting).
@@ -131,6 +134,7 @@ pub fn run(cli: Cli) -> u8 {
         Command::Opt(a) => study::run(a, study::Mode::Opt),
         Command::Sweep(a) => study::run(a, study::Mode::Sweep),
         Command::Merge(a) => merge::run(a),
+        Command::Report(a) => report::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Lsp(a) => lsp::run(a),
         Command::Sim(a) => sim::run(a),

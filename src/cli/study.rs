@@ -64,6 +64,11 @@ pub enum Mode {
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
+/// Whether Ctrl-C was pressed during this run.
+pub(crate) fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
+}
+
 fn fail(code: u8, msg: impl std::fmt::Display) -> u8 {
     eprintln!("error: {msg}");
     code
@@ -185,6 +190,28 @@ fn execute(args: &StudyArgs, mode: Mode) -> Result<u8, u8> {
 
 type Selected<'m> = Vec<(ItemId, String, &'m StudyDef)>;
 
+/// Runs one optimisation study to its report (for `lgnc report`).
+pub(crate) fn run_opt_study(
+    model: &Model,
+    id: ItemId,
+    name: &str,
+    study: &StudyDef,
+    bases: &mut super::study_sim::BasisCache,
+    show: bool,
+) -> Result<OptReport, String> {
+    let problem = StudyProblem::new(study);
+    let sim = super::study_sim::simulator(model, id, bases)?;
+    let bar = progress(show, name);
+    let tick = || bar.inc(1);
+    let objective = StudyObjective::new(&problem, sim.as_ref(), &INTERRUPTED, &tick);
+    let report = match &study.method {
+        Method::MultiStart { .. } => starts(name, study, &problem, &objective, Shard::ALL, &bar).0,
+        _ => single(name, study, &problem, &objective),
+    };
+    bar.finish_and_clear();
+    Ok(report)
+}
+
 /// The root studies to run: named ones, or every one that fits the command.
 fn select<'m>(model: &'m Model, names: &[String], mode: Mode) -> Result<Selected<'m>, u8> {
     let all: Selected<'m> = model
@@ -226,7 +253,7 @@ fn select<'m>(model: &'m Model, names: &[String], mode: Mode) -> Result<Selected
     Ok(chosen)
 }
 
-fn progress(show: bool, name: &str) -> ProgressBar {
+pub(crate) fn progress(show: bool, name: &str) -> ProgressBar {
     if !show {
         return ProgressBar::hidden();
     }

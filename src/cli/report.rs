@@ -1,0 +1,499 @@
+//! `lgnc report [DIR]`: runs the thesis study of `DIR` (default
+//! `examples/thesis`: `op_doe.lgn`, `candidates.lgn`, `syn1.lgn`) and writes
+//! `docs/thesis-reproduction.md` — Tables 6.1–6.4 recomputed by lgnc beside
+//! the thesis's values (read from `DIR/thesis-tables.toml`), the claims of
+//! Chapters 5–6 checked on lgnc's own results, Figure 5.1 as SVG — and the
+//! raw results as JSON beside it.
+
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use super::study::{run_opt_study, EXIT_INTERRUPTED};
+use super::{CompileArgs, Reporter, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
+use crate::compile_paths;
+use crate::fmt::write_atomically;
+use crate::model::{ItemDef, StudyDef};
+use crate::optimise::{OptReport, PointReport, StudyProblem, SweepReport};
+
+/// The candidate layouts of Section 5.2 (study prefixes; the thesis writes L6-2).
+const LAYOUTS: [&str; 8] = ["L1", "L2", "L3", "L4", "L5", "L6", "L6_2", "L7"];
+
+/// A parameter this close to a bound (normalised) counts as "near the bound"
+/// in the selection rule of Section 5.2.2.
+const NEAR_BOUND: f64 = 0.01;
+
+/// Arguments of `lgnc report`.
+#[derive(Debug, clap::Args)]
+pub struct ReportArgs {
+    /// The directory with the study files and `thesis-tables.toml`.
+    #[arg(default_value = "examples/thesis")]
+    pub dir: PathBuf,
+    /// The Markdown report to write; figures go to `figures/` beside it, the
+    /// results to the same name with `.json`.
+    #[arg(
+        short = 'o',
+        long = "output",
+        default_value = "docs/thesis-reproduction.md"
+    )]
+    pub output: PathBuf,
+    /// Parallel simulations [default: the number of cores].
+    #[arg(short = 'j', long = "jobs", value_name = "N")]
+    pub jobs: Option<usize>,
+    /// No progress bars.
+    #[arg(short, long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub compile: CompileArgs,
+}
+
+fn fail(code: u8, msg: impl std::fmt::Display) -> u8 {
+    eprintln!("error: {msg}");
+    code
+}
+
+/// One study's result with its definition (for bounds and units).
+struct Done {
+    report: OptReport,
+    study: StudyDef,
+}
+
+/// Runs `lgnc report`.
+pub fn run(args: ReportArgs) -> u8 {
+    match execute(&args) {
+        Ok(code) | Err(code) => code,
+    }
+}
+
+fn execute(args: &ReportArgs) -> Result<u8, u8> {
+    let thesis_path = args.dir.join("thesis-tables.toml");
+    let thesis: toml::Value = std::fs::read_to_string(&thesis_path)
+        .map_err(|e| {
+            fail(
+                EXIT_USAGE,
+                format!("cannot read `{}`: {e}", thesis_path.display()),
+            )
+        })
+        .and_then(|t| {
+            t.parse()
+                .map_err(|e| fail(EXIT_INPUT, format!("`{}`: {e}", thesis_path.display())))
+        })?;
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| fail(EXIT_USAGE, format!("cannot start {jobs} threads: {e}")))?;
+    let show = !args.quiet && std::io::stderr().is_terminal();
+    let started = std::time::Instant::now();
+    let reporter = Reporter::new(&args.compile);
+    let mut done: BTreeMap<String, Done> = BTreeMap::new();
+    for file in ["op_doe.lgn", "candidates.lgn", "syn1.lgn"] {
+        let path = args.dir.join(file);
+        if !path.is_file() {
+            continue;
+        }
+        let c = compile_paths(std::slice::from_ref(&path));
+        reporter.emit(&c.diagnostics, &c.sources);
+        if c.has_errors() {
+            return Err(EXIT_INPUT);
+        }
+        let mut bases = super::study_sim::BasisCache::default();
+        for (id, item) in c.model.root_items() {
+            let ItemDef::Study(study) = &item.def else {
+                continue;
+            };
+            if study.vars.is_empty() {
+                continue;
+            }
+            let report = pool
+                .install(|| run_opt_study(&c.model, id, &item.name, study, &mut bases, show))
+                .map_err(|m| fail(EXIT_INPUT, m))?;
+            done.insert(
+                item.name.clone(),
+                Done {
+                    report,
+                    study: study.clone(),
+                },
+            );
+        }
+    }
+    if done.is_empty() {
+        return Err(fail(
+            EXIT_USAGE,
+            format!("no study found in `{}`", args.dir.display()),
+        ));
+    }
+    let elapsed = started.elapsed().as_secs_f64();
+    let figures = args
+        .output
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join("figures");
+    std::fs::create_dir_all(&figures).map_err(|e| {
+        fail(
+            EXIT_USAGE,
+            format!("cannot create `{}`: {e}", figures.display()),
+        )
+    })?;
+    let mut fig_note = String::new();
+    if let Some(d) = done.get("op_doe") {
+        if let Some(sweep) = grid_of(d) {
+            let space = StudyProblem::new(&d.study).space;
+            match crate::optimise::sweep_svg(&sweep, &space) {
+                Ok(svg) => {
+                    let p = figures.join("fig-5-1-op-doe.svg");
+                    write_atomically(&p, &svg).map_err(|e| {
+                        fail(EXIT_USAGE, format!("cannot write `{}`: {e}", p.display()))
+                    })?;
+                    fig_note = "![Figure 5.1 recomputed](figures/fig-5-1-op-doe.svg)\n\n".into();
+                }
+                Err(m) => eprintln!("warning: Figure 5.1 not drawn: {m}"),
+            }
+        }
+    }
+    let text = markdown(&done, &thesis, elapsed, jobs, &fig_note, &args.dir);
+    write_atomically(&args.output, &text).map_err(|e| {
+        fail(
+            EXIT_USAGE,
+            format!("cannot write `{}`: {e}", args.output.display()),
+        )
+    })?;
+    let reports: Vec<&OptReport> = done.values().map(|d| &d.report).collect();
+    let json = serde_json::to_string_pretty(&serde_json::json!({ "studies": reports }))
+        .unwrap_or_default();
+    let json_path = args.output.with_extension("json");
+    write_atomically(&json_path, &json).map_err(|e| {
+        fail(
+            EXIT_USAGE,
+            format!("cannot write `{}`: {e}", json_path.display()),
+        )
+    })?;
+    eprintln!(
+        "wrote {} and {} ({} studies, {elapsed:.1} s)",
+        args.output.display(),
+        json_path.display(),
+        done.len()
+    );
+    if super::study::interrupted() {
+        return Ok(EXIT_INTERRUPTED);
+    }
+    Ok(EXIT_OK)
+}
+
+/// The grid part of a `grid(...)` study's history as a sweep: the grid is
+/// evaluated first, as one batch in grid order.
+fn grid_of(d: &Done) -> Option<SweepReport> {
+    let shape: Vec<usize> = d
+        .study
+        .vars
+        .iter()
+        .map(|v| v.points)
+        .collect::<Option<_>>()?;
+    let n: usize = shape.iter().product();
+    (d.report.history.len() >= n).then(|| SweepReport {
+        name: d.report.name.clone(),
+        variables: d.report.variables.clone(),
+        shape,
+        points: d.report.history[..n].to_vec(),
+        interrupted: false,
+    })
+}
+
+fn thesis_rows<'t>(t: &'t toml::Value, table: &str) -> Vec<&'t toml::Value> {
+    t.get(table)
+        .and_then(|v| v.get("rows"))
+        .and_then(|r| r.as_array())
+        .map(|r| r.iter().collect())
+        .unwrap_or_default()
+}
+
+fn thesis_row<'t>(t: &'t toml::Value, table: &str, layout: &str) -> Option<&'t toml::Value> {
+    let want = layout.replace('_', "-");
+    thesis_rows(t, table)
+        .into_iter()
+        .find(|r| r.get("layout").and_then(|l| l.as_str()) == Some(want.as_str()))
+}
+
+fn tnum(v: Option<&toml::Value>, key: &str) -> Option<f64> {
+    let x = v?.get(key)?;
+    x.as_float().or_else(|| x.as_integer().map(|i| i as f64))
+}
+
+fn cell(v: Option<f64>) -> String {
+    match v {
+        None => "–".into(),
+        Some(v) if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-2) => format!("{v:.4e}"),
+        Some(v) => format!("{v:.4}"),
+    }
+}
+
+/// Whether a point lies within [`NEAR_BOUND`] of a bound of its study.
+fn near_bound(d: &Done, p: &PointReport) -> bool {
+    let space = StudyProblem::new(&d.study).space;
+    let x: Vec<f64> = space
+        .vars
+        .iter()
+        .map(|v| {
+            p.parameters
+                .get(&v.name)
+                .and_then(|x| x.as_f64())
+                .unwrap_or(f64::NAN)
+        })
+        .collect();
+    space
+        .to_unit(&x)
+        .iter()
+        .any(|u| *u < NEAR_BOUND || *u > 1.0 - NEAR_BOUND)
+}
+
+/// The selection rule of Section 5.2.2: the lower cost, unless that optimum
+/// lies near a bound and the other does not.
+fn select<'d>(nm: Option<&'d Done>, gps: Option<&'d Done>) -> Option<(&'d Done, &'static str)> {
+    let best = |d: Option<&'d Done>| d.and_then(|d| d.report.best.as_ref().map(|b| (d, b)));
+    match (best(nm), best(gps)) {
+        (Some((a, pa)), Some((b, pb))) => {
+            let (lo, hi, lo_name, hi_name) = if pa.cost <= pb.cost {
+                (a, b, "nelder_mead", "pattern_search")
+            } else {
+                (b, a, "pattern_search", "nelder_mead")
+            };
+            let (plo, phi) = (lo.report.best.as_ref()?, hi.report.best.as_ref()?);
+            if near_bound(lo, plo) && !near_bound(hi, phi) {
+                Some((hi, hi_name))
+            } else {
+                Some((lo, lo_name))
+            }
+        }
+        (Some((a, _)), None) => Some((a, "nelder_mead")),
+        (None, Some((b, _))) => Some((b, "pattern_search")),
+        (None, None) => None,
+    }
+}
+
+fn metric(d: Option<&Done>, name: &str) -> Option<f64> {
+    let b = d?.report.best.as_ref()?;
+    if name == "cost" {
+        b.cost
+    } else {
+        b.metric(name)
+    }
+}
+
+fn markdown(
+    done: &BTreeMap<String, Done>,
+    thesis: &toml::Value,
+    elapsed: f64,
+    jobs: usize,
+    fig_note: &str,
+    dir: &Path,
+) -> String {
+    let mut out = String::new();
+    out.push_str(&format!(
+        "# Thesis reproduction\n\nGenerated by `lgnc report {}` ({} studies, {elapsed:.0} s on {jobs} threads). \
+         Each cell is **lgnc / thesis**; the thesis's values come from `{}/thesis-tables.toml`. \
+         lgnc's physics is not the thesis's MSC Adams model (see `docs/validation.md`): \
+         differences are expected and are not tuned away.\n\n",
+        dir.display(),
+        done.len(),
+        dir.display()
+    ));
+    // Section 5.1.
+    let op = done.get("op_doe");
+    out.push_str("## Section 5.1: the OP strut (25 × 25 DOE, then pattern search)\n\n");
+    out.push_str(fig_note);
+    let grid_best = op.and_then(grid_of).and_then(|g| {
+        g.points
+            .iter()
+            .filter(|p| p.cost.is_some())
+            .min_by(|a, b| {
+                a.cost
+                    .unwrap_or(f64::INFINITY)
+                    .total_cmp(&b.cost.unwrap_or(f64::INFINITY))
+            })
+            .cloned()
+    });
+    let op_thesis = thesis_row(thesis, "table_6_2", "OP");
+    if let Some(d) = op {
+        let b = d.report.best.as_ref();
+        let p = |n: &str| b.and_then(|b| b.parameters.get(n)?.as_f64());
+        out.push_str("| | F0 [N] | C0 [N·s²/m²] | cost |\n| --- | --- | --- | --- |\n");
+        if let Some(g) = &grid_best {
+            let gp = |n: &str| g.parameters.get(n).and_then(|x| x.as_f64());
+            out.push_str(&format!(
+                "| lgnc grid minimum | {} | {} | {} |\n",
+                cell(gp("F0")),
+                cell(gp("C0")),
+                cell(g.cost)
+            ));
+        }
+        out.push_str(&format!(
+            "| lgnc refined | {} | {} | {} |\n| thesis (Table 6.2) | {} | {} | {} |\n\n",
+            cell(p("F0")),
+            cell(p("C0")),
+            cell(b.and_then(|b| b.cost)),
+            cell(op_thesis.and_then(|r| tnum(r.get("params"), "F0"))),
+            cell(op_thesis.and_then(|r| tnum(r.get("params"), "C0"))),
+            cell(tnum(op_thesis, "cost"))
+        ));
+        if let Some(b) = b {
+            if near_bound(d, b) {
+                out.push_str("**The OP optimum lies on a bound of the thesis's DOE** under lgnc's physics (the Case-4 sink energy exceeds what the thesis's Table 6.2 row can absorb; see `docs/validation.md`).\n\n");
+            }
+        }
+    } else {
+        out.push_str("not run (no `op_doe` study)\n\n");
+    }
+    // Table 6.1.
+    out.push_str("## Table 6.1: both algorithms per candidate\n\n| layout | NM cost | GPS cost | lgnc selects | thesis selects |\n| --- | --- | --- | --- | --- |\n");
+    let mut chosen: Vec<(String, Option<&Done>)> = vec![("OP".into(), op)];
+    for l in LAYOUTS {
+        let nm = done.get(&format!("{l}_nm"));
+        let gps = done.get(&format!("{l}_gps"));
+        let t = thesis_rows(thesis, "table_6_1").into_iter().find(|r| {
+            r.get("layout").and_then(|x| x.as_str()) == Some(l.replace('_', "-").as_str())
+        });
+        let tc = |alg: &str| t.and_then(|r| tnum(r.get(alg), "cost"));
+        let sel = select(nm, gps);
+        out.push_str(&format!(
+            "| {} | {} / {} | {} / {} | {} | {} |\n",
+            l.replace('_', "-"),
+            cell(metric(nm, "cost")),
+            cell(tc("fminsearch")),
+            cell(metric(gps, "cost")),
+            cell(tc("patternsearch")),
+            sel.map_or("–", |s| s.1),
+            t.and_then(|r| r.get("selection")?.as_str()).unwrap_or("–")
+        ));
+        chosen.push((l.to_string(), sel.map(|s| s.0)));
+    }
+    chosen.push(("Syn1".into(), done.get("syn1")));
+    // Table 6.2.
+    out.push_str("\n## Table 6.2: the selected optimum of each shock absorber\n\n| layout | cost | DRI | max force [N] | stroke efficiency | parameters (lgnc) |\n| --- | --- | --- | --- | --- | --- |\n");
+    for (l, d) in &chosen {
+        let t = thesis_row(thesis, "table_6_2", l);
+        let params = d
+            .and_then(|d| d.report.best.as_ref())
+            .map(|b| {
+                b.parameters
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {}", cell(v.as_f64())))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_else(|| "not run or infeasible".into());
+        out.push_str(&format!(
+            "| {} | {} / {} | {} / {} | {} / {} | {} / {} | {params} |\n",
+            l.replace('_', "-"),
+            cell(metric(*d, "cost")),
+            cell(tnum(t, "cost")),
+            cell(metric(*d, "dri")),
+            cell(tnum(t, "dri")),
+            cell(metric(*d, "peak_force")),
+            cell(tnum(t, "max_force")),
+            cell(metric(*d, "stroke_efficiency")),
+            cell(tnum(t, "stroke_efficiency")),
+        ));
+    }
+    // Table 6.3.
+    out.push_str("\n## Table 6.3: comfort, mean over the three stations\n\n| layout | DRI | peak seat [g] | peak lumbar [g] | BL PSD [g²/Hz] | onset jerk [g/s] |\n| --- | --- | --- | --- | --- | --- |\n");
+    for (l, d) in &chosen {
+        let t = thesis_row(thesis, "table_6_3", l);
+        let pair = |m: &str, k: &str| format!("{} / {}", cell(metric(*d, m)), cell(tnum(t, k)));
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} |\n",
+            l.replace('_', "-"),
+            pair("dri", "dri"),
+            pair("peak_seat_accel_g", "peak_seat_accel_g"),
+            pair("peak_lumbar_accel_g", "peak_lumbar_accel_g"),
+            pair("bl_psd_g2_per_hz", "bl_psd_g2_per_Hz"),
+            pair("avg_jerk_g_per_s", "avg_jerk_g_per_s"),
+        ));
+    }
+    // Table 6.4.
+    out.push_str("\n## Table 6.4: peak attachment force (both main gears) and peak strain energy\n\n| layout | peak force [N] | peak strain energy [J] |\n| --- | --- | --- |\n");
+    for (l, d) in &chosen {
+        let t = thesis_row(thesis, "table_6_4", l);
+        out.push_str(&format!(
+            "| {} | {} / {} | {} / {} |\n",
+            l.replace('_', "-"),
+            cell(metric(*d, "peak_force")),
+            cell(tnum(t, "peak_force")),
+            cell(metric(*d, "peak_strain_energy")),
+            cell(tnum(t, "peak_strain_energy")),
+        ));
+    }
+    out.push_str("\n## The thesis's claims, checked on lgnc's results\n\n");
+    for (claim, verdict) in claims(&chosen, op, grid_best.as_ref()) {
+        let mark = match verdict {
+            Some(true) => "holds",
+            Some(false) => "**does not hold in lgnc**",
+            None => "not checked (a study is missing or infeasible)",
+        };
+        out.push_str(&format!("- {claim}: {mark}\n"));
+    }
+    out.push('\n');
+    out
+}
+
+/// The claims of Chapters 5–6 as (statement, verdict).
+fn claims(
+    chosen: &[(String, Option<&Done>)],
+    op: Option<&Done>,
+    grid_best: Option<&PointReport>,
+) -> Vec<(String, Option<bool>)> {
+    let get = |l: &str| chosen.iter().find(|(n, _)| n == l).and_then(|(_, d)| *d);
+    let m = |l: &str, k: &str| metric(get(l), k);
+    let op_cost = metric(op, "cost");
+    let op_dri = metric(op, "dri");
+    let mut v = Vec::new();
+    let inside = op.and_then(|d| d.report.best.as_ref().map(|b| !near_bound(d, b)));
+    let near_grid = match (op_cost, grid_best.and_then(|g| g.cost)) {
+        (Some(c), Some(g)) => Some(c <= g),
+        _ => None,
+    };
+    v.push((
+        "the OP optimum lies inside the DOE bounds".to_string(),
+        inside,
+    ));
+    v.push((
+        "pattern search from the DOE's best point improves on it".to_string(),
+        near_grid,
+    ));
+    for l in ["L1", "L4", "L5", "L6"] {
+        let verdict = match (m(l, "dri"), op_dri, m(l, "cost"), op_cost) {
+            (Some(d), Some(od), Some(c), Some(oc)) => Some(d < od && c > oc),
+            _ => None,
+        };
+        v.push((
+            format!("{l} reaches a lower DRI than OP at a higher cost"),
+            verdict,
+        ));
+    }
+    for l in ["L2", "L6_2"] {
+        let verdict = match (m(l, "cost"), op_cost) {
+            (Some(c), Some(oc)) => Some((c - oc).abs() <= 0.05 * oc.abs()),
+            _ => None,
+        };
+        v.push((
+            format!("{} reaches a cost within 5 % of OP's", l.replace('_', "-")),
+            verdict,
+        ));
+    }
+    let grid_min_dri = op.and_then(grid_of).and_then(|g| {
+        g.points
+            .iter()
+            .filter_map(|p| p.metric("dri"))
+            .reduce(f64::min)
+    });
+    let verdict = match (m("Syn1", "cost"), op_cost, m("Syn1", "dri"), grid_min_dri) {
+        (Some(c), Some(oc), Some(d), Some(gd)) => Some(c < oc && d < gd),
+        _ => None,
+    };
+    v.push((
+        "Syn1 reaches a lower cost than OP and a DRI below the OP grid's minimum DRI".into(),
+        verdict,
+    ));
+    v
+}
