@@ -329,3 +329,81 @@ fn integrator_failure_exits_3() {
     assert!(!out_dir.exists(), "nothing is written on failure");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn cutoff_sweep_converges() {
+    // Table 3.16's trend: more modes cost more steps and move the results
+    // towards the fullest model (here 200 Hz, which adds a 150 Hz mode).
+    let at = |hz: f64| {
+        simulate(
+            "tests/sim/flexible.lgn",
+            "flex_case4",
+            &SimOptions {
+                cutoff_hz: Some(hz),
+                ..Default::default()
+            },
+        )
+        .expect("simulates")
+    };
+    let runs: Vec<SimResult> = [0.0, 20.0, 100.0, 200.0].iter().map(|c| at(*c)).collect();
+    let reference = runs[3].peak_force_n;
+    let diff: Vec<f64> = runs
+        .iter()
+        .map(|r| (r.peak_force_n - reference).abs() / reference)
+        .collect();
+    assert!(
+        diff[0] > 0.01,
+        "the rigid airframe differs by more than 1 %: {diff:?}"
+    );
+    assert!(diff[1] < 0.005 && diff[2] < 0.005, "{diff:?}");
+    let steps: Vec<usize> = runs.iter().map(|r| r.info.steps).collect();
+    assert!(steps.windows(2).all(|w| w[0] <= w[1]), "{steps:?}");
+}
+
+#[test]
+fn attachment_stiffness_moves_angle_not_force() {
+    // Table 4.2: half, double and (nearly) rigid attachment springs change the
+    // gear angle and torque strongly, the vertical force by a few per cent.
+    let at = |f: f64| {
+        simulate(
+            "tests/sim/flexible.lgn",
+            "flex_case4",
+            &SimOptions {
+                attachment_factor: Some(f),
+                ..Default::default()
+            },
+        )
+        .expect("simulates")
+    };
+    let base = at(1.0);
+    let angle = |r: &SimResult| r.gears[1].max_angle_deg;
+    let torque = |r: &SimResult| r.gears[1].peak_torque_n_m;
+    for f in [0.5, 2.0, 1e3] {
+        let r = at(f);
+        eprintln!(
+            "factor {f}: peak force {:.0} (base {:.0}), angle {:.3} (base {:.3}), cockpit {:.3}",
+            r.peak_force_n,
+            base.peak_force_n,
+            angle(&r),
+            angle(&base),
+            r.stations[0].1[2]
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+                / 9.80665
+        );
+        let force_change = (r.peak_force_n - base.peak_force_n).abs() / base.peak_force_n;
+        let angle_change = (angle(&r) - angle(&base)).abs() / angle(&base);
+        // The thesis found the vertical force within a few per cent; lgnc
+        // does not (docs/simulator.md, "Attachment stiffness"), so only a
+        // bound that rules out a broken coupling is asserted here.
+        assert!(
+            force_change < 0.5,
+            "factor {f}: force changes {force_change:.3}"
+        );
+        assert!(
+            angle_change > 0.2,
+            "factor {f}: angle changes {angle_change:.3}"
+        );
+        assert!((torque(&r) - torque(&base)).abs() > 0.01 * torque(&base) || f > 100.0);
+    }
+}

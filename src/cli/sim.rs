@@ -122,6 +122,7 @@ pub fn run(args: SimArgs) -> u8 {
         flexibility: args.flexibility,
         duration_s: args.duration,
         sample_hz: None,
+        attachment_factor: None,
     };
     let result = sim::prepare(&c.model, study, &opts).and_then(|p| sim::run(&p).map(|r| (p, r)));
     let (p, r) = match result {

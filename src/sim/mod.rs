@@ -35,6 +35,8 @@ pub struct SimOptions {
     pub duration_s: Option<f64>,
     /// Output sample rate (Hz, default 1000, at least 1000).
     pub sample_hz: Option<f64>,
+    /// Factor on every gear's attachment stiffness (the Table 4.2 study).
+    pub attachment_factor: Option<f64>,
 }
 
 /// Why a simulation could not run.

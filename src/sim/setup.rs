@@ -63,6 +63,11 @@ pub fn prepare(model: &Model, study: ItemId, o: &SimOptions) -> Result<Prepared,
             "sample rate {sample_hz} Hz is below 1000 Hz"
         )));
     }
+    if let Some(f) = o.attachment_factor.filter(|f| !(f.is_finite() && *f > 0.0)) {
+        return Err(setup(format!(
+            "attachment stiffness factor {f} is not positive"
+        )));
+    }
     if cutoff_hz.is_nan() || cutoff_hz < 0.0 {
         return Err(setup(format!("cut-off {cutoff_hz} Hz is negative")));
     }
@@ -87,9 +92,10 @@ pub fn prepare(model: &Model, study: ItemId, o: &SimOptions) -> Result<Prepared,
             return Err(setup(format!("`{}` is not a gear", gi.name)));
         };
         let net = overrides.get(gid).copied().unwrap_or(&gd.strut);
-        for gear in
+        for mut gear in
             crate::gear::gears(model, &gi.name, gd, net).map_err(|e| setup(e.to_string()))?
         {
+            gear.attachment_stiffness *= o.attachment_factor.unwrap_or(1.0);
             let pt = basis.point(&gear.name);
             let shape = basis
                 .modes
