@@ -7,7 +7,8 @@
 //! Because the order-2 solution is a W-method, any matrix in place of the
 //! Jacobian keeps the order; a stale Jacobian only costs accuracy of the
 //! error estimate, so it is refreshed after a rejection, after an event and
-//! every [`IntegratorParams::jacobian_age`] accepted steps.
+//! every [`IntegratorParams::jacobian_age`] accepted steps (default 20:
+//! fewer f evaluations than 8 at the same accuracy).
 
 /// Why the right-hand side cannot be evaluated at a state.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,7 +54,7 @@ impl Default for IntegratorParams {
             h0: None,
             h_max: f64::INFINITY,
             max_steps: 200_000,
-            jacobian_age: 8,
+            jacobian_age: 20,
         }
     }
 }

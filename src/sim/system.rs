@@ -235,6 +235,18 @@ impl Aircraft {
     /// Kinematics of a gear point (inertial).
     pub(crate) fn point(&self, y: &[f64], r: &[[f64; 3]; 3], gi: usize, pi: usize) -> PointKin {
         let (rho, rho_dot, _, _, _, acc) = self.point_body(y, gi, pi);
+        self.point_from(y, r, rho, rho_dot, acc)
+    }
+
+    /// Kinematics of a gear point from its body-frame position, rate and d̈ part.
+    fn point_from(
+        &self,
+        y: &[f64],
+        r: &[[f64; 3]; 3],
+        rho: [f64; 3],
+        rho_dot: [f64; 3],
+        acc: [f64; 3],
+    ) -> PointKin {
         let w = [y[self.nq + 3], y[self.nq + 4], y[self.nq + 5]];
         let v = [y[self.nq], y[self.nq + 1], y[self.nq + 2]];
         let wb = add(cross(w, rho), rho_dot);
@@ -401,8 +413,8 @@ impl Aircraft {
             // Point masses: Kane's partial velocities.
             let mut forces = Vec::with_capacity(g.points.len());
             for (pi, pt) in g.points.iter().enumerate() {
-                let (rho, _rd, d, ds, db, _) = self.point_body(y, gi, pi);
-                let pk = self.point(y, &r, gi, pi);
+                let (rho, rd, d, ds, db, acc) = self.point_body(y, gi, pi);
+                let pk = self.point_from(y, &r, rho, rd, acc);
                 let mut force = [0.0, 0.0, -pt.mass_kg * G];
                 if let Some(ti) = g.tyres.iter().position(|t| t.point == pi) {
                     let tyre = &g.tyres[ti];
