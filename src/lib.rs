@@ -26,6 +26,8 @@ pub mod export;
 pub mod fmt;
 pub mod gear;
 pub mod lower;
+pub mod metrics;
+pub mod lsp;
 pub mod model;
 pub mod network;
 pub mod pr;

@@ -9,7 +9,10 @@ mod check;
 mod explain;
 mod export;
 mod format;
+mod frf;
 mod lower;
+mod modes;
+mod lsp;
 mod output;
 pub mod sets;
 mod sim;
@@ -92,8 +95,14 @@ pub enum Command {
     Explain(explain::ExplainArgs),
     /// Export a network: SPICE netlist of its electrical analogue
     Export(export::ExportArgs),
+    /// Modal analysis of an airframe or aircraft: modes, mass, CG, inertia.
+    Modes(modes::ModesArgs),
+    /// Run the language server on stdin/stdout (diagnostics, hover, definitions, formatting).
+    Lsp(lsp::LspArgs),
     /// Simulate a touchdown: time series, energy budget, strut metrics, plots.
     Sim(sim::SimArgs),
+    /// Vertical-acceleration FRFs at the stations for a force at the main-gear attachments.
+    Frf(frf::FrfArgs),
 }
 
 /// Runs a parsed command line and returns the exit code.
@@ -106,6 +115,9 @@ pub fn run(cli: Cli) -> u8 {
         Command::Fmt(a) => format::run(a),
         Command::Explain(a) => explain::run(a),
         Command::Export(a) => export::run(a),
+        Command::Modes(a) => modes::run(a),
+        Command::Lsp(a) => lsp::run(a),
         Command::Sim(a) => sim::run(a),
+        Command::Frf(a) => frf::run(a),
     }
 }
