@@ -212,11 +212,29 @@ fn print_text(r: &sim::SimResult, case: &str) {
         "  residual               {:>14.3}   ({:.2e} of the sink energy)",
         e.residual_j, e.relative_residual
     );
-    for (name, a) in &r.stations {
+    for (i, (name, a)) in r.stations.iter().enumerate() {
         let peak = a[2].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        println!(
+        print!(
             "station {name}: peak vertical acceleration {:.3} g",
             peak / 9.80665
+        );
+        if let Some((all, _)) = &r.comfort {
+            let m = &all[i];
+            print!(
+                ", DRI {:.3}, seat {:.3} g, lumbar {:.3} g, BL PSD {:.4} g²/Hz, jerk {:.2} g/s",
+                m.dri,
+                m.peak_seat_accel_g,
+                m.peak_lumbar_accel_g,
+                m.bl_psd_g2_per_hz,
+                m.avg_jerk_g_per_s
+            );
+        }
+        println!();
+    }
+    if let (Some((_, m)), Some(cost)) = (&r.comfort, r.cost) {
+        println!(
+            "station means: DRI {:.3}, seat {:.3} g, lumbar {:.3} g, BL PSD {:.4} g²/Hz, jerk {:.2} g/s; cost (Eq. 3.36) {:.3}",
+            m.dri, m.peak_seat_accel_g, m.peak_lumbar_accel_g, m.bl_psd_g2_per_hz, m.avg_jerk_g_per_s, cost
         );
     }
 }

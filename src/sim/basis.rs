@@ -3,7 +3,8 @@
 //! attachments (named by gear; a mirrored gear gives `NAME.right` at y > 0
 //! and `NAME.left` at y < 0).
 //!
-//! Only the plain modal form is handled here. Mode shapes at an attachment
+//! A stick model goes to [`crate::airframe::aircraft_basis`]; the plain
+//! modal form is handled here. Mode shapes at an attachment
 //! or station come from the modal point of the same name (`mlg_right` for
 //! `mlg.right`, as point names cannot contain dots), else they are zero and
 //! a warning says so.
@@ -17,6 +18,7 @@ use super::SimError;
 pub fn aircraft_basis(
     model: &Model,
     aircraft: ItemId,
+    config: Option<&str>,
     cutoff_hz: f64,
     flexible: Flexibility,
 ) -> Result<(ModalBasis, Vec<String>), SimError> {
@@ -34,10 +36,11 @@ pub fn aircraft_basis(
         )));
     };
     let Some(modal) = &af.modal else {
-        return Err(SimError::Setup(format!(
-            "airframe `{}` is a stick model; this build simulates airframes in the modal form only (the stick-model modal analysis is not merged yet)",
-            af_item.name
-        )));
+        // A stick model: the airframe module's modal analysis, whose points
+        // are the stations and the gear attachments by gear name.
+        let basis = crate::airframe::aircraft_basis(model, aircraft, config, cutoff_hz, flexible)
+            .map_err(|e| SimError::Setup(format!("airframe `{}`: {e}", af_item.name)))?;
+        return Ok((basis, Vec::new()));
     };
     if !matches!(flexible, Flexibility::Rigid | Flexibility::Full) {
         return Err(SimError::Setup(format!(

@@ -13,30 +13,43 @@ use super::SimResult;
 /// Acceleration of gravity used to express accelerations in g.
 const G0: f64 = 9.80665;
 
-/// The metrics object (`--format json`, `metrics.json`). Comfort fields are
-/// null until the comfort metrics are computed.
+/// The metrics object (`--format json`, `metrics.json`): comfort fields are
+/// station means (Section 3.10.1), null when they could not be computed.
 pub fn metrics_json(r: &SimResult, case: &str) -> Value {
     let per_gear: serde_json::Map<String, Value> = r
         .gears
         .iter()
         .map(|g| (g.name.clone(), json!(g.peak_force_n)))
         .collect();
+    let comfort = |m: Option<&crate::metrics::StationMetrics>| match m {
+        Some(m) => json!({
+            "dri": m.dri,
+            "peak_seat_accel_g": m.peak_seat_accel_g,
+            "peak_lumbar_accel_g": m.peak_lumbar_accel_g,
+            "bl_psd_g2_per_hz": m.bl_psd_g2_per_hz,
+            "avg_jerk_g_per_s": m.avg_jerk_g_per_s,
+        }),
+        None => json!({
+            "dri": Value::Null,
+            "peak_seat_accel_g": Value::Null,
+            "peak_lumbar_accel_g": Value::Null,
+            "bl_psd_g2_per_hz": Value::Null,
+            "avg_jerk_g_per_s": Value::Null,
+        }),
+    };
     let stations: Vec<Value> = r
         .stations
         .iter()
-        .map(|(name, a)| {
+        .enumerate()
+        .map(|(i, (name, a))| {
             let peak_z = a[2].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            json!({
-                "name": name,
-                "peak_vertical_accel_g": peak_z / G0,
-                "dri": Value::Null,
-                "peak_seat_accel_g": Value::Null,
-                "peak_lumbar_accel_g": Value::Null,
-                "bl_psd_g2_per_hz": Value::Null,
-                "avg_jerk_g_per_s": Value::Null,
-            })
+            let mut v = comfort(r.comfort.as_ref().map(|c| &c.0[i]));
+            v["name"] = json!(name);
+            v["peak_vertical_accel_g"] = json!(peak_z / G0);
+            v
         })
         .collect();
+    let mean = comfort(r.comfort.as_ref().map(|c| &c.1));
     json!({
         "case": case,
         "peak_force": r.peak_force_n,
@@ -44,12 +57,12 @@ pub fn metrics_json(r: &SimResult, case: &str) -> Value {
         "energy": r.energy,
         "max_stroke": r.max_stroke_m,
         "stroke_efficiency": r.stroke_efficiency,
-        "dri": Value::Null,
-        "peak_seat_accel_g": Value::Null,
-        "peak_lumbar_accel_g": Value::Null,
-        "bl_psd_g2_per_hz": Value::Null,
-        "avg_jerk_g_per_s": Value::Null,
-        "cost": Value::Null,
+        "dri": mean["dri"],
+        "peak_seat_accel_g": mean["peak_seat_accel_g"],
+        "peak_lumbar_accel_g": mean["peak_lumbar_accel_g"],
+        "bl_psd_g2_per_hz": mean["bl_psd_g2_per_hz"],
+        "avg_jerk_g_per_s": mean["avg_jerk_g_per_s"],
+        "cost": r.cost,
         "stations": stations,
         "gears": r.gears,
         "integrator": r.info,

@@ -90,6 +90,13 @@ pub struct SimResult {
     pub max_stroke_m: f64,
     /// Mean stroke efficiency of the main gears.
     pub stroke_efficiency: f64,
+    /// Comfort metrics per station (same order as `stations`) and their mean.
+    pub comfort: Option<(
+        Vec<crate::metrics::StationMetrics>,
+        crate::metrics::StationMetrics,
+    )>,
+    /// Eq. 3.36 from the summed peak force, the mean DRI and the stroke efficiency.
+    pub cost: Option<f64>,
 }
 
 /// Integrates a prepared landing and measures it.
@@ -181,11 +188,7 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
                     (0, f64::NEG_INFINITY),
                     |b, (i, v)| if v > b.1 { (i, v) } else { b },
                 );
-        let eff = stroke_efficiency(
-            &gs.stroke_m[..=imax],
-            &gs.strut_force_n[..=imax],
-            peak_strut,
-        );
+        let eff = crate::metrics::stroke_efficiency(&gs.stroke_m, &gs.strut_force_n);
         let max_angle = gs.angle_deg.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let topped_out = max_stroke > 0.01 && gs.stroke_m[imax..].iter().any(|s| *s < 0.0);
         gears.push(GearMetrics {
@@ -230,7 +233,13 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
         .iter()
         .map(|g| g.max_stroke_m)
         .fold(f64::NEG_INFINITY, f64::max);
+    let comfort = comfort(p.sample_hz, &stations, &mut warnings);
+    let cost = comfort
+        .as_ref()
+        .map(|(_, mean)| crate::metrics::cost_eq_3_36(peak_force_n, mean.dri, stroke_efficiency));
     Ok(SimResult {
+        comfort,
+        cost,
         fs_hz: p.sample_hz,
         time_s: times,
         gears,
@@ -245,18 +254,56 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
     })
 }
 
-/// Eq. 3.35: η_s = ∫₀^{s_max} F ds / (s_max F_max), trapezoidal over the samples.
-pub fn stroke_efficiency(stroke_m: &[f64], force_n: &[f64], f_max: f64) -> f64 {
-    let s_max = stroke_m.iter().copied().fold(0.0, f64::max);
-    if s_max <= 0.0 || f_max <= 0.0 {
-        return 0.0;
+/// The comfort metrics of every station, or `None` (with a warning) when
+/// there are no stations or the record is unusable.
+#[allow(clippy::type_complexity)] // (per station, mean)
+fn comfort(
+    fs_hz: f64,
+    stations: &[(String, [Vec<f64>; 3])],
+    warnings: &mut Vec<String>,
+) -> Option<(
+    Vec<crate::metrics::StationMetrics>,
+    crate::metrics::StationMetrics,
+)> {
+    if stations.is_empty() {
+        return None;
     }
-    let mut w = 0.0;
-    for i in 1..stroke_m.len() {
-        let (s0, s1) = (stroke_m[i - 1].max(0.0), stroke_m[i].max(0.0));
-        w += 0.5 * (force_n[i - 1] + force_n[i]) * (s1 - s0);
+    let mut o = crate::metrics::ComfortOptions::default();
+    // The force window (2 s, 10 % taper) must fit the record: a shorter
+    // landing record gets a window of its own length (lgnc's choice).
+    let record_s = stations[0].1[2].len() as f64 / fs_hz;
+    if let crate::metrics::PsdWindow::Force {
+        length_s,
+        taper_fraction,
+    } = o.psd.window
+    {
+        let fit = 0.99 * record_s / (1.0 + taper_fraction);
+        if fit < length_s {
+            o.psd.window = crate::metrics::PsdWindow::Force {
+                length_s: fit,
+                taper_fraction,
+            };
+            warnings.push(format!(
+                "the PSD force window is shortened from {length_s} s to {fit:.3} s to fit the {record_s:.3} s record"
+            ));
+        }
     }
-    w / (s_max * f_max)
+    let mut all = Vec::new();
+    for (name, a) in stations {
+        let s = crate::metrics::StationSeries {
+            fs_hz,
+            accel_m_s2: [&a[0], &a[1], &a[2]],
+        };
+        match crate::metrics::station_metrics(&s, &o) {
+            Ok(m) => all.push(m),
+            Err(e) => {
+                warnings.push(format!("no comfort metrics at station `{name}`: {e}"));
+                return None;
+            }
+        }
+    }
+    let mean = crate::metrics::mean_over_stations(&all);
+    Some((all, mean))
 }
 
 fn budget(

@@ -78,7 +78,8 @@ pub fn prepare(model: &Model, study: ItemId, o: &SimOptions) -> Result<Prepared,
             model.item(ac_id).name
         )));
     };
-    let (basis, mut warnings) = aircraft_basis(model, ac_id, cutoff_hz, flexibility)?;
+    let (basis, mut warnings) =
+        aircraft_basis(model, ac_id, case.config.as_deref(), cutoff_hz, flexibility)?;
     let overrides: BTreeMap<ItemId, &crate::model::Net> = sd
         .aircraft
         .overrides
