@@ -3,9 +3,8 @@
 //! attachments (named by gear; a mirrored gear gives `NAME.right` at y > 0
 //! and `NAME.left` at y < 0).
 //!
-//! A stick model goes through [`crate::airframe::aircraft_basis`] (its
-//! modal analysis for the landing case's mass configuration). For the plain
-//! modal form, mode shapes at an attachment
+//! A stick model goes to [`crate::airframe::aircraft_basis`]; the plain
+//! modal form is handled here. Mode shapes at an attachment
 //! or station come from the modal point of the same name (`mlg_right` for
 //! `mlg.right`, as point names cannot contain dots), else they are zero and
 //! a warning says so.
@@ -37,10 +36,10 @@ pub fn aircraft_basis(
         )));
     };
     let Some(modal) = &af.modal else {
-        // A stick model: its modal analysis, with the gear attachments as
-        // points and the gear masses left to the simulator.
+        // A stick model: the airframe module's modal analysis, whose points
+        // are the stations and the gear attachments by gear name.
         let basis = crate::airframe::aircraft_basis(model, aircraft, config, cutoff_hz, flexible)
-            .map_err(|e| SimError::Setup(e.to_string()))?;
+            .map_err(|e| SimError::Setup(format!("airframe `{}`: {e}", af_item.name)))?;
         return Ok((basis, Vec::new()));
     };
     if !matches!(flexible, Flexibility::Rigid | Flexibility::Full) {
