@@ -166,3 +166,44 @@ fn usage_errors_are_reported() {
     assert_eq!(code, 2);
     assert!(err.contains("no study to run"), "{err}");
 }
+
+#[test]
+fn the_report_sets_lgnc_beside_the_thesis_and_checks_its_claims() {
+    // The same path as `lgnc report examples/thesis` on quick stand-in studies.
+    let md = temp("report/thesis-reproduction.md");
+    let o = md.display().to_string();
+    let (code, _, err) = lgnc(&[
+        "report",
+        "tests/opt/thesis_quick",
+        "--thesis",
+        "examples/thesis/thesis-tables.toml",
+        "-o",
+        &o,
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&md).expect("report");
+    for heading in ["Table 6.1", "Table 6.2", "Table 6.3", "Table 6.4", "claims"] {
+        assert!(text.contains(heading), "{heading} missing:\n{text}");
+    }
+    // The thesis's OP row beside lgnc's (read from the shipped tables).
+    assert!(
+        text.contains("| thesis (Table 6.2) | 10805.0000 | 25294.0000 | 7.9270 |"),
+        "{text}"
+    );
+    let svg = md.parent().expect("dir").join("figures/fig-5-1-op-doe.svg");
+    assert!(std::fs::read_to_string(svg).is_ok_and(|s| s.contains("<svg")));
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(md.with_extension("json")).expect("json"))
+            .expect("valid json");
+    let studies = json["studies"].as_array().expect("studies");
+    assert_eq!(studies.len(), 3);
+    // Infeasible points keep their reason and never a cost.
+    for s in studies {
+        for p in s["history"].as_array().expect("history") {
+            assert!(p["cost"].is_null() == p["infeasible"].is_string(), "{p}");
+        }
+    }
+    // Every claim gets a verdict line.
+    assert_eq!(text.matches("\n- ").count(), 9, "{text}");
+}
