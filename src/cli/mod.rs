@@ -19,7 +19,6 @@ mod report;
 pub mod sets;
 mod sim;
 mod study;
-mod study_sim;
 mod study_table;
 mod synth;
 

@@ -105,7 +105,7 @@ fn execute(args: &ReportArgs) -> Result<u8, u8> {
         if c.has_errors() {
             return Err(EXIT_INPUT);
         }
-        let mut bases = super::study_sim::BasisCache::default();
+        let mut bases = crate::optimise::BasisCache::default();
         for (id, item) in c.model.root_items() {
             let ItemDef::Study(study) = &item.def else {
                 continue;

@@ -129,11 +129,11 @@ fn execute(args: &StudyArgs, mode: Mode) -> Result<u8, u8> {
     let mut opts = Vec::new();
     let mut sweeps = Vec::new();
     let mut lines = Vec::new();
-    let mut bases = super::study_sim::BasisCache::default();
+    let mut bases = crate::optimise::BasisCache::default();
     for (id, name, study) in &studies {
         let problem = StudyProblem::new(study);
         let sim =
-            super::study_sim::simulator(model, *id, &mut bases).map_err(|m| fail(EXIT_INPUT, m))?;
+            crate::optimise::simulator(model, *id, &mut bases).map_err(|m| fail(EXIT_INPUT, m))?;
         let bar = progress(show, name);
         let tick = || bar.inc(1);
         let objective = StudyObjective::new(&problem, sim.as_ref(), &INTERRUPTED, &tick);
@@ -196,11 +196,11 @@ pub(crate) fn run_opt_study(
     id: ItemId,
     name: &str,
     study: &StudyDef,
-    bases: &mut super::study_sim::BasisCache,
+    bases: &mut crate::optimise::BasisCache,
     show: bool,
 ) -> Result<OptReport, String> {
     let problem = StudyProblem::new(study);
-    let sim = super::study_sim::simulator(model, id, bases)?;
+    let sim = crate::optimise::simulator(model, id, bases)?;
     let bar = progress(show, name);
     let tick = || bar.inc(1);
     let objective = StudyObjective::new(&problem, sim.as_ref(), &INTERRUPTED, &tick);

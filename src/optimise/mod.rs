@@ -27,6 +27,7 @@ mod report;
 mod rng;
 mod run;
 mod shard;
+mod simulator;
 mod space;
 mod study;
 
@@ -47,6 +48,7 @@ pub use report::{
 pub use rng::SplitMix64;
 pub use run::{local_search, run_study, StudyRun};
 pub use shard::Shard;
+pub use simulator::{simulator, BasisCache};
 pub use space::{LinearConstraint, Space, Variable};
 pub use study::{MetricValues, NonlinearConstraint, StudyProblem};
 

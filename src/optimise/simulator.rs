@@ -4,9 +4,9 @@
 
 use serde_json::{Map, Value};
 
+use super::{bind_design, Simulate};
 use crate::airframe::ModalBasis;
 use crate::model::{Flexibility, ItemDef, ItemId, Model, StudyDef};
-use crate::optimise::{bind_design, Simulate};
 use crate::sim::output::metrics_json;
 use crate::sim::{prepare_def, study_basis, SimOptions};
 
