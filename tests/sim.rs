@@ -434,3 +434,17 @@ fn a220_tail_down_op_runs_without_bottoming() {
         );
     }
 }
+
+#[test]
+fn an_airframe_without_stations_simulates_without_comfort_metrics() {
+    let (code, out, err) = common::lgnc(&["sim", "tests/sim/no_stations.lgn", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let m: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert!(m["dri"].is_null() && m["cost"].is_null(), "{m}");
+    assert!(m["peak_force"].as_f64().is_some_and(|f| f > 0.0));
+    let warned = m["warnings"].as_array().is_some_and(|w| {
+        w.iter()
+            .any(|w| w.as_str().is_some_and(|s| s.contains("no stations")))
+    });
+    assert!(warned, "{m}");
+}

@@ -266,6 +266,7 @@ fn comfort(
     crate::metrics::StationMetrics,
 )> {
     if stations.is_empty() {
+        warnings.push("the airframe has no stations: no comfort metrics".into());
         return None;
     }
     let mut o = crate::metrics::ComfortOptions::default();
