@@ -300,12 +300,10 @@ fn single(
 ) -> OptReport {
     let run = run_study(study, problem, objective);
     let point = |r: &crate::optimise::Record| PointReport::new(&problem.space, r, objective);
-    let best = run.best.as_ref().map(|b| {
-        point(&crate::optimise::Record {
-            x: b.x.clone(),
-            outcome: b.outcome.clone(),
-        })
-    });
+    let best = run
+        .best
+        .as_ref()
+        .map(|b| PointReport::of_best(&problem.space, b, objective));
     OptReport {
         name: name.to_string(),
         method: method_name(&study.method),
@@ -357,12 +355,11 @@ fn starts(
     let reports: Vec<RunReport> = runs
         .iter()
         .map(|r| RunReport {
-            best: r.result.best.as_ref().map(|b| {
-                point(&crate::optimise::Record {
-                    x: b.x.clone(),
-                    outcome: b.outcome.clone(),
-                })
-            }),
+            best: r
+                .result
+                .best
+                .as_ref()
+                .map(|b| PointReport::of_best(&problem.space, b, objective)),
             evaluations: r.history.len(),
             iterations: r.result.iterations,
             stop: r.result.stop.describe().into(),

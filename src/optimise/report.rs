@@ -47,6 +47,15 @@ impl PointReport {
         }
     }
 
+    /// The report of a search's best point.
+    pub fn of_best(space: &Space, b: &super::Best, objective: &StudyObjective<'_>) -> PointReport {
+        let r = Record {
+            x: b.x.clone(),
+            outcome: b.outcome.clone(),
+        };
+        PointReport::new(space, &r, objective)
+    }
+
     /// The outcome this report stands for (to rank reports read back from disk).
     pub fn outcome(&self) -> Outcome {
         match (self.cost, &self.infeasible) {

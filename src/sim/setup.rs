@@ -118,9 +118,15 @@ pub fn prepare_def(
             model.item(ac_id).name
         )));
     };
+    // Borrowed when given: an optimisation reuses one basis for every point.
+    let computed;
     let (basis, mut warnings) = match basis {
-        Some((b, w)) => (b.clone(), w.clone()),
-        None => aircraft_basis(model, ac_id, case.config.as_deref(), cutoff_hz, flexibility)?,
+        Some((b, w)) => (b, w.clone()),
+        None => {
+            computed =
+                aircraft_basis(model, ac_id, case.config.as_deref(), cutoff_hz, flexibility)?;
+            (&computed.0, computed.1.clone())
+        }
     };
     let overrides: BTreeMap<ItemId, &crate::model::Net> = sd
         .aircraft
