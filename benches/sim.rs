@@ -1,13 +1,17 @@
-//! Benchmark of one touchdown: Case 4 on the flexible modal fixture (three
-//! modes below the 100 Hz cut-off, OP struts), tolerance 1e-3, 0.7 s, with
-//! and without sampling the output at 1000 Hz. Run with
-//! `cargo bench --bench sim`.
+//! Benchmarks of one touchdown, Case 4 with the OP struts, tolerance 1e-3,
+//! 0.7 s: on the flexible modal fixture (three modes below 100 Hz), with and
+//! without sampling the output at 1000 Hz; and on the A220 stick model
+//! (fully flexible, the 57 modes ≤ 100 Hz) as an optimiser sees it — the
+//! modal basis computed once, then per landing the static equilibrium, the
+//! integration and the metrics — and the modal analysis alone.
+//! Run with `cargo bench --bench sim`.
 
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use lgnc::model::ItemDef;
 use lgnc::sim::integrator::integrate;
-use lgnc::sim::{prepare, run, SimOptions};
+use lgnc::sim::{prepare, prepare_def, run, study_basis, SimOptions};
 
 fn benches(c: &mut Criterion) {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/sim/flexible.lgn");
@@ -24,6 +28,28 @@ fn benches(c: &mut Criterion) {
     c.bench_function("sim_case4_flexible_with_output", |b| {
         b.iter(|| run(std::hint::black_box(&p)).expect("runs"))
     });
+
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/tail_down_op.lgn");
+    let comp = lgnc::compile_paths(&[file]);
+    assert!(!comp.has_errors(), "example compiles");
+    let id = comp.model.find("tail_down_op").expect("study");
+    let ItemDef::Study(sd) = &comp.model.item(id).def else {
+        panic!("not a study")
+    };
+    let o = SimOptions::default();
+    let mut g = c.benchmark_group("a220");
+    g.sample_size(10);
+    g.bench_function("sim_a220_case4_modal_basis", |b| {
+        b.iter(|| study_basis(&comp.model, sd, &o).expect("basis"))
+    });
+    let basis = study_basis(&comp.model, sd, &o).expect("basis");
+    g.bench_function("sim_a220_case4_landing", |b| {
+        b.iter(|| {
+            let p = prepare_def(&comp.model, sd, &o, Some(&basis)).expect("prepares");
+            run(&p).expect("runs")
+        })
+    });
+    g.finish();
 }
 
 criterion_group!(sim, benches);

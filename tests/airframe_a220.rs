@@ -397,3 +397,65 @@ fn configurations_that_cannot_be_reached_are_errors() {
         assert!(e.to_string().contains(says), "{e}");
     }
 }
+
+/// The subspace iteration (the default for large models) against the dense
+/// full-spectrum solver: the same modes below the cut-off, frequencies to
+/// 1e-9 and shapes to a MAC of 1 − 1e-9, for every flexibility level.
+#[test]
+fn subspace_modes_equal_the_dense_solution() {
+    let (model, id) = a220();
+    let ItemDef::Aircraft(a) = &model.item(id).def else {
+        panic!("not an aircraft")
+    };
+    let def = airframe::airframe_def(&model, a.airframe).expect("airframe");
+    let gears = airframe::gear_points(&model, id).expect("gears");
+    for (config, flex, cutoff) in [
+        ("MLM", Flexibility::Full, 150.0),
+        ("OEM", Flexibility::Full, 100.0),
+        ("MLM", Flexibility::Wings, 100.0),
+        ("MLM", Flexibility::WingsAndFuselage, 60.0),
+    ] {
+        let opts = Options {
+            config: Some(config.into()),
+            cutoff_hz: cutoff,
+            flexibility: flex,
+            extra: gears.iter().map(|g| g.1.clone()).collect(),
+            ..Options::default()
+        };
+        let fast = airframe::analyse(def, &opts).expect("subspace");
+        let dense = airframe::analyse(
+            def,
+            &Options {
+                dense: true,
+                ..opts.clone()
+            },
+        )
+        .expect("dense");
+        let what = format!("{config} {flex:?} ≤ {cutoff} Hz");
+        assert!(fast.modes.len() > 5, "{what}");
+        assert_eq!(fast.modes.len(), dense.modes.len(), "{what}");
+        assert_eq!(fast.rigid_modes, dense.rigid_modes, "{what}");
+        for (i, (f, d)) in fast.modes.iter().zip(&dense.modes).enumerate() {
+            let rel = (f.frequency_hz - d.frequency_hz).abs() / d.frequency_hz;
+            assert!(
+                rel < 1e-9,
+                "{what} mode {i}: {} vs {} Hz",
+                f.frequency_hz,
+                d.frequency_hz
+            );
+            let dot = |p: &[[f64; 6]], q: &[[f64; 6]]| -> f64 {
+                p.iter()
+                    .zip(q)
+                    .map(|(a, b)| (0..6).map(|j| a[j] * b[j]).sum::<f64>())
+                    .sum()
+            };
+            let mac = dot(&f.nodes, &d.nodes).powi(2)
+                / (dot(&f.nodes, &f.nodes) * dot(&d.nodes, &d.nodes));
+            assert!(
+                mac > 1.0 - 1e-9,
+                "{what} mode {i} ({:.3} Hz): MAC {mac}",
+                d.frequency_hz
+            );
+        }
+    }
+}

@@ -411,14 +411,14 @@ fn attachment_stiffness_moves_angle_not_force() {
 #[test]
 fn a220_tail_down_op_runs_without_bottoming() {
     // The shipped example on the stick model: no bottoming, every metric
-    // finite. The budget closes to 1 % here, not to the tolerance
-    // (docs/validation.md, "Known shortcomings").
+    // finite, and the energy budget closed within the default tolerance 1e-3.
     let (code, out, err) = common::lgnc(&["sim", "examples/tail_down_op.lgn", "--format", "json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     let stroke = v["max_stroke"].as_f64().expect("max_stroke");
     assert!(stroke > 0.2 && stroke < 0.5, "{stroke}");
-    assert!(v["energy"]["relative_residual"].as_f64().expect("residual") < 1e-2);
+    let residual = v["energy"]["relative_residual"].as_f64().expect("residual");
+    assert!(residual < 1e-3, "{residual}");
     for key in [
         "dri",
         "peak_seat_accel_g",

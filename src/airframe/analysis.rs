@@ -33,6 +33,9 @@ pub struct Options {
     /// Leave the `extra` masses out of the modal model after the fuel is
     /// filled (the simulator models the gear itself, Section 3.3.1).
     pub omit_extra: bool,
+    /// Solve the full spectrum densely instead of the subspace iteration
+    /// (a cross-check; much slower on large models).
+    pub dense: bool,
 }
 
 impl Default for Options {
@@ -45,6 +48,7 @@ impl Default for Options {
             cabin: mass::A220_CABIN,
             extra: Vec::new(),
             omit_extra: false,
+            dense: false,
         }
     }
 }
@@ -121,7 +125,13 @@ pub fn analyse(def: &AirframeDef, opts: &Options) -> Result<Analysis, AirframeEr
     let s = &mesh.structure;
     let dofs = s.dofs();
     let (k, m) = s.assemble(&dofs);
-    let eig = eigen::solve(&k, &m, dofs.count, SHIFT).map_err(AirframeError::Numerical)?;
+    let w_cut = 2.0 * std::f64::consts::PI * opts.cutoff_hz;
+    let eig = if opts.dense {
+        eigen::solve(&k, &m, dofs.count, SHIFT)
+    } else {
+        eigen::solve_up_to(&k, &m, dofs.count, SHIFT, w_cut * w_cut)
+    }
+    .map_err(AirframeError::Numerical)?;
     let hz = |w2: f64| w2.max(0.0).sqrt() / (2.0 * std::f64::consts::PI);
     let rigid_modes = eig.omega2.iter().filter(|&&w2| hz(w2) < RIGID_HZ).count();
     if rigid_modes > 6 {

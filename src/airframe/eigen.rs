@@ -66,6 +66,27 @@ pub fn solve(k: &[f64], m: &[f64], n: usize, sigma: f64) -> Result<Eigen, String
     })
 }
 
+/// Below this many DOFs the dense solver is as fast as the subspace one.
+pub const DENSE_UP_TO: usize = 400;
+
+/// The modes with ω² ≤ `w2_max` (rigid modes included), and possibly more:
+/// by subspace iteration for large models, densely for small ones or when
+/// the wanted modes are a large part of the spectrum.
+pub fn solve_up_to(
+    k: &[f64],
+    m: &[f64],
+    n: usize,
+    sigma: f64,
+    w2_max: f64,
+) -> Result<Eigen, String> {
+    if n > DENSE_UP_TO && w2_max.is_finite() {
+        if let Some(e) = super::subspace::solve_lowest(k, m, n, sigma, w2_max)? {
+            return Ok(e);
+        }
+    }
+    solve(k, m, n, sigma)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -17,6 +17,7 @@ pub mod mass;
 pub mod modal;
 pub mod modal_file;
 pub mod structure;
+pub mod subspace;
 pub mod svg;
 
 pub use analysis::{analyse, Analysis, Options};

@@ -7,8 +7,11 @@
 //! Because the order-2 solution is a W-method, any matrix in place of the
 //! Jacobian keeps the order; a stale Jacobian only costs accuracy of the
 //! error estimate, so it is refreshed after a rejection, after an event and
-//! every [`IntegratorParams::jacobian_age`] accepted steps (default 20:
-//! fewer f evaluations than 8 at the same accuracy).
+//! every [`IntegratorParams::jacobian_age`] accepted steps (default 50: on
+//! the A220 stick model it halves the f evaluations of 20, and 8 costs
+//! twice as many again; docs/simulator.md).
+
+use super::dense::Lu;
 
 /// Why the right-hand side cannot be evaluated at a state.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,7 +57,7 @@ impl Default for IntegratorParams {
             h0: None,
             h_max: f64::INFINITY,
             max_steps: 200_000,
-            jacobian_age: 20,
+            jacobian_age: 50,
         }
     }
 }
@@ -111,64 +114,6 @@ impl Dense<'_> {
     }
 }
 
-/// Dense LU with partial pivoting of an n × n row-major matrix, in place.
-pub(crate) fn lu(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
-    for k in 0..n {
-        let mut p = k;
-        let mut best = a[k * n + k].abs();
-        for r in k + 1..n {
-            let v = a[r * n + k].abs();
-            if v > best {
-                best = v;
-                p = r;
-            }
-        }
-        piv[k] = p;
-        if best == 0.0 || !best.is_finite() {
-            return false;
-        }
-        if p != k {
-            for c in 0..n {
-                a.swap(k * n + c, p * n + c);
-            }
-        }
-        let inv = 1.0 / a[k * n + k];
-        for r in k + 1..n {
-            let f = a[r * n + k] * inv;
-            if f == 0.0 {
-                continue;
-            }
-            a[r * n + k] = f;
-            for c in k + 1..n {
-                a[r * n + c] -= f * a[k * n + c];
-            }
-        }
-    }
-    true
-}
-
-/// Solves with the factors of [`lu`], in place.
-pub(crate) fn lu_solve(a: &[f64], n: usize, piv: &[usize], x: &mut [f64]) {
-    // The factorisation swapped whole rows (multipliers too), so all swaps
-    // come first, as in LAPACK's getrs.
-    for (k, p) in piv.iter().enumerate().take(n) {
-        x.swap(k, *p);
-    }
-    for k in 0..n {
-        let xk = x[k];
-        for r in k + 1..n {
-            x[r] -= a[r * n + k] * xk;
-        }
-    }
-    for r in (0..n).rev() {
-        let mut acc = x[r];
-        for c in r + 1..n {
-            acc -= a[r * n + c] * x[c];
-        }
-        x[r] = acc / a[r * n + r];
-    }
-}
-
 /// Integrates from `t0` to `t1`, calling `observe` after every accepted step.
 pub fn integrate<S: OdeSystem>(
     sys: &mut S,
@@ -192,7 +137,6 @@ pub fn integrate<S: OdeSystem>(
     let mut jac = vec![0.0; n * n];
     let mut jac_age = usize::MAX;
     let mut w = vec![0.0; n * n];
-    let mut piv = vec![0; n];
     let (mut k1, mut k2, mut k3) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let (mut f1, mut f2) = (vec![0.0; n], vec![0.0; n]);
     let (mut ytmp, mut ynew, mut yd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -238,15 +182,15 @@ pub fn integrate<S: OdeSystem>(
             }
             w[i * n + i] += 1.0;
         }
-        if !lu(&mut w, n, &mut piv) {
+        let Some(lu) = Lu::new(&w, n) else {
             h *= 0.25;
             last_reject_cause = "singular iteration matrix".into();
             info.rejected += 1;
             continue;
-        }
+        };
         // Stages.
         k1.copy_from_slice(&f0);
-        lu_solve(&w, n, &piv, &mut k1);
+        lu.solve(&mut k1);
         for i in 0..n {
             ytmp[i] = y[i] + 0.5 * h * k1[i];
         }
@@ -254,7 +198,7 @@ pub fn integrate<S: OdeSystem>(
             for i in 0..n {
                 k2[i] = f1[i] - k1[i];
             }
-            lu_solve(&w, n, &piv, &mut k2);
+            lu.solve(&mut k2);
             for i in 0..n {
                 k2[i] += k1[i];
                 ynew[i] = y[i] + h * k2[i];
@@ -271,7 +215,7 @@ pub fn integrate<S: OdeSystem>(
         for i in 0..n {
             k3[i] = f2[i] - E32 * (k2[i] - f1[i]) - 2.0 * (k1[i] - f0[i]);
         }
-        lu_solve(&w, n, &piv, &mut k3);
+        lu.solve(&mut k3);
         let mut err = 0.0;
         for i in 0..n {
             let e = h / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i]);
@@ -468,30 +412,6 @@ mod tests {
         // Tolerance 1e-8: global error below 1e-5 of the amplitude (0.1).
         assert!(errs[2] < 1e-6, "{errs:?}");
         assert!(errs[0] > errs[1] && errs[1] > errs[2], "{errs:?}");
-    }
-
-    #[test]
-    fn lu_solves_with_pivoting() {
-        let mut rng = 0x1234_5678_u64;
-        for n in [1usize, 2, 5, 17] {
-            let mut a = vec![0.0; n * n];
-            for v in a.iter_mut() {
-                rng = rng
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                *v = (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-            }
-            let x_true: Vec<f64> = (0..n).map(|i| i as f64 - 2.5).collect();
-            let mut b: Vec<f64> = (0..n)
-                .map(|i| (0..n).map(|j| a[i * n + j] * x_true[j]).sum())
-                .collect();
-            let mut piv = vec![0; n];
-            assert!(lu(&mut a, n, &mut piv));
-            lu_solve(&a, n, &piv, &mut b);
-            for (x, t) in b.iter().zip(&x_true) {
-                assert!((x - t).abs() < 1e-9, "n = {n}: {x} vs {t}");
-            }
-        }
     }
 
     #[test]

@@ -9,6 +9,7 @@
 //! [`result`] (sampling, budget, metrics).
 
 pub mod basis;
+mod dense;
 pub mod integrator;
 pub mod output;
 pub mod result;

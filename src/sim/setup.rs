@@ -251,6 +251,10 @@ pub fn prepare_def(
         rtol: tol,
         atol: tol,
         h_max: 0.01,
+        // A stale Jacobian blunts the error estimate more as the tolerance
+        // tightens: 50 steps halve the cost at 1e-3, 20 keep the energy
+        // budget within the tolerance below it (docs/simulator.md).
+        jacobian_age: if tol >= 1e-3 { 50 } else { 20 },
         ..Default::default()
     };
     Ok(Prepared {
@@ -291,36 +295,41 @@ fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), SimError> {
     let mut r0 = vec![0.0; k];
     let mut r1 = vec![0.0; k];
     let mut jac = vec![0.0; k * k];
-    let mut piv = vec![0; k];
     // Start inside the extension stops, so that the finite differences see
     // their stiffness rather than the kink at s = 0.
     for g in 0..a.gears.len() {
         y[a.s_index(g)] = -1e-4;
     }
+    // Modified Newton: the Jacobian is kept while the residual at least
+    // halves per iteration (the equilibrium is nearly linear).
+    let mut lu: Option<super::dense::Lu> = None;
+    let mut last = f64::INFINITY;
     for _ in 0..60 {
         residual(a, y, &mut r0)?;
         let norm = r0.iter().map(|v| v * v).sum::<f64>().sqrt();
         if norm < 1e-10 {
             break;
         }
-        for j in 0..k {
-            let i = 6 + j;
-            let h = 1e-7 * y[i].abs().max(1e-3);
-            let keep = y[i];
-            y[i] += h;
-            residual(a, y, &mut r1)?;
-            y[i] = keep;
-            for r in 0..k {
-                jac[r * k + j] = (r1[r] - r0[r]) / h;
+        if lu.is_none() || norm > 0.5 * last {
+            for j in 0..k {
+                let i = 6 + j;
+                let h = 1e-7 * y[i].abs().max(1e-3);
+                let keep = y[i];
+                y[i] += h;
+                residual(a, y, &mut r1)?;
+                y[i] = keep;
+                for r in 0..k {
+                    jac[r * k + j] = (r1[r] - r0[r]) / h;
+                }
             }
+            lu = Some(super::dense::Lu::new(&jac, k).ok_or_else(|| {
+                SimError::Setup("the static equilibrium before touchdown is singular".into())
+            })?);
         }
-        if !super::integrator::lu(&mut jac, k, &mut piv) {
-            return Err(SimError::Setup(
-                "the static equilibrium before touchdown is singular".into(),
-            ));
-        }
+        last = norm;
+        let Some(lu) = lu.as_ref() else { break };
         let mut dx: Vec<f64> = r0.iter().map(|v| -v).collect();
-        super::integrator::lu_solve(&jac, k, &piv, &mut dx);
+        lu.solve(&mut dx);
         // Damped: no coordinate moves more than 1 cm (or 10 mrad) at once.
         let big = dx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let damp = if big > 0.01 { 0.01 / big } else { 1.0 };

@@ -15,7 +15,8 @@
 use crate::gear::Gear;
 use crate::tyre::{self, Contact, TyreOptions};
 
-use super::integrator::{lu, lu_solve, OdeSystem, RhsError};
+use super::dense::Chol;
+use super::integrator::{OdeSystem, RhsError};
 
 /// Standard gravity used by the thesis (m/s²).
 pub const G: f64 = 9.81;
@@ -51,6 +52,9 @@ pub struct Aircraft {
     pub modes: Vec<(f64, f64)>,
     pub gears: Vec<GearSlot>,
     pub stations: Vec<StationSlot>,
+    /// Per mode: the largest displacement per unit modal coordinate at a
+    /// gear wheel or a station (m), which sets the mode's error weight.
+    pub mode_reach: Vec<f64>,
     /// Lift (N, up) and its body-fixed point relative to the airframe CG.
     pub lift_n: f64,
     pub lift_at: [f64; 3],
@@ -68,8 +72,6 @@ pub struct Aircraft {
 struct Scratch {
     m: Vec<f64>,
     f: Vec<f64>,
-    piv: Vec<usize>,
-    idx: Vec<usize>,
     jac: Vec<[f64; 3]>,
 }
 
@@ -108,6 +110,9 @@ fn scale(a: [f64; 3], k: f64) -> [f64; 3] {
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
 
 /// Body-to-inertial rotation R = Rz(a3) Ry(a2) Rx(a1).
 pub fn rotation(e: [f64; 3]) -> [[f64; 3]; 3] {
@@ -129,6 +134,20 @@ pub(crate) fn mul_t(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
         r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
         r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2],
     ]
+}
+
+/// Body-frame kinematics of a gear point (see [`Aircraft::point_body`]).
+struct BodyPoint {
+    /// Position relative to the airframe CG, and its rate relative to the body.
+    rho: [f64; 3],
+    rho_dot: [f64; 3],
+    /// The gear-frame offset d(s, β) before the modal rotation.
+    d: [f64; 3],
+    /// Partial velocities of ṡ and β̇ (body axes).
+    ds: [f64; 3],
+    db: [f64; 3],
+    /// The velocity-product part of ρ̈.
+    acc: [f64; 3],
 }
 
 /// Kinematics of one gear point.
@@ -166,6 +185,19 @@ impl Aircraft {
         }
         let quad_at = at;
         let n = quad_at + 2 * gears.len() + 1;
+        let mode_reach = (0..modes.len())
+            .map(|k| {
+                let at_gears = gears.iter().flat_map(|g| {
+                    let (t, r) = g.shape[k];
+                    g.gear.points.iter().map(move |p| {
+                        let [d, ..] = p.kinematics(0.0, 0.0, 0.0, 0.0);
+                        norm(add(t, cross(r, d)))
+                    })
+                });
+                let at_stations = stations.iter().map(|s| norm(s.shape[k]));
+                at_gears.chain(at_stations).fold(0.0, f64::max)
+            })
+            .collect();
         Aircraft {
             mass_kg,
             inertia,
@@ -180,6 +212,7 @@ impl Aircraft {
             n_tyres,
             quad_at,
             n,
+            mode_reach,
             scratch: Scratch::default(),
         }
     }
@@ -199,16 +232,15 @@ impl Aircraft {
                 .sum::<f64>()
     }
 
-    /// Body-frame position of a gear point relative to the airframe CG,
-    /// its body-frame velocity part and the columns of its partial velocities.
-    #[allow(clippy::type_complexity)] // (ρ, ρ̇, d, ∂d/∂s, ∂d/∂β, d̈ velocity part)
-    fn point_body(
-        &self,
-        y: &[f64],
-        gi: usize,
-        pi: usize,
-    ) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
-        let m = self.modes.len();
+    /// Body-frame kinematics of a gear point relative to the airframe CG.
+    ///
+    /// The point sits at `ρ = ρ₀ + Σ tₖ ηₖ + (I + [θ×]) d(s, β)` with the
+    /// small modal rotation `θ = Σ rₖ ηₖ` of the attachment. Velocity,
+    /// partial velocities and the velocity-product part of the acceleration
+    /// are the exact derivatives of that position, so the gear's kinetic
+    /// energy and the work of its forces stay consistent (the energy budget
+    /// closes) however far the attachment rotates.
+    fn point_body(&self, y: &[f64], gi: usize, pi: usize) -> BodyPoint {
         let slot = &self.gears[gi];
         let p = &slot.gear.points[pi];
         let si = self.s_index(gi);
@@ -217,7 +249,7 @@ impl Aircraft {
         let [d, ds, db, acc] = p.kinematics(s, beta, sd, bd);
         let mut rho = slot.rho0;
         let mut rot = [0.0; 3];
-        let mut rho_dot = add(scale(ds, sd), scale(db, bd));
+        let mut rho_dot = [0.0; 3];
         let mut rot_dot = [0.0; 3];
         for (k, (t, r)) in slot.shape.iter().enumerate() {
             let (e, ed) = (y[6 + k], y[self.nq + 6 + k]);
@@ -226,16 +258,24 @@ impl Aircraft {
             rho_dot = add(rho_dot, scale(*t, ed));
             rot_dot = add(rot_dot, scale(*r, ed));
         }
-        let _ = m;
-        rho = add(rho, add(d, cross(rot, d)));
-        rho_dot = add(rho_dot, cross(rot_dot, d));
-        (rho, rho_dot, d, ds, db, acc)
+        let turned = |v: [f64; 3]| add(v, cross(rot, v));
+        let d_dot = add(scale(ds, sd), scale(db, bd));
+        rho = add(rho, turned(d));
+        rho_dot = add(add(rho_dot, cross(rot_dot, d)), turned(d_dot));
+        BodyPoint {
+            rho,
+            rho_dot,
+            d,
+            ds: turned(ds),
+            db: turned(db),
+            acc: add(turned(acc), scale(cross(rot_dot, d_dot), 2.0)),
+        }
     }
 
     /// Kinematics of a gear point (inertial).
     pub(crate) fn point(&self, y: &[f64], r: &[[f64; 3]; 3], gi: usize, pi: usize) -> PointKin {
-        let (rho, rho_dot, _, _, _, acc) = self.point_body(y, gi, pi);
-        self.point_from(y, r, rho, rho_dot, acc)
+        let b = self.point_body(y, gi, pi);
+        self.point_from(y, r, b.rho, b.rho_dot, b.acc)
     }
 
     /// Kinematics of a gear point from its body-frame position, rate and d̈ part.
@@ -345,7 +385,6 @@ impl Aircraft {
         sc.m.resize(nq * nq, 0.0);
         sc.f.clear();
         sc.f.resize(nq, 0.0);
-        sc.piv.resize(nq, 0);
         let (mm, f) = (&mut sc.m, &mut sc.f);
         for i in 0..3 {
             mm[i * nq + i] = self.mass_kg;
@@ -413,8 +452,15 @@ impl Aircraft {
             // Point masses: Kane's partial velocities.
             let mut forces = Vec::with_capacity(g.points.len());
             for (pi, pt) in g.points.iter().enumerate() {
-                let (rho, rd, d, ds, db, acc) = self.point_body(y, gi, pi);
-                let pk = self.point_from(y, &r, rho, rd, acc);
+                let BodyPoint {
+                    rho,
+                    rho_dot,
+                    d,
+                    ds,
+                    db,
+                    acc,
+                } = self.point_body(y, gi, pi);
+                let pk = self.point_from(y, &r, rho, rho_dot, acc);
                 let mut force = [0.0, 0.0, -pt.mass_kg * G];
                 if let Some(ti) = g.tyres.iter().position(|t| t.point == pi) {
                     let tyre = &g.tyres[ti];
@@ -443,45 +489,50 @@ impl Aircraft {
                     }
                 }
                 forces.push(force);
-                // Columns of J_P (inertial) on the index set.
-                sc.idx.clear();
+                // Kane: f += J_Pᵀ (F − m a_bias), M += m J_Pᵀ J_P. In body
+                // axes (R drops out of both); the columns are the rigid and
+                // modal speeds (contiguous, 0..6 + nm), then ṡ and β̇.
+                let c = 6 + nm;
                 sc.jac.clear();
-                for k in 0..3 {
-                    let mut c = [0.0; 3];
-                    c[k] = 1.0;
-                    sc.idx.push(k);
-                    sc.jac.push(c);
-                }
-                for k in 0..3 {
+                sc.jac.extend((0..3).map(|k| r[k]));
+                sc.jac.extend((0..3).map(|k| {
                     let mut ek = [0.0; 3];
                     ek[k] = 1.0;
-                    sc.idx.push(3 + k);
-                    sc.jac.push(mul(&r, cross(ek, rho)));
-                }
-                for (k, (t, rt)) in slot.shape.iter().enumerate() {
-                    sc.idx.push(6 + k);
-                    sc.jac.push(mul(&r, add(*t, cross(*rt, d))));
-                }
-                sc.idx.push(si);
-                sc.jac.push(mul(&r, ds));
-                sc.idx.push(si + 1);
-                sc.jac.push(mul(&r, db));
-                let rhs = add(force, scale(pk.bias, -pt.mass_kg));
-                for (a, ja) in sc.idx.iter().zip(&sc.jac) {
-                    f[*a] += dot(*ja, rhs);
-                    for (b, jb) in sc.idx.iter().zip(&sc.jac) {
-                        mm[a * nq + b] += pt.mass_kg * dot(*ja, *jb);
+                    cross(ek, rho)
+                }));
+                sc.jac
+                    .extend(slot.shape.iter().map(|(t, rt)| add(*t, cross(*rt, d))));
+                sc.jac.push(ds);
+                sc.jac.push(db);
+                let col = |a: usize| if a < c { a } else { si + a - c };
+                let rhs = mul_t(&r, add(force, scale(pk.bias, -pt.mass_kg)));
+                let mp = pt.mass_kg;
+                for (a, ja) in sc.jac.iter().enumerate() {
+                    let row = col(a);
+                    f[row] += dot(*ja, rhs);
+                    // The upper triangle only: the Cholesky reads no more.
+                    let w = scale(*ja, mp);
+                    let (block, gear) = sc.jac.split_at(c);
+                    if a < c {
+                        let dst = &mut mm[row * nq + a..row * nq + c];
+                        for (m_ab, jb) in dst.iter_mut().zip(&block[a..]) {
+                            *m_ab += w[0] * jb[0] + w[1] * jb[1] + w[2] * jb[2];
+                        }
+                    }
+                    for (b, jb) in gear.iter().enumerate() {
+                        if si + b >= row {
+                            mm[row * nq + si + b] += dot(w, *jb);
+                        }
                     }
                 }
             }
             ext_forces.push(forces);
         }
-        let _ = nm;
-        if !lu(mm, nq, &mut sc.piv) {
+        let Some(chol) = Chol::from_upper(mm, nq) else {
             self.scratch = sc;
-            return Err(RhsError("singular mass matrix".into()));
-        }
-        lu_solve(mm, nq, &sc.piv, f);
+            return Err(RhsError("the mass matrix is not positive definite".into()));
+        };
+        chol.solve(f);
         let ud = f.clone();
         self.scratch = sc;
         if !ud.iter().all(|x| x.is_finite()) {
@@ -555,7 +606,7 @@ impl Aircraft {
         gi: usize,
         pi: usize,
     ) -> [f64; 3] {
-        let (rho, _, d, ds, db, _) = self.point_body(y, gi, pi);
+        let BodyPoint { rho, d, ds, db, .. } = self.point_body(y, gi, pi);
         let slot = &self.gears[gi];
         let si = self.s_index(gi);
         let mut jb = cross([ud[3], ud[4], ud[5]], rho);
@@ -589,12 +640,19 @@ impl OdeSystem for Aircraft {
     }
     fn scale(&self, i: usize) -> f64 {
         // Typical magnitudes, so that one tolerance means the same relative
-        // accuracy for every kind of state (m, rad, m/s, rad/s, J, ...).
+        // accuracy for every kind of state (m, rad, m/s, rad/s, J, ...). A
+        // modal coordinate is weighed by the motion it causes where loads
+        // enter and comfort is measured: 1 cm at its largest wheel or
+        // station displacement (mass-normalised coordinates have no
+        // natural size of their own).
         let (nq, nm) = (self.nq, self.modes.len());
         let coord = |k: usize| match k {
             0..=2 => 0.1,
             3..=5 => 0.01,
-            k if k < 6 + nm => 0.01,
+            k if k < 6 + nm => match self.mode_reach.get(k - 6) {
+                Some(&reach) if reach > 1e-6 => 0.01 / reach,
+                _ => 0.01,
+            },
             k => {
                 if (k - 6 - nm).is_multiple_of(2) {
                     0.1

@@ -1,0 +1,98 @@
+//! Dense factorisations of the small systems the simulator solves at every
+//! step (the mass matrix, the Rosenbrock iteration matrix), through faer's
+//! blocked kernels: several times faster than a textbook loop at n ≈ 70–160.
+
+use faer::linalg::solvers::{Llt, PartialPivLu, Solve};
+use faer::{MatMut, MatRef, Side};
+
+/// LU with partial pivoting of a row-major n × n matrix.
+pub(crate) struct Lu(PartialPivLu<f64>);
+
+impl Lu {
+    /// `None` when the matrix is singular or not finite.
+    pub(crate) fn new(a: &[f64], n: usize) -> Option<Lu> {
+        // Row-major data read as column-major is Aᵀ; factor A itself.
+        let at = MatRef::from_column_major_slice(a, n, n);
+        let lu = at.transpose().partial_piv_lu();
+        let u = lu.U();
+        let ok = (0..n).all(|i| {
+            let d = u[(i, i)];
+            d != 0.0 && d.is_finite()
+        });
+        ok.then_some(Lu(lu))
+    }
+
+    /// Overwrites `x` with A⁻¹ x.
+    pub(crate) fn solve(&self, x: &mut [f64]) {
+        let n = x.len();
+        self.0
+            .solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
+    }
+}
+
+/// Cholesky factor of a symmetric positive-definite row-major matrix.
+pub(crate) struct Chol(Llt<f64>);
+
+impl Chol {
+    /// `None` when the matrix is not positive definite.
+    #[cfg(test)]
+    pub(crate) fn new(a: &[f64], n: usize) -> Option<Chol> {
+        Chol::from_upper(a, n)
+    }
+
+    /// As [`Chol::new`], reading only the upper triangle of the row-major
+    /// matrix (the lower triangle of its column-major view).
+    pub(crate) fn from_upper(a: &[f64], n: usize) -> Option<Chol> {
+        MatRef::from_column_major_slice(a, n, n)
+            .llt(Side::Lower)
+            .ok()
+            .map(Chol)
+    }
+
+    /// Overwrites `x` with A⁻¹ x.
+    pub(crate) fn solve(&self, x: &mut [f64]) {
+        let n = x.len();
+        self.0
+            .solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lu_solves_a_system_that_needs_pivoting() {
+        // Row-major, zero leading pivot.
+        let a = [0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 2.0, 0.0, 3.0];
+        let x = [1.0, -2.0, 0.5];
+        let mut b: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|j| a[i * 3 + j] * x[j]).sum())
+            .collect();
+        Lu::new(&a, 3).expect("regular").solve(&mut b);
+        for (bi, xi) in b.iter().zip(x) {
+            assert!((bi - xi).abs() < 1e-14, "{b:?}");
+        }
+    }
+
+    #[test]
+    fn lu_refuses_a_singular_matrix() {
+        assert!(Lu::new(&[1.0, 2.0, 2.0, 4.0], 2).is_none());
+    }
+
+    #[test]
+    fn cholesky_solves_and_refuses_an_indefinite_matrix() {
+        let a = [4.0, 1.0, 1.0, 3.0];
+        let mut b = vec![1.0, 2.0];
+        Chol::new(&a, 2).expect("spd").solve(&mut b);
+        assert!((4.0 * b[0] + b[1] - 1.0).abs() < 1e-14);
+        assert!((b[0] + 3.0 * b[1] - 2.0).abs() < 1e-14);
+        assert!(Chol::new(&[1.0, 2.0, 2.0, 1.0], 2).is_none());
+        // Only the upper triangle counts.
+        let mut b = vec![1.0, 2.0];
+        Chol::from_upper(&[4.0, 1.0, f64::NAN, 3.0], 2)
+            .expect("spd")
+            .solve(&mut b);
+        assert!((4.0 * b[0] + b[1] - 1.0).abs() < 1e-14);
+    }
+}
