@@ -332,8 +332,8 @@ fn integrator_failure_exits_3() {
 
 #[test]
 fn cutoff_sweep_converges() {
-    // Table 3.16's trend: more modes cost more steps and move the results
-    // towards the fullest model (here 200 Hz, which adds a 150 Hz mode).
+    // Table 3.16's trend: more modes move the results towards the fullest
+    // model (here 200 Hz, which adds a 150 Hz mode).
     let at = |hz: f64| {
         simulate(
             "tests/sim/flexible.lgn",
@@ -356,8 +356,18 @@ fn cutoff_sweep_converges() {
         "the rigid airframe differs by more than 1 %: {diff:?}"
     );
     assert!(diff[1] < 0.005 && diff[2] < 0.005, "{diff:?}");
+    // Modes cost steps once the airframe is flexible at all; beyond that the
+    // error weights (a mode counts by how far it moves a wheel or a station)
+    // keep the step count nearly flat while the state grows, unlike Adams's
+    // run times in Table 3.16.
     let steps: Vec<usize> = runs.iter().map(|r| r.info.steps).collect();
-    assert!(steps.windows(2).all(|w| w[0] <= w[1]), "{steps:?}");
+    assert!(steps[0] <= steps[1], "{steps:?}");
+    assert!(
+        steps[1..]
+            .iter()
+            .all(|&s| s.abs_diff(steps[1]) * 5 < steps[1]),
+        "{steps:?}"
+    );
 }
 
 #[test]

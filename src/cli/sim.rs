@@ -123,6 +123,7 @@ pub fn run(args: SimArgs) -> u8 {
         duration_s: args.duration,
         sample_hz: None,
         attachment_factor: None,
+        stop_at_bottoming: false,
     };
     let result = sim::prepare(&c.model, study, &opts).and_then(|p| sim::run(&p).map(|r| (p, r)));
     let (p, r) = match result {
@@ -134,6 +135,10 @@ pub fn run(args: SimArgs) -> u8 {
         Err(SimError::Integration(e)) => {
             eprintln!("error: {e}");
             eprintln!("  = hint: a tighter --tolerance, or a strut that does not bottom, may help");
+            return EXIT_NUMERIC;
+        }
+        Err(e @ SimError::Bottomed { .. }) => {
+            eprintln!("error: {e}");
             return EXIT_NUMERIC;
         }
     };

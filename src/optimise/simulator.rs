@@ -8,7 +8,7 @@ use super::{bind_design, Simulate};
 use crate::airframe::ModalBasis;
 use crate::model::{Flexibility, ItemDef, ItemId, Model, StudyDef};
 use crate::sim::output::metrics_json;
-use crate::sim::{prepare_def, study_basis, SimOptions};
+use crate::sim::{prepare_def, study_basis, SimError, SimOptions};
 
 /// Modal bases already computed in this run, by aircraft and settings: the
 /// studies of a file usually share one airframe, whose eigen-solution is the
@@ -29,9 +29,15 @@ struct StudySim<'m> {
 impl Simulate for StudySim<'_> {
     fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, String> {
         let sd = bind_design(self.study, x);
-        let o = SimOptions::default();
+        let o = SimOptions {
+            stop_at_bottoming: true,
+            ..SimOptions::default()
+        };
         let p = prepare_def(self.model, &sd, &o, Some(&self.basis)).map_err(|e| e.to_string())?;
-        let r = crate::sim::run(&p).map_err(|e| e.to_string())?;
+        let r = crate::sim::run(&p).map_err(|e| match e {
+            SimError::Bottomed { gear, .. } => format!("the strut of gear `{gear}` bottomed"),
+            e => e.to_string(),
+        })?;
         if let Some(g) = r.gears.iter().find(|g| g.bottomed) {
             return Err(format!("the strut of gear `{}` bottomed", g.name));
         }

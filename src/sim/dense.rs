@@ -31,6 +31,7 @@ impl Lu {
 }
 
 /// Cholesky factor of a symmetric positive-definite row-major matrix.
+#[derive(Debug, Clone)]
 pub(crate) struct Chol(Llt<f64>);
 
 impl Chol {

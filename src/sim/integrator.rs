@@ -30,6 +30,18 @@ pub trait OdeSystem {
     fn rhs(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError>;
     /// Event functions; a sign change of any is located and stepped onto.
     fn events(&self, _y: &[f64], _g: &mut Vec<f64>) {}
+    /// A Jacobian cheaper than finite differences of every column, if the
+    /// system has one: fills `jac` (row-major n × n, zeroed) at `y`, where
+    /// `f0 = f(y)`, and returns the f evaluations it took. Any matrix keeps
+    /// the method's order (a W-method); a poor one costs steps.
+    fn jacobian(
+        &mut self,
+        _y: &[f64],
+        _f0: &[f64],
+        _jac: &mut [f64],
+    ) -> Option<Result<usize, RhsError>> {
+        None
+    }
     /// Weight of each state in the absolute tolerance (1 by default).
     fn scale(&self, _i: usize) -> f64 {
         1.0
@@ -123,6 +135,22 @@ pub fn integrate<S: OdeSystem>(
     p: &IntegratorParams,
     mut observe: impl FnMut(&Dense<'_>),
 ) -> Result<(Vec<f64>, IntegratorInfo), IntegratorError> {
+    integrate_while(sys, t0, y0, t1, p, |d| {
+        observe(d);
+        true
+    })
+}
+
+/// As [`integrate`], but stops after the first accepted step for which
+/// `observe` returns false (the state returned is the one at its end).
+pub fn integrate_while<S: OdeSystem>(
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64],
+    t1: f64,
+    p: &IntegratorParams,
+    mut observe: impl FnMut(&Dense<'_>) -> bool,
+) -> Result<(Vec<f64>, IntegratorInfo), IntegratorError> {
     let n = sys.dim();
     let nc = sys.coupled().min(n);
     let mut info = IntegratorInfo::default();
@@ -169,9 +197,13 @@ pub fn integrate<S: OdeSystem>(
             final_step = true;
         }
         if jac_age >= p.jacobian_age {
-            jacobian(sys, &y, &f0, nc, &mut jac, &mut ytmp, &mut yd)
-                .map_err(|e| fail(t, format!("Jacobian: {}", e.0)))?;
-            info.rhs_evals += nc;
+            jac.iter_mut().for_each(|v| *v = 0.0);
+            let evals = match sys.jacobian(&y, &f0, &mut jac) {
+                Some(own) => own,
+                None => jacobian(sys, &y, &f0, nc, &mut jac, &mut ytmp, &mut yd).map(|()| nc),
+            }
+            .map_err(|e| fail(t, format!("Jacobian: {}", e.0)))?;
+            info.rhs_evals += evals;
             info.jacobians += 1;
             jac_age = 0;
         }
@@ -281,7 +313,7 @@ pub fn integrate<S: OdeSystem>(
             .iter()
             .zip(&g_new)
             .any(|(a, b)| (*a < 0.0) != (*b < 0.0));
-        observe(&dense);
+        let go_on = observe(&dense);
         info.steps += 1;
         t = if final_step { t1 } else { t + h };
         y.copy_from_slice(&ynew);
@@ -300,6 +332,9 @@ pub fn integrate<S: OdeSystem>(
         };
         h = (h * fac).min(p.h_max);
         last_reject_cause.clear();
+        if !go_on {
+            break;
+        }
     }
     Ok((y, info))
 }

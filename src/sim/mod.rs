@@ -38,6 +38,10 @@ pub struct SimOptions {
     pub sample_hz: Option<f64>,
     /// Factor on every gear's attachment stiffness (the Table 4.2 study).
     pub attachment_factor: Option<f64>,
+    /// End the run with [`SimError::Bottomed`] as soon as a strut reaches
+    /// its full stroke (an optimiser discards such a design anyway, and the
+    /// stiff stop would make it the slowest landing to integrate).
+    pub stop_at_bottoming: bool,
 }
 
 /// Why a simulation could not run.
@@ -49,6 +53,9 @@ pub enum SimError {
     /// The integration failed (exit 3).
     #[error("{0}")]
     Integration(IntegratorError),
+    /// A strut reached its full stroke and the run was asked to stop there.
+    #[error("the strut of gear `{gear}` bottomed at t = {t_s:.4} s")]
+    Bottomed { gear: String, t_s: f64 },
 }
 
 /// Runs a prepared simulation.

@@ -14,7 +14,7 @@
 
 use serde::Serialize;
 
-use super::integrator::{integrate, IntegratorInfo};
+use super::integrator::{integrate_while, IntegratorInfo};
 use super::setup::Prepared;
 use super::system::{Probe, G};
 use super::SimError;
@@ -109,13 +109,31 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
     states.push(p.y0.clone());
     let mut buf = vec![0.0; p.y0.len()];
     let t_end = times[n_samples - 1];
-    let (y_end, info) = integrate(&mut sys, 0.0, &p.y0, t_end, &p.params, |d| {
+    let mut bottomed: Option<(usize, f64)> = None;
+    let (y_end, info) = integrate_while(&mut sys, 0.0, &p.y0, t_end, &p.params, |d| {
         while states.len() < n_samples && times[states.len()] <= d.t0 + d.h * (1.0 + 1e-12) {
             d.at(times[states.len()], &mut buf);
             states.push(buf.clone());
         }
+        if p.stop_at_bottoming {
+            d.at(d.t0 + d.h, &mut buf);
+            bottomed = p
+                .aircraft
+                .gears
+                .iter()
+                .enumerate()
+                .find(|(gi, g)| buf[p.aircraft.s_index(*gi)] > g.gear.strut.stroke_m)
+                .map(|(gi, _)| (gi, d.t0 + d.h));
+        }
+        bottomed.is_none()
     })
     .map_err(SimError::Integration)?;
+    if let Some((gi, t_s)) = bottomed {
+        return Err(SimError::Bottomed {
+            gear: p.aircraft.gears[gi].gear.name.clone(),
+            t_s,
+        });
+    }
     while states.len() < n_samples {
         states.push(y_end.clone());
     }

@@ -27,6 +27,8 @@ pub struct Prepared {
     pub case_name: String,
     pub flexibility: Flexibility,
     pub cutoff_hz: f64,
+    /// See [`SimOptions::stop_at_bottoming`].
+    pub stop_at_bottoming: bool,
 }
 
 /// Builds the system of a study.
@@ -268,6 +270,7 @@ pub fn prepare_def(
         case_name: model.item(case_id).name.clone(),
         flexibility,
         cutoff_hz,
+        stop_at_bottoming: o.stop_at_bottoming,
     })
 }
 

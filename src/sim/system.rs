@@ -70,6 +70,8 @@ pub struct Aircraft {
 
 #[derive(Debug, Clone, Default)]
 struct Scratch {
+    /// The mass matrix factor of the last evaluation.
+    chol: Option<Chol>,
     m: Vec<f64>,
     f: Vec<f64>,
     jac: Vec<[f64; 3]>,
@@ -533,6 +535,7 @@ impl Aircraft {
             return Err(RhsError("the mass matrix is not positive definite".into()));
         };
         chol.solve(f);
+        sc.chol = Some(chol);
         let ud = f.clone();
         self.scratch = sc;
         if !ud.iter().all(|x| x.is_finite()) {
@@ -619,7 +622,68 @@ impl Aircraft {
     }
 }
 
+impl Aircraft {
+    /// The Jacobian with the modal columns from the linear airframe: for
+    /// mode k, ∂u̇/∂η_k = −ω_k² M⁻¹ e_k and ∂u̇/∂η̇_k = −2ζ_kω_k M⁻¹ e_k, with
+    /// M the full mass matrix at y (gear masses included). What this leaves
+    /// out is how the modes move the wheels against the ground (tyre forces
+    /// through the attachment), which is soft next to the modes' own
+    /// stiffness. Every other column is a forward difference, so the
+    /// Jacobian costs ~40 f evaluations instead of ~150 on the A220 stick
+    /// model (57 modes), at a few more steps (docs/simulator.md).
+    fn modal_jacobian(
+        &mut self,
+        y: &[f64],
+        f0: &[f64],
+        jac: &mut [f64],
+    ) -> Result<usize, RhsError> {
+        let (n, nq, nm, nc) = (self.n, self.nq, self.modes.len(), self.quad_at);
+        let modal = |j: usize| (6..6 + nm).contains(&j) || (nq + 6..nq + 6 + nm).contains(&j);
+        let mut yp = y.to_vec();
+        let mut fp = vec![0.0; n];
+        let mut evals = 0;
+        for j in (0..nc).filter(|&j| !modal(j)) {
+            let dj = 1.5e-8 * y[j].abs().max(OdeSystem::scale(self, j)).max(1e-6);
+            yp[j] = y[j] + dj;
+            self.eval(&yp, &mut fp, None)?;
+            yp[j] = y[j];
+            evals += 1;
+            for i in 0..n {
+                jac[i * n + j] = (fp[i] - f0[i]) / dj;
+            }
+        }
+        self.eval(y, &mut fp, None)?;
+        evals += 1;
+        let chol = self
+            .scratch
+            .chol
+            .take()
+            .ok_or_else(|| RhsError("no mass matrix factor".into()))?;
+        let mut v = vec![0.0; nq];
+        for (k, &(w, z)) in self.modes.iter().enumerate() {
+            v.iter_mut().for_each(|x| *x = 0.0);
+            v[6 + k] = 1.0;
+            chol.solve(&mut v);
+            for (i, vi) in v.iter().enumerate() {
+                jac[(nq + i) * n + 6 + k] = -w * w * vi;
+                jac[(nq + i) * n + nq + 6 + k] = -2.0 * z * w * vi;
+            }
+            jac[(6 + k) * n + nq + 6 + k] = 1.0;
+        }
+        self.scratch.chol = Some(chol);
+        Ok(evals)
+    }
+}
+
 impl OdeSystem for Aircraft {
+    fn jacobian(
+        &mut self,
+        y: &[f64],
+        f0: &[f64],
+        jac: &mut [f64],
+    ) -> Option<Result<usize, RhsError>> {
+        (!self.modes.is_empty()).then(|| self.modal_jacobian(y, f0, jac))
+    }
     fn dim(&self) -> usize {
         self.n
     }
