@@ -1,6 +1,7 @@
 //! Benchmarks of the A220-300 stick model (stdlib/a220_300.lgn, MLM, gear
 //! as point masses): mesh + mass build-up + assembly of K and M, the
-//! shifted-Cholesky eigen-solution, and the whole modal analysis.
+//! dense shifted-Cholesky eigen-solution of the whole spectrum, the subspace
+//! iteration for the modes ≤ 100 Hz, and the whole modal analysis.
 //! Run with `cargo bench --bench airframe`.
 
 use std::path::Path;
@@ -39,6 +40,12 @@ fn benches(c: &mut Criterion) {
     let (k, m, n) = assemble();
     group.bench_function("eigen_shifted_cholesky", |b| {
         b.iter(|| eigen::solve(&k, &m, n, airframe::analysis::SHIFT).expect("solves"))
+    });
+    let w = 2.0 * std::f64::consts::PI * 100.0;
+    group.bench_function("eigen_subspace_to_100_hz", |b| {
+        b.iter(|| {
+            eigen::solve_up_to(&k, &m, n, airframe::analysis::SHIFT, w * w).expect("solves")
+        })
     });
     let opts = Options {
         config: Some("MLM".into()),

@@ -303,17 +303,18 @@ fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), SimError> {
     for g in 0..a.gears.len() {
         y[a.s_index(g)] = -1e-4;
     }
-    // Modified Newton: the Jacobian is kept while the residual at least
-    // halves per iteration (the equilibrium is nearly linear).
+    // Modified Newton: the Jacobian is kept while each (damped) step removes
+    // at least half of the residual it was meant to (the equilibrium is
+    // nearly linear, so one Jacobian usually serves the whole solve).
     let mut lu: Option<super::dense::Lu> = None;
-    let mut last = f64::INFINITY;
+    let mut expected = f64::INFINITY;
     for _ in 0..60 {
         residual(a, y, &mut r0)?;
         let norm = r0.iter().map(|v| v * v).sum::<f64>().sqrt();
         if norm < 1e-10 {
             break;
         }
-        if lu.is_none() || norm > 0.5 * last {
+        if lu.is_none() || norm > expected {
             for j in 0..k {
                 let i = 6 + j;
                 let h = 1e-7 * y[i].abs().max(1e-3);
@@ -329,7 +330,6 @@ fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), SimError> {
                 SimError::Setup("the static equilibrium before touchdown is singular".into())
             })?);
         }
-        last = norm;
         let Some(lu) = lu.as_ref() else { break };
         let mut dx: Vec<f64> = r0.iter().map(|v| -v).collect();
         lu.solve(&mut dx);
@@ -339,6 +339,7 @@ fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), SimError> {
         for j in 0..k {
             y[6 + j] += damp * dx[j];
         }
+        expected = norm * (1.0 - 0.5 * damp);
     }
     set_lift_point(a, y);
     let _ = a.dim();
