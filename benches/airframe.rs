@@ -43,9 +43,7 @@ fn benches(c: &mut Criterion) {
     });
     let w = 2.0 * std::f64::consts::PI * 100.0;
     group.bench_function("eigen_subspace_to_100_hz", |b| {
-        b.iter(|| {
-            eigen::solve_up_to(&k, &m, n, airframe::analysis::SHIFT, w * w).expect("solves")
-        })
+        b.iter(|| eigen::solve_up_to(&k, &m, n, airframe::analysis::SHIFT, w * w).expect("solves"))
     });
     let opts = Options {
         config: Some("MLM".into()),

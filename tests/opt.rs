@@ -193,6 +193,18 @@ fn the_report_sets_lgnc_beside_the_thesis_and_checks_its_claims() {
     );
     let svg = md.parent().expect("dir").join("figures/fig-5-1-op-doe.svg");
     assert!(std::fs::read_to_string(svg).is_ok_and(|s| s.contains("<svg")));
+    // Figure 5.5 draws the layouts the study files import (here L2, at the
+    // thesis's values; lgnc's own L2 optimum bottoms on the rigid fixture).
+    let bode = md
+        .parent()
+        .expect("dir")
+        .join("figures/fig-5-5-candidates.svg");
+    let bode = std::fs::read_to_string(bode).expect("Figure 5.5");
+    assert!(
+        bode.contains("<svg") && bode.contains("L2 thesis"),
+        "{bode}"
+    );
+    assert!(text.contains("figures/fig-5-5-candidates.svg"), "{text}");
     let json: Value =
         serde_json::from_str(&std::fs::read_to_string(md.with_extension("json")).expect("json"))
             .expect("valid json");
