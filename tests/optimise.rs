@@ -141,6 +141,7 @@ fn infeasible_points_never_win() {
         if (x[0] - 0.5).hypot(x[1] - 0.5) < 0.2 {
             Outcome::Infeasible {
                 reason: "strut bottomed".into(),
+                shortfall: None,
             }
         } else {
             plain((x[0] - 0.5).powi(2) + (x[1] - 0.5).powi(2))
@@ -157,7 +158,7 @@ fn infeasible_points_never_win() {
     assert!((x[0] - 0.5).hypot(x[1] - 0.5) >= 0.2 - 1e-9, "{x:?}");
     assert!(r.best.as_ref().is_some_and(|b| b.outcome.cost().is_some()));
     assert!(ev.history.iter().any(
-        |r| matches!(&r.outcome, Outcome::Infeasible { reason } if reason == "strut bottomed")
+        |r| matches!(&r.outcome, Outcome::Infeasible { reason, .. } if reason == "strut bottomed")
     ));
 }
 
@@ -344,4 +345,59 @@ mod studies {
             "Eq. 3.36 by default"
         );
     }
+}
+
+#[test]
+fn a_graded_infeasible_start_leads_both_searches_to_the_feasible_optimum() {
+    // Everything left of x = 0.7 "bottoms", the earlier the further left;
+    // the optimum (0.9, 0.5) is feasible. From (0.1, 0.1) every poll point of
+    // the first meshes is infeasible, so only the shortfall shows the way.
+    let space = Space::new(vec![var("x", 0.0, 1.0), var("y", 0.0, 1.0)]);
+    let graded = |x: &[f64]| {
+        if x[0] < 0.7 {
+            Outcome::Infeasible {
+                reason: "strut bottomed".into(),
+                shortfall: Some(0.7 - x[0]),
+            }
+        } else {
+            plain((x[0] - 0.9).powi(2) + (x[1] - 0.5).powi(2))
+        }
+    };
+    let mut ev = Evaluator::new(&space, &graded);
+    let r = pattern_search(
+        &mut ev,
+        &[0.1, 0.1],
+        &PatternOptions::default(),
+        &extreme_barrier,
+    );
+    assert_near(&best_x(&r), &[0.9, 0.5], 1e-5);
+    let mut ev = Evaluator::new(&space, &graded);
+    let r = nelder_mead(
+        &mut ev,
+        &[0.1, 0.1],
+        &NelderMeadOptions::default(),
+        &extreme_barrier,
+    );
+    assert_near(&best_x(&r), &[0.9, 0.5], 1e-3);
+    // Without a grade the same start finds nothing, and says so.
+    let flat = |x: &[f64]| match graded(x) {
+        Outcome::Infeasible { reason, .. } => Outcome::Infeasible {
+            reason,
+            shortfall: None,
+        },
+        o => o,
+    };
+    let mut ev = Evaluator::new(&space, &flat);
+    let r = pattern_search(
+        &mut ev,
+        &[0.1, 0.1],
+        &PatternOptions::default(),
+        &extreme_barrier,
+    );
+    assert!(r.best.is_none(), "{:?}", r.stop);
+    // The infeasible points keep their reason and no cost.
+    assert!(ev
+        .history
+        .iter()
+        .all(|rec| rec.outcome.cost().is_none() == (rec.x[0] < 0.7)));
 }

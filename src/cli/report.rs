@@ -272,6 +272,13 @@ fn near_bound(d: &Done, p: &PointReport) -> bool {
         .any(|u| *u < NEAR_BOUND || *u > 1.0 - NEAR_BOUND)
 }
 
+/// A design variable's lower (`which = 0`) or upper bound in SI.
+fn bound_of(d: &Done, name: &str, which: usize) -> Option<f64> {
+    let space = StudyProblem::new(&d.study).space;
+    let v = space.vars.iter().find(|v| v.name == name)?;
+    Some(if which == 0 { v.lo } else { v.hi })
+}
+
 /// The selection rule of Section 5.2.2: the lower cost, unless that optimum
 /// lies near a bound and the other does not.
 fn select<'d>(nm: Option<&'d Done>, gps: Option<&'d Done>) -> Option<(&'d Done, &'static str)> {
@@ -367,6 +374,28 @@ fn markdown(
             if near_bound(d, b) {
                 out.push_str("**The OP optimum lies on a bound of the thesis's DOE** under lgnc's physics (the Case-4 sink energy exceeds what the thesis's Table 6.2 row can absorb; see `docs/validation.md`).\n\n");
             }
+        }
+        if let Some(w) = done.get("op_wide") {
+            let wb = w.report.best.as_ref();
+            let wp = |n: &str| wb.and_then(|b| b.parameters.get(n)?.as_f64());
+            out.push_str(&format!(
+                "With widened bounds (`op_wide`: F0 {}–{} N, C0 {}–{} N·s²/m², a 13 × 13 grid then pattern search) lgnc's OP optimum is F0 = {} N, C0 = {} N·s²/m², cost {} (DRI {}, peak force {} N, stroke efficiency {}); {}.\n\n",
+                cell(bound_of(w, "F0", 0)),
+                cell(bound_of(w, "F0", 1)),
+                cell(bound_of(w, "C0", 0)),
+                cell(bound_of(w, "C0", 1)),
+                cell(wp("F0")),
+                cell(wp("C0")),
+                cell(metric(Some(w), "cost")),
+                cell(metric(Some(w), "dri")),
+                cell(metric(Some(w), "peak_force")),
+                cell(metric(Some(w), "stroke_efficiency")),
+                match wb.map(|b| near_bound(w, b)) {
+                    Some(true) => "it still lies on a bound",
+                    Some(false) => "it lies inside these bounds",
+                    None => "no feasible point was found",
+                }
+            ));
         }
     } else {
         out.push_str("not run (no `op_doe` study)\n\n");

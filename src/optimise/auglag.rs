@@ -67,7 +67,7 @@ pub fn augmented_lagrangian(
                     .sum();
                 cost + penalty
             }
-            Outcome::Infeasible { .. } => f64::INFINITY,
+            Outcome::Infeasible { .. } => super::infeasible_merit(o),
         };
         let r = inner(ev, &u, &merit);
         iterations += r.iterations;

@@ -69,7 +69,10 @@ impl<'a> Evaluator<'a> {
         let mut pending: HashMap<Vec<i64>, usize> = HashMap::new();
         for (i, u) in us.iter().enumerate() {
             if let Err(reason) = self.space.admits(u) {
-                out[i] = Some(Outcome::Infeasible { reason });
+                out[i] = Some(Outcome::Infeasible {
+                    reason,
+                    shortfall: None,
+                });
                 continue;
             }
             let key = Self::key(u);
@@ -79,6 +82,7 @@ impl<'a> Evaluator<'a> {
                 if self.history.len() + todo.len() >= self.max_evaluations {
                     out[i] = Some(Outcome::Infeasible {
                         reason: "evaluation limit reached".into(),
+                        shortfall: None,
                     });
                     continue;
                 }
@@ -105,6 +109,7 @@ impl<'a> Evaluator<'a> {
                         .cloned()
                         .unwrap_or_else(|| Outcome::Infeasible {
                             reason: "evaluation limit reached".into(),
+                            shortfall: None,
                         })
                 }
             })

@@ -38,7 +38,7 @@ pub use evaluator::{Evaluator, Record};
 pub use grid::{full_factorial, grid_axis};
 pub use multistart::{latin_hypercube, multi_start};
 pub use nelder_mead::{nelder_mead, NelderMeadOptions};
-pub use objective::{JsonMetrics, Simulate, StudyObjective};
+pub use objective::{Failure, JsonMetrics, Simulate, StudyObjective};
 pub use pattern::{pattern_search, PatternOptions};
 pub use plot::{marching_squares, sweep_svg};
 pub use report::{
@@ -59,7 +59,14 @@ pub enum Outcome {
     Feasible { cost: f64, constraints: Vec<f64> },
     /// No usable cost: the simulation failed, the strut bottomed, a bound or a
     /// linear constraint was violated. The reason is kept for reports.
-    Infeasible { reason: String },
+    /// `shortfall` in (0, 1] grades how far from feasible the point is, where
+    /// that can be measured (a strut that bottoms early falls further short
+    /// than one that bottoms late): a search that has found no feasible
+    /// point yet moves towards smaller shortfalls ([`PHASE_ONE`]).
+    Infeasible {
+        reason: String,
+        shortfall: Option<f64>,
+    },
 }
 
 impl Outcome {
@@ -158,11 +165,33 @@ pub(crate) fn better(a: &Outcome, b: &Outcome) -> bool {
     }
 }
 
+/// The merit of a graded infeasible point: above every cost, so that any
+/// feasible point wins, and ordered by shortfall, so that a search started
+/// where every point bottoms still has a direction to go (a phase one, as in
+/// two-phase methods; MATLAB's searches have none and stall there). Costs
+/// must stay below this for it to work, which Eq. 3.36-like objectives do
+/// by many orders of magnitude. The point itself stays infeasible: it never
+/// gets a cost, in a report or in the history.
+pub const PHASE_ONE: f64 = 1e15;
+
+/// The merit of an infeasible outcome: [`PHASE_ONE`] graded by its
+/// shortfall, +∞ when it has none.
+pub fn infeasible_merit(o: &Outcome) -> f64 {
+    match o {
+        Outcome::Infeasible {
+            shortfall: Some(s), ..
+        } if s.is_finite() => PHASE_ONE * (1.0 + s.clamp(0.0, 1.0)),
+        _ => f64::INFINITY,
+    }
+}
+
 /// The merit of a search without multipliers (extreme barrier): the cost
-/// of a point that satisfies every constraint, +∞ otherwise.
+/// of a point that satisfies every constraint, [`infeasible_merit`] for an
+/// infeasible one, +∞ for one that violates a nonlinear constraint.
 pub fn extreme_barrier(o: &Outcome) -> f64 {
     match o.violation() {
         Some(v) if v <= 0.0 => o.cost().unwrap_or(f64::INFINITY),
-        _ => f64::INFINITY,
+        Some(_) => f64::INFINITY,
+        None => infeasible_merit(o),
     }
 }

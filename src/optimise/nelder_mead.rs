@@ -169,7 +169,8 @@ pub fn nelder_mead(
     )
 }
 
-/// The search result for a best vertex; no feasible point when its merit is +∞.
+/// The search result for a best vertex; no feasible point when its merit is
+/// +∞ or a phase-one merit (an infeasible best).
 pub(crate) fn finish(
     ev: &Evaluator<'_>,
     u: &[f64],
@@ -178,7 +179,7 @@ pub(crate) fn finish(
     iterations: usize,
     stop: Stop,
 ) -> SearchResult {
-    if f.is_finite() {
+    if f.is_finite() && !matches!(outcome, Outcome::Infeasible { .. }) {
         SearchResult {
             best: Some(Best {
                 x: ev.space.to_physical(u),

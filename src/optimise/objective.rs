@@ -15,12 +15,29 @@ use super::{MetricValues, Objective, Outcome, StudyProblem};
 /// Simulates one design point: the metrics object of `lgnc sim`'s JSON, or
 /// why the point has no result (integrator failure, bottoming, ...).
 pub trait Simulate: Sync {
-    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, String>;
+    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, Failure>;
+}
+
+/// Why a design point has no metrics, and how far it fell short where that
+/// can be graded (see [`Outcome::Infeasible`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    pub reason: String,
+    pub shortfall: Option<f64>,
+}
+
+impl From<String> for Failure {
+    fn from(reason: String) -> Failure {
+        Failure {
+            reason,
+            shortfall: None,
+        }
+    }
 }
 
 impl<F: Fn(&[f64]) -> Result<Map<String, Value>, String> + Sync> Simulate for F {
-    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, String> {
-        self(x)
+    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, Failure> {
+        self(x).map_err(Failure::from)
     }
 }
 
@@ -78,6 +95,7 @@ impl Objective for StudyObjective<'_> {
         if self.interrupted.load(Ordering::Relaxed) {
             return Outcome::Infeasible {
                 reason: "interrupted".into(),
+                shortfall: None,
             };
         }
         let result = self.sim.simulate(x);
@@ -85,7 +103,7 @@ impl Objective for StudyObjective<'_> {
         (self.on_done)();
         let metrics = match result {
             Ok(m) => m,
-            Err(reason) => return Outcome::Infeasible { reason },
+            Err(Failure { reason, shortfall }) => return Outcome::Infeasible { reason, shortfall },
         };
         let values = JsonMetrics(&metrics);
         let cost = self.problem.cost(x, &values);
@@ -103,6 +121,7 @@ impl Objective for StudyObjective<'_> {
             }
             _ => Outcome::Infeasible {
                 reason: "the cost or a constraint is not a finite number".into(),
+                shortfall: None,
             },
         }
     }

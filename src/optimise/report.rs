@@ -36,7 +36,7 @@ impl PointReport {
             .collect();
         let (cost, infeasible, constraints) = match &r.outcome {
             Outcome::Feasible { cost, constraints } => (Some(*cost), None, constraints.clone()),
-            Outcome::Infeasible { reason } => (None, Some(reason.clone()), Vec::new()),
+            Outcome::Infeasible { reason, .. } => (None, Some(reason.clone()), Vec::new()),
         };
         PointReport {
             parameters,
@@ -65,6 +65,7 @@ impl PointReport {
             },
             (_, reason) => Outcome::Infeasible {
                 reason: reason.clone().unwrap_or_else(|| "no cost".into()),
+                shortfall: None,
             },
         }
     }

@@ -4,7 +4,7 @@
 
 use serde_json::{Map, Value};
 
-use super::{bind_design, Simulate};
+use super::{bind_design, Failure, Simulate};
 use crate::airframe::ModalBasis;
 use crate::model::{Flexibility, ItemDef, ItemId, Model, StudyDef};
 use crate::sim::output::metrics_json;
@@ -27,23 +27,31 @@ struct StudySim<'m> {
 }
 
 impl Simulate for StudySim<'_> {
-    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, String> {
+    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, Failure> {
         let sd = bind_design(self.study, x);
         let o = SimOptions {
             stop_at_bottoming: true,
             ..SimOptions::default()
         };
-        let p = prepare_def(self.model, &sd, &o, Some(&self.basis)).map_err(|e| e.to_string())?;
+        let p = prepare_def(self.model, &sd, &o, Some(&self.basis))
+            .map_err(|e| Failure::from(e.to_string()))?;
+        // Bottoming earlier falls further short: 1 at touchdown, → 0 at the end.
         let r = crate::sim::run(&p).map_err(|e| match e {
-            SimError::Bottomed { gear, .. } => format!("the strut of gear `{gear}` bottomed"),
-            e => e.to_string(),
+            SimError::Bottomed { gear, t_s } => Failure {
+                reason: format!("the strut of gear `{gear}` bottomed"),
+                shortfall: Some((1.0 - t_s / p.duration_s).clamp(1e-6, 1.0)),
+            },
+            e => Failure::from(e.to_string()),
         })?;
         if let Some(g) = r.gears.iter().find(|g| g.bottomed) {
-            return Err(format!("the strut of gear `{}` bottomed", g.name));
+            return Err(Failure::from(format!(
+                "the strut of gear `{}` bottomed",
+                g.name
+            )));
         }
         match metrics_json(&r, &p.case_name) {
             Value::Object(m) => Ok(m),
-            _ => Err("the simulator gave no metrics".into()),
+            _ => Err(Failure::from("the simulator gave no metrics".to_string())),
         }
     }
 }
