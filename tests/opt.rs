@@ -210,12 +210,75 @@ fn the_report_sets_lgnc_beside_the_thesis_and_checks_its_claims() {
             .expect("valid json");
     let studies = json["studies"].as_array().expect("studies");
     assert_eq!(studies.len(), 3);
-    // Infeasible points keep their reason and never a cost.
+    // Each study's best with its metrics; the histories stay out of the file.
     for s in studies {
-        for p in s["history"].as_array().expect("history") {
-            assert!(p["cost"].is_null() == p["infeasible"].is_string(), "{p}");
+        assert!(s["history"].as_array().is_none_or(Vec::is_empty), "{s}");
+        assert!(s["evaluations"].as_u64().is_some_and(|n| n > 0), "{s}");
+        if let Some(b) = s["best"].as_object() {
+            assert!(b["cost"].is_f64() && b["metrics"]["dri"].is_f64(), "{s}");
         }
     }
     // Every claim gets a verdict line.
     assert_eq!(text.matches("\n- ").count(), 9, "{text}");
+}
+
+/// The whole thesis study (`lgnc report examples/thesis`, minutes on two
+/// cores): every table and figure is written, every claim of Chapters 5–6
+/// gets a verdict from lgnc's own results, and the OP searches land where
+/// `docs/thesis-reproduction.md` says. Run with `cargo test --release --test
+/// opt -- --ignored`.
+#[test]
+#[ignore = "the full thesis study takes minutes"]
+fn the_full_thesis_study_reproduces_its_report() {
+    let md = temp("full/thesis-reproduction.md");
+    let o = md.display().to_string();
+    let (code, _, err) = lgnc(&["report", "examples/thesis", "-o", &o, "-q"]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&md).expect("report");
+    let figures = md.parent().expect("dir").join("figures");
+    for f in [
+        "fig-5-1-op-doe.svg",
+        "fig-5-5-candidates.svg",
+        "fig-6-1-syn1.svg",
+    ] {
+        let svg = std::fs::read_to_string(figures.join(f)).unwrap_or_default();
+        assert!(svg.contains("<svg"), "{f} missing");
+    }
+    assert_eq!(text.matches("\n- ").count(), 9, "{text}");
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(md.with_extension("json")).expect("json"))
+            .expect("valid json");
+    let study = |name: &str| {
+        json["studies"]
+            .as_array()
+            .expect("studies")
+            .iter()
+            .find(|s| s["name"] == name)
+            .unwrap_or_else(|| panic!("{name} ran"))
+            .clone()
+    };
+    // Under lgnc's physics the OP optimum sits on the thesis's C0 bound
+    // (docs/validation.md); the widened study finds a lower cost.
+    let narrow = &study("op_doe")["best"];
+    let wide = &study("op_wide")["best"];
+    let c0 = narrow["parameters"]["C0"].as_f64().expect("C0");
+    assert!((c0 - 50_000.0).abs() < 1.0, "{narrow}");
+    assert!(
+        wide["cost"].as_f64() < narrow["cost"].as_f64(),
+        "{wide} vs {narrow}"
+    );
+    // From Table 5.1's starts (which bottom in lgnc) the phase one of
+    // docs/optimiser.md reaches a feasible optimum for all layouts but L2.
+    let cost = |s: &Value| s["best"]["cost"].as_f64();
+    let op = cost(&study("op_doe")).expect("OP cost");
+    for l in ["L1", "L3", "L4", "L5", "L6", "L6_2", "L7"] {
+        let best = ["nm", "gps"]
+            .iter()
+            .filter_map(|a| cost(&study(&format!("{l}_{a}"))))
+            .reduce(f64::min);
+        // In lgnc every feasible candidate beats OP's thesis-bounded optimum.
+        assert!(best.is_some_and(|c| c < op), "{l}: {best:?} vs OP {op}");
+    }
+    let syn1 = cost(&study("syn1")).expect("Syn1 feasible");
+    assert!(syn1 < op, "Syn1 {syn1} vs OP {op}");
 }

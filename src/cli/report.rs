@@ -2,8 +2,8 @@
 //! `examples/thesis`: `op_doe.lgn`, `candidates.lgn`, `syn1.lgn`) and writes
 //! `docs/thesis-reproduction.md` — Tables 6.1–6.4 recomputed by lgnc beside
 //! the thesis's values (read from `DIR/thesis-tables.toml`), the claims of
-//! Chapters 5–6 checked on lgnc's own results, Figure 5.1 as SVG — and the
-//! raw results as JSON beside it.
+//! Chapters 5–6 checked on lgnc's own results, Figures 5.1, 5.5 and 6.1 as
+//! SVG — and each study's best point with its metrics as JSON beside it.
 
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -184,7 +184,16 @@ fn execute(args: &ReportArgs) -> Result<u8, u8> {
             format!("cannot write `{}`: {e}", args.output.display()),
         )
     })?;
-    let reports: Vec<&OptReport> = done.values().map(|d| &d.report).collect();
+    // The best points and their metrics; the histories (thousands of
+    // simulations with their metrics, ~20 MB) stay out of the repository's
+    // copy: `lgnc opt FILE --format json` prints them.
+    let reports: Vec<OptReport> = done
+        .values()
+        .map(|d| OptReport {
+            history: Vec::new(),
+            ..d.report.clone()
+        })
+        .collect();
     let json = serde_json::to_string_pretty(&serde_json::json!({ "studies": reports }))
         .unwrap_or_default();
     let json_path = args.output.with_extension("json");

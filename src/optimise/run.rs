@@ -159,7 +159,7 @@ fn gps_options(o: &SearchOptions) -> super::PatternOptions {
 fn best_of(history: &[Record]) -> Option<Best> {
     let mut best: Option<&Record> = None;
     for r in history {
-        if extreme_barrier(&r.outcome).is_finite()
+        if extreme_barrier(&r.outcome) < super::PHASE_ONE
             && best.is_none_or(|b| better(&r.outcome, &b.outcome))
         {
             best = Some(r);
