@@ -12,7 +12,7 @@ use crate::sim::{prepare_def, study_basis, SimError, SimOptions};
 
 /// Modal bases already computed in this run, by aircraft and settings: the
 /// studies of a file usually share one airframe, whose eigen-solution is the
-/// expensive part (about a second for the A220 stick model).
+/// expensive part (80 ms for the A220 stick model, as much as a landing).
 #[derive(Default)]
 pub struct BasisCache(Vec<(BasisKey, (ModalBasis, Vec<String>))>);
 
