@@ -35,14 +35,9 @@ impl Lu {
 pub(crate) struct Chol(Llt<f64>);
 
 impl Chol {
-    /// `None` when the matrix is not positive definite.
-    #[cfg(test)]
-    pub(crate) fn new(a: &[f64], n: usize) -> Option<Chol> {
-        Chol::from_upper(a, n)
-    }
-
-    /// As [`Chol::new`], reading only the upper triangle of the row-major
-    /// matrix (the lower triangle of its column-major view).
+    /// `None` when the matrix is not positive definite. Reads only the
+    /// upper triangle of the row-major matrix (the lower triangle of its
+    /// column-major view).
     pub(crate) fn from_upper(a: &[f64], n: usize) -> Option<Chol> {
         MatRef::from_column_major_slice(a, n, n)
             .llt(Side::Lower)
@@ -85,10 +80,10 @@ mod tests {
     fn cholesky_solves_and_refuses_an_indefinite_matrix() {
         let a = [4.0, 1.0, 1.0, 3.0];
         let mut b = vec![1.0, 2.0];
-        Chol::new(&a, 2).expect("spd").solve(&mut b);
+        Chol::from_upper(&a, 2).expect("spd").solve(&mut b);
         assert!((4.0 * b[0] + b[1] - 1.0).abs() < 1e-14);
         assert!((b[0] + 3.0 * b[1] - 2.0).abs() < 1e-14);
-        assert!(Chol::new(&[1.0, 2.0, 2.0, 1.0], 2).is_none());
+        assert!(Chol::from_upper(&[1.0, 2.0, 2.0, 1.0], 2).is_none());
         // Only the upper triangle counts.
         let mut b = vec![1.0, 2.0];
         Chol::from_upper(&[4.0, 1.0, f64::NAN, 3.0], 2)

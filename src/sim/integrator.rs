@@ -167,7 +167,7 @@ pub fn integrate_while<S: OdeSystem>(
     let mut w = vec![0.0; n * n];
     let (mut k1, mut k2, mut k3) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let (mut f1, mut f2) = (vec![0.0; n], vec![0.0; n]);
-    let (mut ytmp, mut ynew, mut yd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let (mut ytmp, mut ynew) = (vec![0.0; n], vec![0.0; n]);
     let mut g_old = Vec::new();
     let mut g_new = Vec::new();
     sys.events(&y, &mut g_old);
@@ -200,7 +200,7 @@ pub fn integrate_while<S: OdeSystem>(
             jac.iter_mut().for_each(|v| *v = 0.0);
             let evals = match sys.jacobian(&y, &f0, &mut jac) {
                 Some(own) => own,
-                None => jacobian(sys, &y, &f0, nc, &mut jac, &mut ytmp, &mut yd).map(|()| nc),
+                None => fd_columns(sys, &y, &f0, 0..nc, &mut jac),
             }
             .map_err(|e| fail(t, format!("Jacobian: {}", e.0)))?;
             info.rhs_evals += evals;
@@ -374,29 +374,30 @@ fn first_event<S: OdeSystem>(
     best
 }
 
-/// Forward-difference Jacobian of the first `nc` columns (the rest are zero).
-fn jacobian<S: OdeSystem>(
+/// Forward-difference columns `cols` of the Jacobian (the others are left
+/// as they are); returns the f evaluations taken.
+pub(crate) fn fd_columns<S: OdeSystem>(
     sys: &mut S,
     y: &[f64],
     f0: &[f64],
-    nc: usize,
+    cols: impl Iterator<Item = usize>,
     jac: &mut [f64],
-    yp: &mut [f64],
-    fp: &mut [f64],
-) -> Result<(), RhsError> {
+) -> Result<usize, RhsError> {
     let n = y.len();
-    yp.copy_from_slice(y);
-    jac.iter_mut().for_each(|v| *v = 0.0);
-    for j in 0..nc {
+    let mut yp = y.to_vec();
+    let mut fp = vec![0.0; n];
+    let mut evals = 0;
+    for j in cols {
         let dj = 1.5e-8 * y[j].abs().max(sys.scale(j)).max(1e-6);
         yp[j] = y[j] + dj;
-        sys.rhs(yp, fp)?;
+        sys.rhs(&yp, &mut fp)?;
         yp[j] = y[j];
+        evals += 1;
         for i in 0..n {
             jac[i * n + j] = (fp[i] - f0[i]) / dj;
         }
     }
-    Ok(())
+    Ok(evals)
 }
 
 #[cfg(test)]

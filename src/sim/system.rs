@@ -16,7 +16,7 @@ use crate::gear::Gear;
 use crate::tyre::{self, Contact, TyreOptions};
 
 use super::dense::Chol;
-use super::integrator::{OdeSystem, RhsError};
+use super::integrator::{fd_columns, OdeSystem, RhsError};
 
 /// Standard gravity used by the thesis (m/s²).
 pub const G: f64 = 9.81;
@@ -639,20 +639,9 @@ impl Aircraft {
     ) -> Result<usize, RhsError> {
         let (n, nq, nm, nc) = (self.n, self.nq, self.modes.len(), self.quad_at);
         let modal = |j: usize| (6..6 + nm).contains(&j) || (nq + 6..nq + 6 + nm).contains(&j);
-        let mut yp = y.to_vec();
-        let mut fp = vec![0.0; n];
-        let mut evals = 0;
-        for j in (0..nc).filter(|&j| !modal(j)) {
-            let dj = 1.5e-8 * y[j].abs().max(OdeSystem::scale(self, j)).max(1e-6);
-            yp[j] = y[j] + dj;
-            self.eval(&yp, &mut fp, None)?;
-            yp[j] = y[j];
-            evals += 1;
-            for i in 0..n {
-                jac[i * n + j] = (fp[i] - f0[i]) / dj;
-            }
-        }
-        self.eval(y, &mut fp, None)?;
+        let mut evals = fd_columns(self, y, f0, (0..nc).filter(|&j| !modal(j)), jac)?;
+        // The mass matrix factor at y itself (the last difference left another).
+        self.eval(y, &mut vec![0.0; n], None)?;
         evals += 1;
         let chol = self
             .scratch
