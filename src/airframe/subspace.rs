@@ -19,8 +19,9 @@ use faer::linalg::solvers::Solve;
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
+use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, Par, Side};
+use faer::{Accum, Mat, Par, Side};
 
 use super::eigen::Eigen;
 
@@ -30,35 +31,27 @@ pub const TOL: f64 = 1e-12;
 /// Iterations before giving up (each costs ~5 ms at p = 130, n = 1 422).
 const MAX_ITER: usize = 200;
 
-/// A sparse symmetric matrix as rows of (column, value), for products.
-struct Csr {
-    rows: Vec<Vec<(usize, f64)>>,
+/// The nonzeros of a dense row-major n × n matrix as a sparse one.
+fn sparse(a: &[f64], n: usize) -> Result<SparseColMat<usize, f64>, String> {
+    let triplets: Vec<Triplet<usize, usize, f64>> = (0..n)
+        .flat_map(|i| (0..n).map(move |j| (i, j)))
+        .filter(|&(i, j)| a[i * n + j] != 0.0)
+        .map(|(i, j)| Triplet::new(i, j, a[i * n + j]))
+        .collect();
+    SparseColMat::try_new_from_triplets(n, n, &triplets)
+        .map_err(|e| format!("sparse assembly: {e:?}"))
 }
 
-impl Csr {
-    fn from_dense(a: &[f64], n: usize) -> Csr {
-        Csr {
-            rows: (0..n)
-                .map(|i| {
-                    (0..n)
-                        .filter_map(|j| {
-                            let v = a[i * n + j];
-                            (v != 0.0).then_some((j, v))
-                        })
-                        .collect()
-                })
-                .collect(),
-        }
-    }
-
-    /// `out = self · x` for every column of x.
-    fn mul(&self, x: &Mat<f64>, out: &mut Mat<f64>) {
-        for c in 0..x.ncols() {
-            for (i, row) in self.rows.iter().enumerate() {
-                out[(i, c)] = row.iter().map(|&(j, v)| v * x[(j, c)]).sum();
-            }
-        }
-    }
+/// `out = m · x`.
+fn mul(m: &SparseColMat<usize, f64>, x: &Mat<f64>, out: &mut Mat<f64>) {
+    sparse_dense_matmul(
+        out.as_mut(),
+        Accum::Replace,
+        m.as_ref(),
+        x.as_ref(),
+        1.0,
+        Par::Seq,
+    );
 }
 
 /// Deterministic uniform numbers in (−½, ½) (SplitMix64).
@@ -96,7 +89,7 @@ pub fn solve_lowest(
     let llt = a
         .sp_cholesky(Side::Lower)
         .map_err(|_| "K + σM is not positive definite: a DOF has neither stiffness nor mass, or a mass is negative".to_string())?;
-    let mass = Csr::from_dense(m, n);
+    let mass = sparse(m, n)?;
 
     let mut seed = 0x1a2b_3c4d_u64;
     let mut p = 48.min(n);
@@ -105,11 +98,11 @@ pub fn solve_lowest(
     for _ in 0..MAX_ITER {
         // Y = A⁻¹ M X; Rayleigh–Ritz with Aᵣ = Yᵀ(M X) (as A Y = M X), Mᵣ = Yᵀ M Y.
         let mut mx = Mat::<f64>::zeros(n, p);
-        mass.mul(&x, &mut mx);
+        mul(&mass, &x, &mut mx);
         let mut y = mx.clone();
         llt.solve_in_place(y.as_mut());
         let mut my = Mat::<f64>::zeros(n, p);
-        mass.mul(&y, &mut my);
+        mul(&mass, &y, &mut my);
         let ar = y.transpose() * &mx;
         let mr = y.transpose() * &my;
         let (lam, z) = ritz(&ar, &mr)?;
