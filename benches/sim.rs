@@ -3,14 +3,15 @@
 //! without sampling the output at 1000 Hz; and on the A220 stick model
 //! (fully flexible, the 57 modes ≤ 100 Hz) as an optimiser sees it — the
 //! modal basis computed once, then per landing the static equilibrium, the
-//! integration and the metrics — and the modal analysis alone.
+//! integration and the metrics — the modal analysis alone, and one
+//! evaluation of the right-hand side.
 //! Run with `cargo bench --bench sim`.
 
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lgnc::model::ItemDef;
-use lgnc::sim::integrator::integrate;
+use lgnc::sim::integrator::{integrate, OdeSystem};
 use lgnc::sim::{prepare, prepare_def, run, study_basis, SimOptions};
 
 fn benches(c: &mut Criterion) {
@@ -47,6 +48,15 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             let p = prepare_def(&comp.model, sd, &o, Some(&basis)).expect("prepares");
             run(&p).expect("runs")
+        })
+    });
+    let p = prepare_def(&comp.model, sd, &o, Some(&basis)).expect("prepares");
+    g.bench_function("sim_a220_case4_rhs", |b| {
+        let mut sys = p.aircraft.clone();
+        let mut dy = vec![0.0; p.y0.len()];
+        b.iter(|| {
+            sys.rhs(std::hint::black_box(&p.y0), &mut dy)
+                .expect("evaluates")
         })
     });
     g.finish();

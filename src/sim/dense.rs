@@ -1,9 +1,10 @@
-//! Dense factorisations of the small systems the simulator solves at every
-//! step (the mass matrix, the Rosenbrock iteration matrix), through faer's
-//! blocked kernels: several times faster than a textbook loop at n ≈ 70–160.
+//! The dense factorisation the simulator needs at every step (the
+//! Rosenbrock iteration matrix), through faer's blocked kernels: several
+//! times faster than a textbook loop at n ≈ 150. The mass matrix has its
+//! own structured solve ([`super::mass`]).
 
-use faer::linalg::solvers::{Llt, PartialPivLu, Solve};
-use faer::{MatMut, MatRef, Side};
+use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::{MatMut, MatRef};
 
 /// LU with partial pivoting of a row-major n × n matrix.
 pub(crate) struct Lu(PartialPivLu<f64>);
@@ -20,29 +21,6 @@ impl Lu {
             d != 0.0 && d.is_finite()
         });
         ok.then_some(Lu(lu))
-    }
-
-    /// Overwrites `x` with A⁻¹ x.
-    pub(crate) fn solve(&self, x: &mut [f64]) {
-        let n = x.len();
-        self.0
-            .solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
-    }
-}
-
-/// Cholesky factor of a symmetric positive-definite row-major matrix.
-#[derive(Debug, Clone)]
-pub(crate) struct Chol(Llt<f64>);
-
-impl Chol {
-    /// `None` when the matrix is not positive definite. Reads only the
-    /// upper triangle of the row-major matrix (the lower triangle of its
-    /// column-major view).
-    pub(crate) fn from_upper(a: &[f64], n: usize) -> Option<Chol> {
-        MatRef::from_column_major_slice(a, n, n)
-            .llt(Side::Lower)
-            .ok()
-            .map(Chol)
     }
 
     /// Overwrites `x` with A⁻¹ x.
@@ -74,21 +52,5 @@ mod tests {
     #[test]
     fn lu_refuses_a_singular_matrix() {
         assert!(Lu::new(&[1.0, 2.0, 2.0, 4.0], 2).is_none());
-    }
-
-    #[test]
-    fn cholesky_solves_and_refuses_an_indefinite_matrix() {
-        let a = [4.0, 1.0, 1.0, 3.0];
-        let mut b = vec![1.0, 2.0];
-        Chol::from_upper(&a, 2).expect("spd").solve(&mut b);
-        assert!((4.0 * b[0] + b[1] - 1.0).abs() < 1e-14);
-        assert!((b[0] + 3.0 * b[1] - 2.0).abs() < 1e-14);
-        assert!(Chol::from_upper(&[1.0, 2.0, 2.0, 1.0], 2).is_none());
-        // Only the upper triangle counts.
-        let mut b = vec![1.0, 2.0];
-        Chol::from_upper(&[4.0, 1.0, f64::NAN, 3.0], 2)
-            .expect("spd")
-            .solve(&mut b);
-        assert!((4.0 * b[0] + b[1] - 1.0).abs() < 1e-14);
     }
 }

@@ -11,7 +11,7 @@
 //! the A220 stick model it halves the f evaluations of 20, and 8 costs
 //! twice as many again; docs/simulator.md).
 
-use super::dense::Lu;
+use super::iteration::IterationMatrix;
 
 /// Why the right-hand side cannot be evaluated at a state.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +28,12 @@ pub trait OdeSystem {
     }
     /// f(y); an error rejects the step (e.g. a strut beyond its stroke).
     fn rhs(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError>;
+    /// f(y) as the Jacobian's difference columns see it: a system may
+    /// return a cheaper approximation (e.g. a frozen mass matrix), since a
+    /// W-method keeps its order with any Jacobian. f itself by default.
+    fn rhs_for_jacobian(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        self.rhs(y, dy)
+    }
     /// Event functions; a sign change of any is located and stepped onto.
     fn events(&self, _y: &[f64], _g: &mut Vec<f64>) {}
     /// A Jacobian cheaper than finite differences of every column, if the
@@ -41,6 +47,11 @@ pub trait OdeSystem {
         _jac: &mut [f64],
     ) -> Option<Result<usize, RhsError>> {
         None
+    }
+    /// Pure-integrator rows: each (i, j) declares f_i(y) = y_j exactly
+    /// (e.g. q̇ = u), which lets the iteration matrix eliminate state i.
+    fn integrators(&self) -> Vec<(usize, usize)> {
+        Vec::new()
     }
     /// Weight of each state in the absolute tolerance (1 by default).
     fn scale(&self, _i: usize) -> f64 {
@@ -164,7 +175,7 @@ pub fn integrate_while<S: OdeSystem>(
     let scale: Vec<f64> = (0..n).map(|i| sys.scale(i)).collect();
     let mut jac = vec![0.0; n * n];
     let mut jac_age = usize::MAX;
-    let mut w = vec![0.0; n * n];
+    let integrators = sys.integrators();
     let (mut k1, mut k2, mut k3) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let (mut f1, mut f2) = (vec![0.0; n], vec![0.0; n]);
     let (mut ytmp, mut ynew) = (vec![0.0; n], vec![0.0; n]);
@@ -208,13 +219,7 @@ pub fn integrate_while<S: OdeSystem>(
             jac_age = 0;
         }
         // W = I − h d J.
-        for i in 0..n {
-            for j in 0..n {
-                w[i * n + j] = -h * D * jac[i * n + j];
-            }
-            w[i * n + i] += 1.0;
-        }
-        let Some(lu) = Lu::new(&w, n) else {
+        let Some(lu) = IterationMatrix::new(&jac, n, h * D, &integrators) else {
             h *= 0.25;
             last_reject_cause = "singular iteration matrix".into();
             info.rejected += 1;
@@ -390,7 +395,7 @@ pub(crate) fn fd_columns<S: OdeSystem>(
     for j in cols {
         let dj = 1.5e-8 * y[j].abs().max(sys.scale(j)).max(1e-6);
         yp[j] = y[j] + dj;
-        sys.rhs(&yp, &mut fp)?;
+        sys.rhs_for_jacobian(&yp, &mut fp)?;
         yp[j] = y[j];
         evals += 1;
         for i in 0..n {

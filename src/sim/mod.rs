@@ -11,6 +11,8 @@
 pub mod basis;
 mod dense;
 pub mod integrator;
+mod iteration;
+mod mass;
 pub mod output;
 pub mod result;
 pub mod setup;

@@ -15,8 +15,8 @@
 use crate::gear::Gear;
 use crate::tyre::{self, Contact, TyreOptions};
 
-use super::dense::Chol;
 use super::integrator::{fd_columns, OdeSystem, RhsError};
+use super::mass::MassFactor;
 
 /// Standard gravity used by the thesis (m/s²).
 pub const G: f64 = 9.81;
@@ -70,11 +70,10 @@ pub struct Aircraft {
 
 #[derive(Debug, Clone, Default)]
 struct Scratch {
-    /// The mass matrix factor of the last evaluation.
-    chol: Option<Chol>,
-    m: Vec<f64>,
+    /// The mass matrix of the last full evaluation, factored if `factored`.
+    mass: Option<MassFactor>,
+    factored: bool,
     f: Vec<f64>,
-    jac: Vec<[f64; 3]>,
 }
 
 /// What the right-hand side saw at one state (for output).
@@ -200,6 +199,12 @@ impl Aircraft {
                 at_gears.chain(at_stations).fold(0.0, f64::max)
             })
             .collect();
+        let shapes: Vec<&[([f64; 3], [f64; 3])]> =
+            gears.iter().map(|g| g.shape.as_slice()).collect();
+        let scratch = Scratch {
+            mass: MassFactor::new(mass_kg, &inertia, &shapes),
+            ..Scratch::default()
+        };
         Aircraft {
             mass_kg,
             inertia,
@@ -215,7 +220,7 @@ impl Aircraft {
             quad_at,
             n,
             mode_reach,
-            scratch: Scratch::default(),
+            scratch,
         }
     }
 
@@ -374,26 +379,58 @@ impl Aircraft {
         &mut self,
         y: &[f64],
         dy: &mut [f64],
-        mut probe: Option<&mut Probe>,
+        probe: Option<&mut Probe>,
     ) -> Result<(), RhsError> {
+        self.eval_with(y, dy, probe, false)
+    }
+
+    /// The right-hand side; with `frozen`, the accelerations come from the
+    /// mass-matrix factor of the last full evaluation instead of one
+    /// assembled at `y`: the cheap evaluation the Jacobian's difference
+    /// columns use (the mass matrix changes slowly with the state, and a
+    /// W-method keeps its order with any Jacobian).
+    fn eval_with(
+        &mut self,
+        y: &[f64],
+        dy: &mut [f64],
+        probe: Option<&mut Probe>,
+        frozen: bool,
+    ) -> Result<(), RhsError> {
+        // The scratch (with the mass matrix's fixed part) survives errors.
+        let mut sc = std::mem::take(&mut self.scratch);
+        let result = self.eval_in(&mut sc, y, dy, probe, frozen);
+        self.scratch = sc;
+        result
+    }
+
+    fn eval_in(
+        &self,
+        sc: &mut Scratch,
+        y: &[f64],
+        dy: &mut [f64],
+        mut probe: Option<&mut Probe>,
+        frozen: bool,
+    ) -> Result<(), RhsError> {
+        let assemble = !frozen || !sc.factored;
         let nq = self.nq;
-        let nm = self.modes.len();
         let e = [y[3], y[4], y[5]];
         let r = rotation(e);
         let v = [y[nq], y[nq + 1], y[nq + 2]];
         let w = [y[nq + 3], y[nq + 4], y[nq + 5]];
-        let mut sc = std::mem::take(&mut self.scratch);
-        sc.m.clear();
-        sc.m.resize(nq * nq, 0.0);
         sc.f.clear();
         sc.f.resize(nq, 0.0);
-        let (mm, f) = (&mut sc.m, &mut sc.f);
-        for i in 0..3 {
-            mm[i * nq + i] = self.mass_kg;
-            for j in 0..3 {
-                mm[(3 + i) * nq + 3 + j] = self.inertia[i][j];
+        if assemble {
+            sc.factored = false;
+            match &mut sc.mass {
+                Some(mass) => mass.begin(),
+                None => {
+                    return Err(RhsError(
+                        "the airframe's mass or inertia is not positive definite".into(),
+                    ));
+                }
             }
         }
+        let f = &mut sc.f;
         // Airframe: lift at a body-fixed point, gravity at the CG, gyroscopic term.
         f[2] = self.lift_n - self.mass_kg * G;
         let iw = mul(&self.inertia, w);
@@ -406,7 +443,6 @@ impl Aircraft {
         let mut d_struct = 0.0;
         for (k, (wn, z)) in self.modes.iter().enumerate() {
             let i = 6 + k;
-            mm[i * nq + i] = 1.0;
             let (q, qd) = (y[i], y[nq + i]);
             f[i] = -2.0 * z * wn * qd - wn * wn * q;
             d_struct += 2.0 * z * wn * qd * qd;
@@ -447,12 +483,17 @@ impl Aircraft {
             strut_nonacc[gi] = sf.force_n;
             f[si] -= sf.force_n;
             f[si + 1] -= g.attachment_stiffness * beta;
-            mm[si * nq + si] += g.strut.binf;
+            if assemble {
+                if let Some(mass) = &mut sc.mass {
+                    mass.add_inerter(2 * gi, g.strut.binf);
+                }
+            }
             if let Some(p) = probe.as_deref_mut() {
                 p.stop_n.push(sf.stop_n);
             }
             // Point masses: Kane's partial velocities.
             let mut forces = Vec::with_capacity(g.points.len());
+            let (mut gear_force, mut gear_moment) = ([0.0; 3], [0.0; 3]);
             for (pi, pt) in g.points.iter().enumerate() {
                 let BodyPoint {
                     rho,
@@ -491,53 +532,49 @@ impl Aircraft {
                     }
                 }
                 forces.push(force);
-                // Kane: f += J_Pᵀ (F − m a_bias), M += m J_Pᵀ J_P. In body
-                // axes (R drops out of both); the columns are the rigid and
-                // modal speeds (contiguous, 0..6 + nm), then ṡ and β̇.
-                let c = 6 + nm;
-                sc.jac.clear();
-                sc.jac.extend((0..3).map(|k| r[k]));
-                sc.jac.extend((0..3).map(|k| {
-                    let mut ek = [0.0; 3];
-                    ek[k] = 1.0;
-                    cross(ek, rho)
-                }));
-                sc.jac
-                    .extend(slot.shape.iter().map(|(t, rt)| add(*t, cross(*rt, d))));
-                sc.jac.push(ds);
-                sc.jac.push(db);
-                let col = |a: usize| if a < c { a } else { si + a - c };
+                // Kane: f += J_Pᵀ (F − m a_bias), M += m J_Pᵀ J_P, in body
+                // axes (R drops out of both). The columns: the rigid speeds,
+                // the modes (tₖ + rₖ × d, summed per gear below), ṡ and β̇.
+                let rigid: [[f64; 3]; 6] = [
+                    r[0],
+                    r[1],
+                    r[2],
+                    cross([1.0, 0.0, 0.0], rho),
+                    cross([0.0, 1.0, 0.0], rho),
+                    cross([0.0, 0.0, 1.0], rho),
+                ];
                 let rhs = mul_t(&r, add(force, scale(pk.bias, -pt.mass_kg)));
-                let mp = pt.mass_kg;
-                for (a, ja) in sc.jac.iter().enumerate() {
-                    let row = col(a);
-                    f[row] += dot(*ja, rhs);
-                    // The upper triangle only: the Cholesky reads no more.
-                    let w = scale(*ja, mp);
-                    let (block, gear) = sc.jac.split_at(c);
-                    if a < c {
-                        let dst = &mut mm[row * nq + a..row * nq + c];
-                        for (m_ab, jb) in dst.iter_mut().zip(&block[a..]) {
-                            *m_ab += w[0] * jb[0] + w[1] * jb[1] + w[2] * jb[2];
-                        }
-                    }
-                    for (b, jb) in gear.iter().enumerate() {
-                        if si + b >= row {
-                            mm[row * nq + si + b] += dot(w, *jb);
-                        }
+                for (a, ja) in rigid.iter().enumerate() {
+                    f[a] += dot(*ja, rhs);
+                }
+                f[si] += dot(ds, rhs);
+                f[si + 1] += dot(db, rhs);
+                gear_force = add(gear_force, rhs);
+                gear_moment = add(gear_moment, cross(d, rhs));
+                if assemble {
+                    if let Some(mass) = &mut sc.mass {
+                        mass.add_point(pt.mass_kg, gi, d, &rigid, [(2 * gi, ds), (2 * gi + 1, db)]);
                     }
                 }
             }
+            // (tₖ + rₖ × d)·F = tₖ·F + rₖ·(d × F), summed over the gear's points.
+            for (k, (t, rt)) in slot.shape.iter().enumerate() {
+                f[6 + k] += dot(*t, gear_force) + dot(*rt, gear_moment);
+            }
             ext_forces.push(forces);
         }
-        let Some(chol) = Chol::from_upper(mm, nq) else {
-            self.scratch = sc;
-            return Err(RhsError("the mass matrix is not positive definite".into()));
+        let Some(mass) = &mut sc.mass else {
+            return Err(RhsError("no mass matrix".into()));
         };
-        chol.solve(f);
-        sc.chol = Some(chol);
+        if assemble {
+            if !mass.factor() {
+                return Err(RhsError("the mass matrix is not positive definite".into()));
+            }
+            sc.factored = true;
+        }
+        mass.solve(&mut sc.f);
+        let f = &sc.f;
         let ud = f.clone();
-        self.scratch = sc;
         if !ud.iter().all(|x| x.is_finite()) {
             return Err(RhsError("non-finite accelerations".into()));
         }
@@ -623,43 +660,46 @@ impl Aircraft {
 }
 
 impl Aircraft {
-    /// The Jacobian with the modal columns from the linear airframe: for
-    /// mode k, ∂u̇/∂η_k = −ω_k² M⁻¹ e_k and ∂u̇/∂η̇_k = −2ζ_kω_k M⁻¹ e_k, with
-    /// M the full mass matrix at y (gear masses included). What this leaves
-    /// out is how the modes move the wheels against the ground (tyre forces
-    /// through the attachment), which is soft next to the modes' own
+    /// The Jacobian at y, where `f0 = f(y)`.
+    ///
+    /// The mass matrix is factored once, at y; the difference columns then
+    /// reuse that factor ([`Aircraft::eval_with`] frozen), so each costs the
+    /// forces only. What this leaves out is ∂M/∂y · u̇, small next to the
+    /// force derivatives.
+    ///
+    /// The modal columns come from the linear airframe: for mode k,
+    /// ∂u̇/∂η_k = −ω_k² M⁻¹ e_k and ∂u̇/∂η̇_k = −2ζ_kω_k M⁻¹ e_k. What this
+    /// leaves out is how the modes move the wheels against the ground (tyre
+    /// forces through the attachment), which is soft next to the modes' own
     /// stiffness. Every other column is a forward difference, so the
-    /// Jacobian costs ~40 f evaluations instead of ~150 on the A220 stick
-    /// model (57 modes), at a few more steps (docs/simulator.md).
-    fn modal_jacobian(
+    /// Jacobian costs ~40 force evaluations instead of ~150 full ones on the
+    /// A220 stick model (57 modes), at a few more steps (docs/simulator.md).
+    fn frozen_jacobian(
         &mut self,
         y: &[f64],
         f0: &[f64],
         jac: &mut [f64],
     ) -> Result<usize, RhsError> {
         let (n, nq, nm, nc) = (self.n, self.nq, self.modes.len(), self.quad_at);
-        let modal = |j: usize| (6..6 + nm).contains(&j) || (nq + 6..nq + 6 + nm).contains(&j);
-        let mut evals = fd_columns(self, y, f0, (0..nc).filter(|&j| !modal(j)), jac)?;
-        // The mass matrix factor at y itself (the last difference left another).
+        // The mass matrix factor at y itself (the last evaluation may have
+        // been elsewhere, e.g. an output sample).
         self.eval(y, &mut vec![0.0; n], None)?;
-        evals += 1;
-        let chol = self
-            .scratch
-            .chol
-            .take()
-            .ok_or_else(|| RhsError("no mass matrix factor".into()))?;
+        let modal = |j: usize| (6..6 + nm).contains(&j) || (nq + 6..nq + 6 + nm).contains(&j);
+        let evals = 1 + fd_columns(self, y, f0, (0..nc).filter(|&j| !modal(j)), jac)?;
+        let (true, Some(mass)) = (self.scratch.factored, &self.scratch.mass) else {
+            return Err(RhsError("no mass matrix factor".into()));
+        };
         let mut v = vec![0.0; nq];
         for (k, &(w, z)) in self.modes.iter().enumerate() {
             v.iter_mut().for_each(|x| *x = 0.0);
             v[6 + k] = 1.0;
-            chol.solve(&mut v);
+            mass.solve(&mut v);
             for (i, vi) in v.iter().enumerate() {
                 jac[(nq + i) * n + 6 + k] = -w * w * vi;
                 jac[(nq + i) * n + nq + 6 + k] = -2.0 * z * w * vi;
             }
             jac[(6 + k) * n + nq + 6 + k] = 1.0;
         }
-        self.scratch.chol = Some(chol);
         Ok(evals)
     }
 }
@@ -671,7 +711,7 @@ impl OdeSystem for Aircraft {
         f0: &[f64],
         jac: &mut [f64],
     ) -> Option<Result<usize, RhsError>> {
-        (!self.modes.is_empty()).then(|| self.modal_jacobian(y, f0, jac))
+        Some(self.frozen_jacobian(y, f0, jac))
     }
     fn dim(&self) -> usize {
         self.n
@@ -681,6 +721,15 @@ impl OdeSystem for Aircraft {
     }
     fn rhs(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
         self.eval(y, dy, None)
+    }
+    fn rhs_for_jacobian(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        self.eval_with(y, dy, None, true)
+    }
+    fn integrators(&self) -> Vec<(usize, usize)> {
+        // Position (ẋ = V) and the modal and gear coordinates (q̇ = u); the
+        // Euler angles' rates depend on the angles.
+        let nq = self.nq;
+        (0..3).chain(6..nq).map(|i| (i, nq + i)).collect()
     }
     fn events(&self, y: &[f64], g: &mut Vec<f64>) {
         g.clear();

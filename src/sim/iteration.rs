@@ -1,0 +1,149 @@
+//! The Rosenbrock iteration matrix W = I − hγJ, factored on the states that
+//! are not pure integrators.
+//!
+//! A mechanical system's coordinates mostly obey q̇ᵢ = uⱼ: their rows of J
+//! are a single 1. Such a row of W reads xᵢ − hγ xⱼ = bᵢ, so xᵢ can be
+//! substituted into every other row, and only the remaining states need an
+//! LU. On the A220 stick model that is 84 of 150 states, a sixth of the
+//! factorisation's work.
+
+use super::dense::Lu;
+
+/// W = I − hγJ, ready to solve W x = b.
+pub(crate) struct IterationMatrix {
+    /// The states kept in the LU, in order.
+    kept: Vec<usize>,
+    /// The eliminated states: (state i, position in `kept` of its j).
+    elim: Vec<(usize, usize)>,
+    /// W[kept, eliminated] (kept × elim, row-major).
+    w_ke: Vec<f64>,
+    /// hγ.
+    hg: f64,
+    lu: Lu,
+}
+
+impl IterationMatrix {
+    /// Factors W = I − hγJ for the row-major n × n Jacobian `jac`, where
+    /// every (i, j) in `integrators` declares f_i = y_j (so J's row i is
+    /// the unit row j, and j is not itself declared). `None` when the
+    /// reduced matrix is singular.
+    pub(crate) fn new(
+        jac: &[f64],
+        n: usize,
+        hg: f64,
+        integrators: &[(usize, usize)],
+    ) -> Option<IterationMatrix> {
+        let mut declared = vec![false; n];
+        for &(i, _) in integrators {
+            declared[i] = true;
+        }
+        let mut eliminated = vec![None; n];
+        for &(i, j) in integrators {
+            if !declared[j] {
+                eliminated[i] = Some(j);
+            }
+        }
+        let kept: Vec<usize> = (0..n).filter(|&i| eliminated[i].is_none()).collect();
+        let mut pos = vec![usize::MAX; n];
+        for (p, &i) in kept.iter().enumerate() {
+            pos[i] = p;
+        }
+        let elim: Vec<(usize, usize)> = (0..n)
+            .filter_map(|i| eliminated[i].map(|j| (i, pos[j])))
+            .collect();
+        let (nk, ne) = (kept.len(), elim.len());
+        let mut w_ke = vec![0.0; nk * ne];
+        let mut r = vec![0.0; nk * nk];
+        for (a, &i) in kept.iter().enumerate() {
+            let row = &jac[i * n..(i + 1) * n];
+            for (b, &j) in kept.iter().enumerate() {
+                r[a * nk + b] = -hg * row[j];
+            }
+            r[a * nk + a] += 1.0;
+            // Substituting x_e = b_e + hγ x_j adds hγ W[i, e] to column j.
+            for (c, &(e, jp)) in elim.iter().enumerate() {
+                let w = -hg * row[e];
+                w_ke[a * ne + c] = w;
+                r[a * nk + jp] += hg * w;
+            }
+        }
+        let lu = Lu::new(&r, nk)?;
+        Some(IterationMatrix {
+            kept,
+            elim,
+            w_ke,
+            hg,
+            lu,
+        })
+    }
+
+    /// Overwrites `x` with W⁻¹ x.
+    pub(crate) fn solve(&self, x: &mut [f64]) {
+        let ne = self.elim.len();
+        let mut xk: Vec<f64> = self
+            .kept
+            .iter()
+            .enumerate()
+            .map(|(a, &i)| {
+                let w = &self.w_ke[a * ne..(a + 1) * ne];
+                x[i] - w
+                    .iter()
+                    .zip(&self.elim)
+                    .map(|(w, &(e, _))| w * x[e])
+                    .sum::<f64>()
+            })
+            .collect();
+        self.lu.solve(&mut xk);
+        for &(e, jp) in &self.elim {
+            x[e] += self.hg * xk[jp];
+        }
+        for (&i, v) in self.kept.iter().zip(&xk) {
+            x[i] = *v;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reduced_solve_equals_the_full_lu() {
+        // y = (q0, q1, u0, u1, z): q̇ = u, the rest coupled.
+        let n = 5;
+        let mut st = 3u64;
+        let mut rnd = || {
+            st = st.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            ((st >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let mut jac = vec![0.0; n * n];
+        jac[2] = 1.0;
+        jac[n + 3] = 1.0;
+        for i in 2..n {
+            for j in 0..n {
+                jac[i * n + j] = 40.0 * rnd();
+            }
+        }
+        let hg = 0.01;
+        let mut w = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                w[i * n + j] = -hg * jac[i * n + j];
+            }
+            w[i * n + i] += 1.0;
+        }
+        let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
+        let mut full = b.clone();
+        Lu::new(&w, n).expect("regular").solve(&mut full);
+        let mut reduced = b.clone();
+        IterationMatrix::new(&jac, n, hg, &[(0, 2), (1, 3)])
+            .expect("regular")
+            .solve(&mut reduced);
+        for (a, r) in full.iter().zip(&reduced) {
+            assert!(
+                (a - r).abs() < 1e-12 * (1.0 + a.abs()),
+                "{full:?} {reduced:?}"
+            );
+        }
+    }
+}

@@ -1,0 +1,647 @@
+//! The mass matrix of the airframe with its gears, solved through its
+//! structure instead of as a dense matrix.
+//!
+//! With the airframe's coordinates a (rigid body, then modes) and the gears'
+//! g (stroke and angle per gear), Kane's method gives
+//!
+//! ```text
+//! M = [D + UᵀU   UᵀG  ]      D = diag(m·I₃, I_body, I_modes)
+//!     [GᵀU       B+GᵀG]      B = diag(b∞ on each stroke, 0 on each angle)
+//! ```
+//!
+//! where each gear point adds three rows √m·J_P = [U | G]. On the A220 that
+//! is 36 rows against 69 coordinates. With λ = U x_a + G x_g (the points'
+//! mass-weighted accelerations), M x = f becomes
+//!
+//! ```text
+//! (I + H) λ = U D⁻¹ f_a + G x_g,   H = U D⁻¹ Uᵀ
+//! (B + Gᵀ (I + H)⁻¹ G) x_g = f_g − Gᵀ (I + H)⁻¹ U D⁻¹ f_a
+//! x_a = D⁻¹ (f_a − Uᵀ λ)
+//! ```
+//!
+//! Two small positive-definite factorisations (I + H = L Lᵀ, rows × rows,
+//! and S = B + YᵀY with Y = L⁻¹G, gear coordinates squared) replace the
+//! Cholesky of the full matrix. In the
+//! scaled rows Ũ = U Φ⁻ᵀ, where D = Φ Φᵀ, H is a Gram matrix of rows.
+
+/// The modal part of a point's partial velocities: at gear g, mode k moves
+/// a point at gear-frame offset d by tₖ + rₖ × d, so its rows are
+/// √m (T_g − [d×] R_g) with T_g, R_g the attachment's mode shapes (3 × modes).
+/// Their products between gears are fixed, which makes H cost the same
+/// whatever the number of modes.
+#[derive(Debug, Clone, Default)]
+struct ShapeProducts {
+    /// Per gear pair (g, h): T_g T_hᵀ, T_g R_hᵀ, R_g T_hᵀ, R_g R_hᵀ.
+    pair: Vec<[M3; 4]>,
+    /// Per gear: the shapes, for the products with vectors.
+    t: Vec<Vec<[f64; 3]>>,
+    r: Vec<Vec<[f64; 3]>>,
+}
+
+type M3 = [[f64; 3]; 3];
+
+/// One gear point of the current assembly.
+#[derive(Debug, Clone, Copy)]
+struct Point {
+    gear: usize,
+    sqrt_m: f64,
+    /// Gear-frame offset d (before the modal rotation).
+    d: [f64; 3],
+    /// Rows of Ũ over the rigid speeds (3 × 6).
+    rigid: [[f64; 6]; 3],
+    /// Its two gear coordinates and their mass-weighted columns.
+    gear_cols: [(usize, [f64; 3]); 2],
+}
+
+/// The mass matrix in its structured form (see the module docs).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct MassFactor {
+    shapes: ShapeProducts,
+    nm: usize,
+    ng: usize,
+    /// Φ: √m of the translation, the Cholesky factor L of the inertia.
+    sqrt_m: f64,
+    l: M3,
+    points: Vec<Point>,
+    /// B: the inerters on the gear coordinates.
+    b: Vec<f64>,
+    /// G (rows × ng), row-major.
+    g: Vec<f64>,
+    /// Factor of I + H (rows × rows, lower, row-major).
+    h: Vec<f64>,
+    /// Y = L⁻¹ G (rows × ng), with L the factor of I + H.
+    hg: Vec<f64>,
+    /// Factor of B + Gᵀ (I + H)⁻¹ G (ng × ng).
+    s: Vec<f64>,
+    /// With fewer coordinates than point rows (few modes): the factor of
+    /// the whole matrix in scaled coordinates, Φ⁻¹ M Φ⁻ᵀ, instead.
+    dense: Option<Vec<f64>>,
+}
+
+impl MassFactor {
+    /// The fixed part: an airframe of mass `mass_kg` and body inertia
+    /// `inertia` with unit modal masses, and per gear its attachment's
+    /// (translation, rotation) in every mode; two coordinates per gear.
+    /// `None` if the mass or inertia is not positive definite.
+    pub(crate) fn new(
+        mass_kg: f64,
+        inertia: &M3,
+        shapes: &[&[([f64; 3], [f64; 3])]],
+    ) -> Option<MassFactor> {
+        let mut l = [0.0; 9];
+        for i in 0..3 {
+            for j in 0..3 {
+                l[i * 3 + j] = inertia[i][j];
+            }
+        }
+        if mass_kg.is_nan() || mass_kg <= 0.0 || !cholesky(&mut l, 3) {
+            return None;
+        }
+        let nm = shapes.first().map_or(0, |s| s.len());
+        let t: Vec<Vec<[f64; 3]>> = shapes
+            .iter()
+            .map(|s| s.iter().map(|x| x.0).collect())
+            .collect();
+        let r: Vec<Vec<[f64; 3]>> = shapes
+            .iter()
+            .map(|s| s.iter().map(|x| x.1).collect())
+            .collect();
+        let outer = |a: &[[f64; 3]], b: &[[f64; 3]]| {
+            let mut m = [[0.0; 3]; 3];
+            for (x, y) in a.iter().zip(b) {
+                for i in 0..3 {
+                    for j in 0..3 {
+                        m[i][j] += x[i] * y[j];
+                    }
+                }
+            }
+            m
+        };
+        let mut pair = Vec::with_capacity(shapes.len() * shapes.len());
+        for g in 0..shapes.len() {
+            for h in 0..shapes.len() {
+                pair.push([
+                    outer(&t[g], &t[h]),
+                    outer(&t[g], &r[h]),
+                    outer(&r[g], &t[h]),
+                    outer(&r[g], &r[h]),
+                ]);
+            }
+        }
+        Some(MassFactor {
+            shapes: ShapeProducts { pair, t, r },
+            nm,
+            ng: 2 * shapes.len(),
+            sqrt_m: mass_kg.sqrt(),
+            l: [[l[0], 0.0, 0.0], [l[3], l[4], 0.0], [l[6], l[7], l[8]]],
+            ..MassFactor::default()
+        })
+    }
+
+    /// Starts an assembly.
+    pub(crate) fn begin(&mut self) {
+        self.points.clear();
+        self.b.clear();
+        self.b.resize(self.ng, 0.0);
+    }
+
+    /// Adds b∞ to gear coordinate `j`'s diagonal.
+    pub(crate) fn add_inerter(&mut self, j: usize, b: f64) {
+        self.b[j] += b;
+    }
+
+    /// Adds a point of mass `m` on gear `gear` at gear-frame offset `d`,
+    /// whose velocity is Σ rigid[a] u_a over the six rigid speeds, the modal
+    /// part of [`ShapeProducts`], and (gear coordinate, column) pairs.
+    pub(crate) fn add_point(
+        &mut self,
+        m: f64,
+        gear: usize,
+        d: [f64; 3],
+        rigid: &[[f64; 3]; 6],
+        gear_cols: [(usize, [f64; 3]); 2],
+    ) {
+        let sm = m.sqrt();
+        let mut rows = [[0.0; 6]; 3];
+        for (c, row) in rows.iter_mut().enumerate() {
+            for (a, col) in rigid.iter().enumerate() {
+                row[a] = sm * col[c];
+            }
+            // Ũ = U Φ⁻ᵀ: translation over √m, rotation through L⁻¹.
+            for v in &mut row[0..3] {
+                *v /= self.sqrt_m;
+            }
+            let l = &self.l;
+            row[3] /= l[0][0];
+            row[4] = (row[4] - l[1][0] * row[3]) / l[1][1];
+            row[5] = (row[5] - l[2][0] * row[3] - l[2][1] * row[4]) / l[2][2];
+        }
+        let gear_cols = gear_cols.map(|(j, col)| (j, scale3(col, sm)));
+        self.points.push(Point {
+            gear,
+            sqrt_m: sm,
+            d,
+            rigid: rows,
+            gear_cols,
+        });
+    }
+
+    /// The 3 × 3 block of H = Ũ Ũᵀ between points p and q.
+    fn h_block(&self, p: &Point, q: &Point) -> M3 {
+        let ng = self.shapes.t.len();
+        let [tt, tr, rt, rr] = &self.shapes.pair[p.gear * ng + q.gear];
+        // T Tᵀ + T Rᵀ [d_q×] − [d_p×] (R Tᵀ + R Rᵀ [d_q×]).
+        let mut x = [[0.0; 3]; 3];
+        let mut m = [[0.0; 3]; 3];
+        for i in 0..3 {
+            let a = cross3(tr[i], q.d);
+            let b = cross3(rr[i], q.d);
+            for j in 0..3 {
+                m[i][j] = tt[i][j] + a[j];
+                x[i][j] = rt[i][j] + b[j];
+            }
+        }
+        for j in 0..3 {
+            let dx = cross3(p.d, [x[0][j], x[1][j], x[2][j]]);
+            for i in 0..3 {
+                m[i][j] -= dx[i];
+            }
+        }
+        let w = p.sqrt_m * q.sqrt_m;
+        let mut out = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                let rigid: f64 = (0..6).map(|a| p.rigid[i][a] * q.rigid[j][a]).sum();
+                out[i][j] = rigid + w * m[i][j];
+            }
+        }
+        out
+    }
+
+    /// Factors the assembled matrix; `false` if it is not positive definite.
+    pub(crate) fn factor(&mut self) -> bool {
+        let (ng, r) = (self.ng, 3 * self.points.len());
+        if 6 + self.nm + ng <= r {
+            return self.factor_dense();
+        }
+        self.dense = None;
+        self.h.clear();
+        self.h.resize(r * r, 0.0);
+        for (pi, p) in self.points.iter().enumerate() {
+            for (qi, q) in self.points[..=pi].iter().enumerate() {
+                let blk = self.h_block(p, q);
+                for (i, row) in blk.iter().enumerate() {
+                    for (j, v) in row.iter().enumerate() {
+                        let (a, b) = (3 * pi + i, 3 * qi + j);
+                        if b <= a {
+                            self.h[a * r + b] = *v;
+                        }
+                    }
+                }
+            }
+        }
+        for a in 0..r {
+            self.h[a * r + a] += 1.0;
+        }
+        if !cholesky(&mut self.h, r) {
+            return false;
+        }
+        self.g.clear();
+        self.g.resize(r * ng, 0.0);
+        for (pi, p) in self.points.iter().enumerate() {
+            for (j, col) in p.gear_cols {
+                for (c, v) in col.iter().enumerate() {
+                    self.g[(3 * pi + c) * ng + j] += v;
+                }
+            }
+        }
+        // Y = L⁻¹ G by forward substitution from each column's first
+        // non-zero row (a gear's columns start at its first point).
+        self.hg.clear();
+        self.hg.resize(r * ng, 0.0);
+        let mut col = vec![0.0; r];
+        for j in 0..ng {
+            let Some(first) = (0..r).find(|&p| self.g[p * ng + j] != 0.0) else {
+                continue;
+            };
+            col.iter_mut().for_each(|c| *c = 0.0);
+            for p in first..r {
+                let s = self.g[p * ng + j] - dot(&self.h[p * r + first..p * r + p], &col[first..p]);
+                col[p] = s / self.h[p * r + p];
+            }
+            for (p, c) in col.iter().enumerate() {
+                self.hg[p * ng + j] = *c;
+            }
+        }
+        // S = B + Gᵀ (I + H)⁻¹ G = B + Yᵀ Y.
+        self.s.clear();
+        self.s.resize(ng * ng, 0.0);
+        for p in 0..r {
+            let y = &self.hg[p * ng..(p + 1) * ng];
+            for i in 0..ng {
+                if y[i] == 0.0 {
+                    continue;
+                }
+                for j in 0..=i {
+                    self.s[i * ng + j] += y[i] * y[j];
+                }
+            }
+        }
+        for i in 0..ng {
+            self.s[i * ng + i] += self.b[i];
+        }
+        cholesky(&mut self.s, ng)
+    }
+
+    /// The dense alternative of [`MassFactor::factor`]: I + ŨᵀŨ over the
+    /// airframe, with G and B, assembled and factored whole.
+    fn factor_dense(&mut self) -> bool {
+        let (nm, ng) = (self.nm, self.ng);
+        let (na, n) = (6 + nm, 6 + nm + ng);
+        let mut rows = vec![0.0; n];
+        let mut m = vec![0.0; n * n];
+        for p in &self.points {
+            for c in 0..3 {
+                rows.iter_mut().for_each(|v| *v = 0.0);
+                rows[..6].copy_from_slice(&p.rigid[c]);
+                let (t, r) = (&self.shapes.t[p.gear], &self.shapes.r[p.gear]);
+                for k in 0..nm {
+                    rows[6 + k] = p.sqrt_m * (t[k][c] + cross3(r[k], p.d)[c]);
+                }
+                for (j, col) in p.gear_cols {
+                    rows[na + j] += col[c];
+                }
+                for a in 0..n {
+                    if rows[a] == 0.0 {
+                        continue;
+                    }
+                    for b in 0..=a {
+                        m[a * n + b] += rows[a] * rows[b];
+                    }
+                }
+            }
+        }
+        for a in 0..na {
+            m[a * n + a] += 1.0;
+        }
+        for (j, b) in self.b.iter().enumerate() {
+            m[(na + j) * n + na + j] += b;
+        }
+        let ok = cholesky(&mut m, n);
+        self.dense = Some(m);
+        ok
+    }
+
+    /// Overwrites `x` (6 rigid, the modal, then the gear coordinates) with
+    /// M⁻¹ x, using the last [`MassFactor::factor`].
+    pub(crate) fn solve(&self, x: &mut [f64]) {
+        let (nm, ng, r) = (self.nm, self.ng, 3 * self.points.len());
+        let l = &self.l;
+        {
+            // g = Φ⁻¹ f_a.
+            for v in &mut x[0..3] {
+                *v /= self.sqrt_m;
+            }
+            x[3] /= l[0][0];
+            x[4] = (x[4] - l[1][0] * x[3]) / l[1][1];
+            x[5] = (x[5] - l[2][0] * x[3] - l[2][1] * x[4]) / l[2][2];
+        }
+        if let Some(m) = &self.dense {
+            chol_solve(m, 6 + nm + ng, x);
+            self.unscale(x);
+            return;
+        }
+        let (xa, xg) = x.split_at_mut(6 + nm);
+        // w = (I + H)⁻¹ Ũ g, the modal part per gear: T g_m and R g_m.
+        let (rigid, modal) = xa.split_at_mut(6);
+        let per_gear: Vec<([f64; 3], [f64; 3])> = (0..self.shapes.t.len())
+            .map(|gi| {
+                (
+                    mat_t_vec(&self.shapes.t[gi], modal),
+                    mat_t_vec(&self.shapes.r[gi], modal),
+                )
+            })
+            .collect();
+        let mut w = Vec::with_capacity(r);
+        for p in &self.points {
+            let (tg, rg) = per_gear[p.gear];
+            let m = sub3(tg, cross3(p.d, rg));
+            for (row, mc) in p.rigid.iter().zip(m) {
+                let rg: f64 = row.iter().zip(rigid.iter()).map(|(a, b)| a * b).sum();
+                w.push(rg + p.sqrt_m * mc);
+            }
+        }
+        // z = L⁻¹ Ũ g; x_g = S⁻¹ (f_g − Yᵀ z); λ = L⁻ᵀ (z + Y x_g).
+        forward(&self.h, r, &mut w);
+        for (j, v) in xg.iter_mut().enumerate() {
+            for (p, wp) in w.iter().enumerate() {
+                *v -= self.hg[p * ng + j] * wp;
+            }
+        }
+        chol_solve(&self.s, ng, xg);
+        for (p, wp) in w.iter_mut().enumerate() {
+            *wp += dot(&self.hg[p * ng..(p + 1) * ng], xg);
+        }
+        backward(&self.h, r, &mut w);
+        let mut sums = vec![([0.0; 3], [0.0; 3]); self.shapes.t.len()];
+        for (pi, p) in self.points.iter().enumerate() {
+            let lam = [w[3 * pi], w[3 * pi + 1], w[3 * pi + 2]];
+            for (a, v) in rigid.iter_mut().enumerate() {
+                *v -= (0..3).map(|c| p.rigid[c][a] * lam[c]).sum::<f64>();
+            }
+            let s = &mut sums[p.gear];
+            s.0 = add3(s.0, scale3(lam, p.sqrt_m));
+            s.1 = add3(s.1, scale3(cross3(p.d, lam), p.sqrt_m));
+        }
+        for (gi, (a, b)) in sums.iter().enumerate() {
+            for (k, v) in modal.iter_mut().enumerate() {
+                let (t, rr) = (self.shapes.t[gi][k], self.shapes.r[gi][k]);
+                *v -= t[0] * a[0] + t[1] * a[1] + t[2] * a[2];
+                *v -= rr[0] * b[0] + rr[1] * b[1] + rr[2] * b[2];
+            }
+        }
+        self.unscale(x);
+    }
+
+    /// x_a ← Φ⁻ᵀ x_a on the rigid coordinates.
+    fn unscale(&self, x: &mut [f64]) {
+        let l = &self.l;
+        for v in &mut x[0..3] {
+            *v /= self.sqrt_m;
+        }
+        x[5] /= l[2][2];
+        x[4] = (x[4] - l[2][1] * x[5]) / l[1][1];
+        x[3] = (x[3] - l[1][0] * x[4] - l[2][0] * x[5]) / l[0][0];
+    }
+}
+
+/// Σₖ vₖ cols[k] (a 3 × n matrix stored by columns, times a vector).
+fn mat_t_vec(cols: &[[f64; 3]], v: &[f64]) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for (c, x) in cols.iter().zip(v) {
+        for i in 0..3 {
+            out[i] += c[i] * x;
+        }
+    }
+    out
+}
+
+fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn add3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn scale3(a: [f64; 3], k: f64) -> [f64; 3] {
+    [a[0] * k, a[1] * k, a[2] * k]
+}
+
+/// A dot product in four independent sums, so that it vectorises (a single
+/// running sum is a chain of dependent additions).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a4, b4) = (a[..n].chunks_exact(4), b[..n].chunks_exact(4));
+    let tail: f64 = a4
+        .remainder()
+        .iter()
+        .zip(b4.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    let mut acc = [0.0; 4];
+    for (x, y) in a4.zip(b4) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// In-place Cholesky A = L Lᵀ of the lower triangle of a row-major n × n
+/// matrix; `false` unless positive definite and finite.
+fn cholesky(a: &mut [f64], n: usize) -> bool {
+    for j in 0..n {
+        let row_j = &mut a[j * n..(j + 1) * n];
+        let mut d = row_j[j];
+        for v in &row_j[..j] {
+            d -= v * v;
+        }
+        if d.is_nan() || d <= 0.0 || !d.is_finite() {
+            return false;
+        }
+        let d = d.sqrt();
+        row_j[j] = d;
+        for i in j + 1..n {
+            let (top, bottom) = a.split_at_mut(i * n);
+            let lj = &top[j * n..j * n + j];
+            let row_i = &mut bottom[..n];
+            let s = row_i[j] - dot(&row_i[..j], lj);
+            row_i[j] = s / d;
+        }
+    }
+    true
+}
+
+/// Solves L Lᵀ x = b in place with the factor from [`cholesky`].
+fn chol_solve(l: &[f64], n: usize, x: &mut [f64]) {
+    forward(l, n, x);
+    backward(l, n, x);
+}
+
+/// x ← L⁻¹ x.
+fn forward(l: &[f64], n: usize, x: &mut [f64]) {
+    for i in 0..n {
+        let s = x[i] - dot(&l[i * n..i * n + i], &x[..i]);
+        x[i] = s / l[i * n + i];
+    }
+}
+
+/// x ← L⁻ᵀ x, by columns of Lᵀ (rows of L), which are contiguous.
+fn backward(l: &[f64], n: usize, x: &mut [f64]) {
+    for i in (0..n).rev() {
+        x[i] /= l[i * n + i];
+        let xi = x[i];
+        for (xk, lik) in x[..i].iter_mut().zip(&l[i * n..i * n + i]) {
+            *xk -= lik * xi;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic pseudo-random stream.
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1);
+        ((*state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+    }
+
+    #[test]
+    fn both_solves_equal_the_dense_mass_matrix() {
+        // 27 point rows: 5 modes take the dense path, 30 the structured one.
+        for nm in [5, 30] {
+            solve_equals_the_dense_mass_matrix(nm);
+        }
+    }
+
+    fn solve_equals_the_dense_mass_matrix(nm: usize) {
+        let mut st = 7u64;
+        let gears = 3;
+        let (na, ng) = (6 + nm, 2 * gears);
+        let n = na + ng;
+        let inertia = [[3.0e6, 0.0, 2.0e5], [0.0, 5.0e6, 0.0], [2.0e5, 0.0, 7.0e6]];
+        let mass = 5.0e4;
+        let shapes: Vec<Vec<([f64; 3], [f64; 3])>> = (0..gears)
+            .map(|_| {
+                (0..nm)
+                    .map(|_| {
+                        (
+                            [lcg(&mut st), lcg(&mut st), lcg(&mut st)],
+                            [lcg(&mut st), lcg(&mut st), lcg(&mut st)],
+                        )
+                    })
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<&[([f64; 3], [f64; 3])]> = shapes.iter().map(|s| s.as_slice()).collect();
+        let mut mf = MassFactor::new(mass, &inertia, &refs).expect("spd inertia");
+        mf.begin();
+        // Dense reference: D + Σ m JᵀJ + B.
+        let mut m = vec![0.0; n * n];
+        for i in 0..3 {
+            m[i * n + i] = mass;
+            for j in 0..3 {
+                m[(3 + i) * n + 3 + j] = inertia[i][j];
+            }
+        }
+        for k in 6..na {
+            m[k * n + k] = 1.0;
+        }
+        for gi in 0..gears {
+            mf.add_inerter(2 * gi, 40.0 * (gi as f64));
+            m[(na + 2 * gi) * n + na + 2 * gi] += 40.0 * (gi as f64);
+            for _point in 0..3 {
+                let pm = 200.0 + 1000.0 * lcg(&mut st).abs();
+                let d = [lcg(&mut st), lcg(&mut st), 2.0 * lcg(&mut st)];
+                let mut rigid = [[0.0; 3]; 6];
+                for c in &mut rigid {
+                    *c = [lcg(&mut st), lcg(&mut st), lcg(&mut st)];
+                }
+                let gc = [
+                    (2 * gi, [lcg(&mut st), lcg(&mut st), 1.0]),
+                    (2 * gi + 1, [1.0 + lcg(&mut st), lcg(&mut st), lcg(&mut st)]),
+                ];
+                mf.add_point(pm, gi, d, &rigid, gc);
+                let mut full = vec![[0.0; 3]; n];
+                full[..6].copy_from_slice(&rigid);
+                for (k, (t, r)) in shapes[gi].iter().enumerate() {
+                    full[6 + k] = add3(*t, cross3(*r, d));
+                }
+                for (j, c) in gc {
+                    full[na + j] = c;
+                }
+                for a in 0..n {
+                    for b in 0..n {
+                        m[a * n + b] += pm
+                            * (full[a][0] * full[b][0]
+                                + full[a][1] * full[b][1]
+                                + full[a][2] * full[b][2]);
+                    }
+                }
+            }
+        }
+        assert!(mf.factor());
+        assert_eq!(mf.dense.is_some(), n <= 27, "path for {nm} modes");
+        let x: Vec<f64> = (0..n).map(|_| lcg(&mut st)).collect();
+        let mut f: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| m[i * n + j] * x[j]).sum())
+            .collect();
+        mf.solve(&mut f);
+        for (a, b) in f.iter().zip(&x) {
+            assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{f:?} vs {x:?}");
+        }
+    }
+
+    #[test]
+    fn a_stroke_that_moves_no_mass_is_refused() {
+        let inertia = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let mut mf = MassFactor::new(10.0, &inertia, &[&[]]).expect("spd inertia");
+        mf.begin();
+        let rigid = [[1.0, 0.0, 0.0]; 6];
+        // Only the angle moves the point: the stroke has no mass and no b∞.
+        mf.add_point(
+            5.0,
+            0,
+            [0.0; 3],
+            &rigid,
+            [(0, [0.0; 3]), (1, [0.0, 0.0, 1.0])],
+        );
+        assert!(!mf.factor());
+        mf.add_inerter(0, 3.0);
+        assert!(mf.factor());
+    }
+
+    #[test]
+    fn a_singular_inertia_is_refused() {
+        let flat = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]];
+        assert!(MassFactor::new(10.0, &flat, &[]).is_none());
+        assert!(MassFactor::new(
+            0.0,
+            &[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            &[]
+        )
+        .is_none());
+    }
+}
