@@ -219,7 +219,7 @@ pub fn integrate_while<S: OdeSystem>(
             jac_age = 0;
         }
         // W = I − h d J.
-        let Some(lu) = IterationMatrix::new(&jac, n, h * D, &integrators) else {
+        let Some(lu) = IterationMatrix::new(&jac, n, nc, h * D, &integrators) else {
             h *= 0.25;
             last_reject_cause = "singular iteration matrix".into();
             info.rejected += 1;

@@ -17,6 +17,8 @@ pub(crate) struct IterationMatrix {
     elim: Vec<(usize, usize)>,
     /// W[kept, eliminated] (kept × elim, row-major).
     w_ke: Vec<f64>,
+    /// The uncoupled states with their rows of J over the coupled ones.
+    downstream: Vec<(usize, Vec<f64>)>,
     /// hγ.
     hg: f64,
     lu: Lu,
@@ -25,11 +27,14 @@ pub(crate) struct IterationMatrix {
 impl IterationMatrix {
     /// Factors W = I − hγJ for the row-major n × n Jacobian `jac`, where
     /// every (i, j) in `integrators` declares f_i = y_j (so J's row i is
-    /// the unit row j, and j is not itself declared). `None` when the
-    /// reduced matrix is singular.
+    /// the unit row j, and j is not itself declared), and the states from
+    /// `coupled` on influence no state (their columns of J are zero), so
+    /// they follow from the others. `None` when the reduced matrix is
+    /// singular.
     pub(crate) fn new(
         jac: &[f64],
         n: usize,
+        coupled: usize,
         hg: f64,
         integrators: &[(usize, usize)],
     ) -> Option<IterationMatrix> {
@@ -43,7 +48,9 @@ impl IterationMatrix {
                 eliminated[i] = Some(j);
             }
         }
-        let kept: Vec<usize> = (0..n).filter(|&i| eliminated[i].is_none()).collect();
+        let kept: Vec<usize> = (0..coupled.min(n))
+            .filter(|&i| eliminated[i].is_none())
+            .collect();
         let mut pos = vec![usize::MAX; n];
         for (p, &i) in kept.iter().enumerate() {
             pos[i] = p;
@@ -68,10 +75,15 @@ impl IterationMatrix {
             }
         }
         let lu = Lu::new(&r, nk)?;
+        // The uncoupled rows: x_i = b_i + hγ Σ J[i, j] x_j over the others.
+        let downstream = (coupled.min(n)..n)
+            .map(|i| (i, jac[i * n..i * n + coupled.min(n)].to_vec()))
+            .collect();
         Some(IterationMatrix {
             kept,
             elim,
             w_ke,
+            downstream,
             hg,
             lu,
         })
@@ -100,6 +112,10 @@ impl IterationMatrix {
         for (&i, v) in self.kept.iter().zip(&xk) {
             x[i] = *v;
         }
+        for (i, row) in &self.downstream {
+            let s: f64 = row.iter().zip(x.iter()).map(|(j, xj)| j * xj).sum();
+            x[*i] += self.hg * s;
+        }
     }
 }
 
@@ -109,8 +125,8 @@ mod tests {
 
     #[test]
     fn reduced_solve_equals_the_full_lu() {
-        // y = (q0, q1, u0, u1, z): q̇ = u, the rest coupled.
-        let n = 5;
+        // y = (q0, q1, u0, u1, z, w): q̇ = u, w a quadrature of the rest.
+        let n = 6;
         let mut st = 3u64;
         let mut rnd = || {
             st = st.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
@@ -120,7 +136,7 @@ mod tests {
         jac[2] = 1.0;
         jac[n + 3] = 1.0;
         for i in 2..n {
-            for j in 0..n {
+            for j in 0..n - 1 {
                 jac[i * n + j] = 40.0 * rnd();
             }
         }
@@ -136,7 +152,7 @@ mod tests {
         let mut full = b.clone();
         Lu::new(&w, n).expect("regular").solve(&mut full);
         let mut reduced = b.clone();
-        IterationMatrix::new(&jac, n, hg, &[(0, 2), (1, 3)])
+        IterationMatrix::new(&jac, n, n - 1, hg, &[(0, 2), (1, 3)])
             .expect("regular")
             .solve(&mut reduced);
         for (a, r) in full.iter().zip(&reduced) {

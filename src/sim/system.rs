@@ -151,6 +151,16 @@ struct BodyPoint {
     acc: [f64; 3],
 }
 
+/// An attachment's position relative to the airframe CG and its small
+/// modal rotation θ = Σ rₖ ηₖ, with their rates relative to the body.
+#[derive(Debug, Clone, Copy, Default)]
+struct Attachment {
+    rho: [f64; 3],
+    rot: [f64; 3],
+    rho_dot: [f64; 3],
+    rot_dot: [f64; 3],
+}
+
 /// Kinematics of one gear point.
 pub(crate) struct PointKin {
     /// Inertial position and velocity.
@@ -248,34 +258,42 @@ impl Aircraft {
     /// energy and the work of its forces stay consistent (the energy budget
     /// closes) however far the attachment rotates.
     fn point_body(&self, y: &[f64], gi: usize, pi: usize) -> BodyPoint {
+        self.point_body_at(y, gi, pi, &self.attachment(y, gi))
+    }
+
+    /// The attachment's modal motion (shared by every point of the gear).
+    fn attachment(&self, y: &[f64], gi: usize) -> Attachment {
         let slot = &self.gears[gi];
-        let p = &slot.gear.points[pi];
+        let mut a = Attachment {
+            rho: slot.rho0,
+            ..Attachment::default()
+        };
+        for (k, (t, r)) in slot.shape.iter().enumerate() {
+            let (e, ed) = (y[6 + k], y[self.nq + 6 + k]);
+            a.rho = add(a.rho, scale(*t, e));
+            a.rot = add(a.rot, scale(*r, e));
+            a.rho_dot = add(a.rho_dot, scale(*t, ed));
+            a.rot_dot = add(a.rot_dot, scale(*r, ed));
+        }
+        a
+    }
+
+    /// [`Aircraft::point_body`] given the gear's [`Aircraft::attachment`].
+    fn point_body_at(&self, y: &[f64], gi: usize, pi: usize, at: &Attachment) -> BodyPoint {
+        let p = &self.gears[gi].gear.points[pi];
         let si = self.s_index(gi);
         let (s, beta) = (y[si], y[si + 1]);
         let (sd, bd) = (y[self.nq + si], y[self.nq + si + 1]);
         let [d, ds, db, acc] = p.kinematics(s, beta, sd, bd);
-        let mut rho = slot.rho0;
-        let mut rot = [0.0; 3];
-        let mut rho_dot = [0.0; 3];
-        let mut rot_dot = [0.0; 3];
-        for (k, (t, r)) in slot.shape.iter().enumerate() {
-            let (e, ed) = (y[6 + k], y[self.nq + 6 + k]);
-            rho = add(rho, scale(*t, e));
-            rot = add(rot, scale(*r, e));
-            rho_dot = add(rho_dot, scale(*t, ed));
-            rot_dot = add(rot_dot, scale(*r, ed));
-        }
-        let turned = |v: [f64; 3]| add(v, cross(rot, v));
+        let turned = |v: [f64; 3]| add(v, cross(at.rot, v));
         let d_dot = add(scale(ds, sd), scale(db, bd));
-        rho = add(rho, turned(d));
-        rho_dot = add(add(rho_dot, cross(rot_dot, d)), turned(d_dot));
         BodyPoint {
-            rho,
-            rho_dot,
+            rho: add(at.rho, turned(d)),
+            rho_dot: add(add(at.rho_dot, cross(at.rot_dot, d)), turned(d_dot)),
             d,
             ds: turned(ds),
             db: turned(db),
-            acc: add(turned(acc), scale(cross(rot_dot, d_dot), 2.0)),
+            acc: add(turned(acc), scale(cross(at.rot_dot, d_dot), 2.0)),
         }
     }
 
@@ -367,8 +385,10 @@ impl Aircraft {
     pub fn tyre_gaps(&self, y: &[f64], out: &mut Vec<f64>) {
         let r = rotation([y[3], y[4], y[5]]);
         for (gi, g) in self.gears.iter().enumerate() {
+            let at = self.attachment(y, gi);
             for t in &g.gear.tyres {
-                let pk = self.point(y, &r, gi, t.point);
+                let b = self.point_body_at(y, gi, t.point, &at);
+                let pk = self.point_from(y, &r, b.rho, b.rho_dot, b.acc);
                 out.push(pk.pos[2] - self.road_z_m - t.tyre.unloaded_radius_m);
             }
         }
@@ -494,6 +514,7 @@ impl Aircraft {
             // Point masses: Kane's partial velocities.
             let mut forces = Vec::with_capacity(g.points.len());
             let (mut gear_force, mut gear_moment) = ([0.0; 3], [0.0; 3]);
+            let attachment = self.attachment(y, gi);
             for (pi, pt) in g.points.iter().enumerate() {
                 let BodyPoint {
                     rho,
@@ -502,7 +523,7 @@ impl Aircraft {
                     ds,
                     db,
                     acc,
-                } = self.point_body(y, gi, pi);
+                } = self.point_body_at(y, gi, pi, &attachment);
                 let pk = self.point_from(y, &r, rho, rho_dot, acc);
                 let mut force = [0.0, 0.0, -pt.mass_kg * G];
                 if let Some(ti) = g.tyres.iter().position(|t| t.point == pi) {
@@ -646,7 +667,8 @@ impl Aircraft {
         gi: usize,
         pi: usize,
     ) -> [f64; 3] {
-        let BodyPoint { rho, d, ds, db, .. } = self.point_body(y, gi, pi);
+        let b = self.point_body(y, gi, pi);
+        let BodyPoint { rho, d, ds, db, .. } = b;
         let slot = &self.gears[gi];
         let si = self.s_index(gi);
         let mut jb = cross([ud[3], ud[4], ud[5]], rho);
@@ -654,7 +676,7 @@ impl Aircraft {
             jb = add(jb, scale(add(*t, cross(*rt, d)), ud[6 + k]));
         }
         jb = add(jb, add(scale(ds, ud[si]), scale(db, ud[si + 1])));
-        let pk = self.point(y, r, gi, pi);
+        let pk = self.point_from(y, r, b.rho, b.rho_dot, b.acc);
         add(add([ud[0], ud[1], ud[2]], mul(r, jb)), pk.bias)
     }
 }
