@@ -119,6 +119,12 @@ impl Checker<'_> {
         let cutoff = opt(self, &mut f, "cutoff", Dim::RATE);
         let tolerance = opt(self, &mut f, "tolerance", Dim::ONE);
         let duration = opt(self, &mut f, "duration", Dim::TIME);
+        let preload = match f.take(self, "static_stroke") {
+            Some(x) => self
+                .static_stroke(&x.value, aircraft.as_ref(), module)
+                .map(Some),
+            None => Some(None),
+        };
         f.finish(self);
         if let Some(a) = &aircraft {
             self.warn_unused_vars(&vars, a, &constraints, objective.as_ref());
@@ -144,7 +150,212 @@ impl Checker<'_> {
             cutoff_hz: cutoff?,
             tolerance: tolerance?,
             duration_s: duration?,
+            preload: preload?,
         })
+    }
+
+    /// `static_stroke = 0.85;` (a fraction of the stroke) or `= 0.42 m`,
+    /// optionally `at gear = mlg` or `at gear = [mlg, nlg]`; a length must
+    /// be shorter than the stroke of every gear it applies to.
+    fn static_stroke(
+        &mut self,
+        v: &ast::Value,
+        aircraft: Option<&AircraftRef>,
+        module: ModuleId,
+    ) -> Option<Preload> {
+        if let Some(o) = v.with.first() {
+            self.report(Diagnostic::error(
+                "E0122",
+                "invalid value",
+                o.span,
+                "`with` is allowed only after an aircraft in a study",
+            ));
+            return None;
+        }
+        let scope = Scope {
+            module,
+            ctx: Ctx::Const,
+        };
+        let e = self.expr(&v.expr, &scope)?;
+        let x = self.constant(&e)?;
+        // Resolve the gears first: a length is checked against their strokes.
+        let gears = match (&v.at, aircraft) {
+            (Some((key, list)), Some(a)) => self.preload_gears(key, list, a)?,
+            // The aircraft's own error is reported; the names cannot be resolved.
+            (Some(_), None) => return None,
+            (None, _) => Vec::new(),
+        };
+        let is_length = match e.dim {
+            None => false,
+            Some(d) if d.is_one() => false,
+            Some(d) if d == Dim::LENGTH => true,
+            Some(d) => {
+                self.report(
+                    Diagnostic::error(
+                        "E0200",
+                        "dimension mismatch",
+                        e.span,
+                        format!(
+                            "expected a fraction of the stroke or a length, found {}",
+                            crate::units::describe(d)
+                        ),
+                    )
+                    .with_note("`static_stroke` is a fraction of the stroke (no unit) or a length")
+                    .with_hint("write e.g. `0.85` or `0.42 m`"),
+                );
+                return None;
+            }
+        };
+        if !is_length {
+            if !(x > 0.0 && x < 1.0) {
+                self.report(
+                    Diagnostic::error(
+                        "E0203",
+                        "value out of range",
+                        e.span,
+                        format!("`static_stroke` is {x} of the stroke"),
+                    )
+                    .with_note("without a unit, a static stroke is a fraction of the total stroke: 0 < x < 1")
+                    .with_hint("write e.g. `0.85` (Currey: 0.8 to 0.9), or a length such as `0.42 m`"),
+                );
+                return None;
+            }
+            return Some(Preload {
+                static_stroke: StaticStroke::Fraction(x),
+                gears,
+            });
+        }
+        // The shortest stroke among the gears it applies to.
+        let shortest = aircraft.and_then(|a| {
+            let ItemDef::Aircraft(def) = &self.model.item(a.aircraft).def else {
+                return None;
+            };
+            def.gears
+                .iter()
+                .filter(|g| gears.is_empty() || gears.contains(g))
+                .filter_map(|g| match &self.model.item(*g).def {
+                    ItemDef::Gear(gd) => Some((self.model.item(*g).name.clone(), gd.stroke_m)),
+                    _ => None,
+                })
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+        });
+        let bad = x <= 0.0 || shortest.as_ref().is_some_and(|(_, s)| x >= *s);
+        if bad {
+            let mut d = Diagnostic::error(
+                "E0203",
+                "value out of range",
+                e.span,
+                format!("`static_stroke` is {x} m"),
+            );
+            d = match &shortest {
+                Some((name, s)) if x > 0.0 => d
+                    .with_note(format!(
+                        "gear `{name}` has a stroke of {s} m; a static stroke must be shorter"
+                    ))
+                    .with_hint(format!(
+                        "write a length below {s} m, or a fraction such as `0.85`"
+                    )),
+                _ => d
+                    .with_note("a static stroke given as a length must be positive")
+                    .with_hint("write a positive length, or a fraction such as `0.85`"),
+            };
+            self.report(d);
+            return None;
+        }
+        Some(Preload {
+            static_stroke: StaticStroke::LengthM(x),
+            gears,
+        })
+    }
+
+    /// The gears of `at gear = mlg` or `at gear = [mlg, nlg]`, by name among
+    /// the aircraft's gears.
+    fn preload_gears(
+        &mut self,
+        key: &ast::Ident,
+        list: &ast::Expr,
+        a: &AircraftRef,
+    ) -> Option<Vec<ItemId>> {
+        if key.name != "gear" {
+            self.report(
+                Diagnostic::error(
+                    "E0122",
+                    "invalid value",
+                    key.span,
+                    format!("`at {}` has no meaning for `static_stroke`", key.name),
+                )
+                .with_hint("name the gears it applies to: `static_stroke = 0.85 at gear = mlg;`"),
+            );
+            return None;
+        }
+        let ItemDef::Aircraft(def) = &self.model.item(a.aircraft).def else {
+            return None;
+        };
+        let all = def.gears.clone();
+        let names: Vec<String> = all
+            .iter()
+            .map(|g| self.model.item(*g).name.clone())
+            .collect();
+        let exprs: Vec<&ast::Expr> = match &list.kind {
+            ast::ExprKind::List(vs) => vs.iter().map(|v| &v.expr).collect(),
+            _ => vec![list],
+        };
+        if exprs.is_empty() {
+            self.report(
+                Diagnostic::error("E0122", "invalid value", list.span, "this names no gear")
+                    .with_note(format!(
+                        "the gears of the aircraft are: {}",
+                        names.join(", ")
+                    )),
+            );
+            return None;
+        }
+        let mut out: Vec<ItemId> = Vec::new();
+        let mut ok = true;
+        for e in exprs {
+            let ident = match &e.kind {
+                ast::ExprKind::Path(segs) if segs.len() == 1 => &segs[0],
+                _ => {
+                    self.report(
+                        Diagnostic::error("E0122", "invalid value", e.span, "expected a gear name")
+                            .with_note(format!(
+                                "the gears of the aircraft are: {}",
+                                names.join(", ")
+                            )),
+                    );
+                    ok = false;
+                    continue;
+                }
+            };
+            match names.iter().position(|n| *n == ident.name) {
+                Some(i) if out.contains(&all[i]) => {
+                    self.report(Diagnostic::error(
+                        "E0122",
+                        "invalid value",
+                        ident.span,
+                        format!("gear `{}` is named twice", ident.name),
+                    ));
+                    ok = false;
+                }
+                Some(i) => out.push(all[i]),
+                None => {
+                    let aircraft = self.model.item(a.aircraft).name.clone();
+                    let mut d = Diagnostic::error(
+                        "E0122",
+                        "invalid value",
+                        ident.span,
+                        format!("`{aircraft}` has no gear `{}`", ident.name),
+                    );
+                    d = match did_you_mean(&ident.name, names.iter().map(String::as_str)) {
+                        Some(s) => d.with_hint(format!("did you mean `{s}`?")),
+                        None => d.with_note(format!("its gears are: {}", names.join(", "))),
+                    };
+                    self.report(d);
+                    ok = false;
+                }
+            }
+        }
+        ok.then_some(out)
     }
 
     fn warn_unused_vars(

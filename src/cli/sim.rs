@@ -132,6 +132,10 @@ pub fn run(args: SimArgs) -> u8 {
             eprintln!("error: {m}");
             return EXIT_INPUT;
         }
+        Err(SimError::Preload(e)) => {
+            eprintln!("error: {e}");
+            return EXIT_INPUT;
+        }
         Err(SimError::Integration(e)) => {
             eprintln!("error: {e}");
             eprintln!("  = hint: a tighter --tolerance, or a strut that does not bottom, may help");
@@ -145,7 +149,8 @@ pub fn run(args: SimArgs) -> u8 {
     for w in &r.warnings {
         eprintln!("warning: {w}");
     }
-    let metrics = output::metrics_json(&r, &p.case_name);
+    let mut metrics = output::metrics_json(&r, &p.case_name);
+    metrics["preloads"] = preloads_json(&p.preloads);
     if let Some(dir) = &args.output {
         let mut files = vec![
             ("timeseries.csv".to_string(), output::timeseries_csv(&r)),
@@ -168,9 +173,37 @@ pub fn run(args: SimArgs) -> u8 {
     }
     match args.format {
         OutputFormat::Json => println!("{metrics}"),
-        OutputFormat::Text => print_text(&r, &p.case_name),
+        OutputFormat::Text => {
+            print_text(&r, &p.case_name);
+            print_preloads(&p.preloads);
+        }
     }
     EXIT_OK
+}
+
+/// The strut preloads of a study's `static_stroke`, by gear (SI units).
+fn preloads_json(preloads: &[crate::gear::GearPreload]) -> serde_json::Value {
+    preloads
+        .iter()
+        .map(|p| {
+            serde_json::json!({
+                "gear": p.gear,
+                "preload_n": p.preload_n,
+                "static_strut_load_n": p.strut_load_n,
+                "static_stiffness_n_m": p.static_stiffness_n_m,
+                "static_stroke_m": p.static_stroke_m,
+            })
+        })
+        .collect()
+}
+
+fn print_preloads(preloads: &[crate::gear::GearPreload]) {
+    for p in preloads {
+        println!(
+            "preload of gear {}: {:.0} N (static strut load {:.0} N − {:.0} N/m × static stroke {:.4} m)",
+            p.gear, p.preload_n, p.strut_load_n, p.static_stiffness_n_m, p.static_stroke_m
+        );
+    }
 }
 
 fn print_text(r: &sim::SimResult, case: &str) {

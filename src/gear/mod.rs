@@ -10,9 +10,16 @@
 //! the wheels slide along the axis. At full extension the axle is
 //! `body + piston` below the attachment, so at full compression it is
 //! `body` below it, as Section 3.3 defines the body length.
+//!
+//! A study's `static_stroke` preloads the struts ([`mod@preload`]) from the
+//! aircraft's ground statics ([`statics`]).
 
+pub mod preload;
+pub mod statics;
 pub mod strut;
 
+pub use preload::{preload, GearPreload, PreloadError};
+pub use statics::{ground_reactions, StaticsError};
 pub use strut::{Strut, StrutError};
 
 use crate::model::{GearDef, Model};

@@ -10,7 +10,12 @@
 //! Nonlinear (parallel) networks go through [`crate::lower::force_law`]; an
 //! inerter in them also enters the mass matrix. Both get a stiff one-sided
 //! extension stop at s = 0 (top-out).
+//!
+//! A study's `static_stroke` adds a constant preload F_p to the force at
+//! every stroke (like a gas spring's F0; see [`super::preload()`]), so the
+//! extension stop carries it in flight.
 
+use crate::algebra::{Rational, C64};
 use crate::lower::{force_law, state_space, ForceTerm, LowerError};
 use crate::model::{Model, Net};
 use crate::network;
@@ -36,6 +41,12 @@ pub struct Strut {
     pub stroke_m: f64,
     /// Extension-stop damping (N·s/m).
     pub stop_damping: f64,
+    /// Static (DC) stiffness k_st (N/m): lim s→0 of s·Q(s) for a linear
+    /// network, the sum of the springs of a force law (gas springs aside).
+    pub static_stiffness_n_m: f64,
+    /// Constant force at every stroke (N, compression positive): the preload
+    /// of a study's `static_stroke`, 0 without.
+    pub preload_n: f64,
 }
 
 /// Why a strut cannot be simulated.
@@ -88,11 +99,17 @@ impl Strut {
                 terms: Vec::new(),
                 stroke_m,
                 stop_damping,
+                static_stiffness_n_m: 0.0,
+                preload_n: 0.0,
             };
             for t in law.terms {
                 match t {
                     ForceTerm::Inerter { b } => s.binf += b,
                     ForceTerm::Damper { c } => s.d0 += c,
+                    ForceTerm::Spring { k } => {
+                        s.static_stiffness_n_m += k;
+                        s.terms.push(t);
+                    }
                     other => s.terms.push(other),
                 }
             }
@@ -114,7 +131,16 @@ impl Strut {
             terms: Vec::new(),
             stroke_m,
             stop_damping,
+            static_stiffness_n_m: dc_stiffness(&q),
+            preload_n: 0.0,
         })
+    }
+
+    /// Whether the force law has a gas spring (whose F0 is its preload).
+    pub fn has_gas_spring(&self) -> bool {
+        self.terms
+            .iter()
+            .any(|t| matches!(t, ForceTerm::GasSpring { .. }))
     }
 
     /// Number of internal states.
@@ -124,15 +150,11 @@ impl Strut {
 
     /// The force without the inerter term, and ẋ into `dx`.
     pub fn force(&self, s: f64, v: f64, x: &[f64], dx: &mut [f64]) -> Result<StrutForce, Bottomed> {
-        let gas = self
-            .terms
-            .iter()
-            .any(|t| matches!(t, ForceTerm::GasSpring { .. }));
-        if !s.is_finite() || (gas && s >= self.stroke_m) {
+        if !s.is_finite() || (self.has_gas_spring() && s >= self.stroke_m) {
             return Err(Bottomed { stroke_m: s });
         }
         let n = self.order();
-        let mut f = self.d0 * v;
+        let mut f = self.preload_n + self.d0 * v;
         for i in 0..n {
             f += self.c[i] * x[i];
             let mut acc = self.b[i] * v;
@@ -170,6 +192,37 @@ impl Strut {
     }
 }
 
+/// The static stiffness lim s→0 of s·Q(s) (N/m): the residue of the
+/// admittance at a pole at s = 0, or 0 when Q has none. A pole counts as at
+/// zero when D(0) is exactly 0 (series and parallel composition keep it
+/// exact) or when it lies within 1e-9 of the next pole's magnitude
+/// (rounding in a netlist's elimination).
+fn dc_stiffness(q: &Rational) -> f64 {
+    let (n, d) = (q.num.coeffs(), q.den.coeffs());
+    match q.den.valuation() {
+        Some(1) => return n.first().copied().unwrap_or(0.0) / d[1],
+        Some(0) => {}
+        // No pole (a constant denominator) or a multiple pole at zero,
+        // which no passive network has.
+        _ => return 0.0,
+    }
+    let mut poles = q.poles();
+    if poles.len() < 2 {
+        return 0.0;
+    }
+    poles.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+    let (p0, p1) = (poles[0], poles[1]);
+    if p0.norm() > 1e-9 * p1.norm() {
+        return 0.0;
+    }
+    let dd = q.den.derivative().eval_c(p0);
+    if dd.norm() == 0.0 {
+        return 0.0;
+    }
+    let r: C64 = q.num.eval_c(p0) / dd;
+    r.re
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -191,6 +244,8 @@ mod tests {
             ],
             stroke_m: 0.5,
             stop_damping: 0.0,
+            static_stiffness_n_m: 0.0,
+            preload_n: 0.0,
         }
     }
 
@@ -204,5 +259,46 @@ mod tests {
         // Top-out: the stop pulls back beyond full extension.
         let f = s.force(-1e-3, 0.0, &[], &mut []).expect("stop");
         assert!((f.stop_n + 1e5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_preload_acts_at_every_stroke_and_the_stop_carries_it() {
+        let mut s = oleo();
+        s.terms = vec![ForceTerm::Spring { k: 6e5 }];
+        s.preload_n = 1e5;
+        for x in [0.0, 0.1, 0.45] {
+            let f = s.force(x, 0.0, &[], &mut []).expect("inside");
+            assert!((f.force_n - (1e5 + 6e5 * x)).abs() < 1e-9 * f.force_n);
+        }
+        // Hanging on the top-out stop in flight (the spring aside): the stop
+        // reacts F_p + W_u.
+        s.terms.clear();
+        let f = s
+            .force(-(1e5 + 8e3) / STOP_STIFFNESS_N_M, 0.0, &[], &mut [])
+            .expect("stop");
+        assert!((f.stop_n + 1e5 + 8e3).abs() < 1e-6 && (f.force_n + 8e3).abs() < 1e-6);
+    }
+
+    #[test]
+    fn dc_stiffness_is_the_residue_at_zero() {
+        use crate::algebra::Poly;
+        // ka/s + c = (c s + ka)/s: ka, D(0) exactly 0.
+        let q = Rational::new(Poly::new(vec![6e5, 1e4]), Poly::new(vec![0.0, 1.0]));
+        assert_eq!(dc_stiffness(&q), 6e5);
+        // A pole at zero perturbed by rounding (a netlist's elimination):
+        // (k (s + 15) + ...)/(s (s + 15)) with D(0) = 1e-12 instead of 0.
+        let k = 6e5;
+        let q = Rational::new(
+            Poly::new(vec![15.0 * k, k + 3e4]),
+            Poly::new(vec![1e-12, 15.0, 1.0]),
+        );
+        assert!(
+            (dc_stiffness(&q) - k).abs() < 1e-6 * k,
+            "{}",
+            dc_stiffness(&q)
+        );
+        // A spring in series with a damper: no pole at zero.
+        let q = Rational::new(Poly::new(vec![1e10]), Poly::new(vec![1e6, 1e4]));
+        assert_eq!(dc_stiffness(&q), 0.0);
     }
 }

@@ -208,4 +208,41 @@ pub struct StudyDef {
     pub cutoff_hz: Option<f64>,
     pub tolerance: Option<f64>,
     pub duration_s: Option<f64>,
+    /// `static_stroke`: preload the struts' static springs so that the gears
+    /// sit at this stroke on the ground (`None`: no preload).
+    pub preload: Option<Preload>,
+}
+
+/// A static stroke: a fraction of a gear's total stroke or a length.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StaticStroke {
+    /// 0 < fraction < 1 of the total stroke.
+    Fraction(f64),
+    /// 0 < length < the total stroke (m).
+    LengthM(f64),
+}
+
+impl StaticStroke {
+    /// The static stroke (m) of a strut whose total stroke is `stroke_m`.
+    pub fn stroke_m(self, stroke_m: f64) -> f64 {
+        match self {
+            StaticStroke::Fraction(f) => f * stroke_m,
+            StaticStroke::LengthM(s) => s,
+        }
+    }
+}
+
+/// A study's `static_stroke` and the gears it applies to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Preload {
+    pub static_stroke: StaticStroke,
+    /// The gear definitions it applies to (`at gear = ...`); empty: every gear.
+    pub gears: Vec<ItemId>,
+}
+
+impl Preload {
+    /// Whether the preload applies to the gear definition `gear`.
+    pub fn applies_to(&self, gear: ItemId) -> bool {
+        self.gears.is_empty() || self.gears.contains(&gear)
+    }
 }

@@ -33,8 +33,15 @@ impl Simulate for StudySim<'_> {
             stop_at_bottoming: true,
             ..SimOptions::default()
         };
-        let p = prepare_def(self.model, &sd, &o, Some(&self.basis))
-            .map_err(|e| Failure::from(e.to_string()))?;
+        // A static stroke the spring cannot reach is graded by how far
+        // the spring alone overshoots it; other set-up errors are not.
+        let p = prepare_def(self.model, &sd, &o, Some(&self.basis)).map_err(|e| match &e {
+            SimError::Preload(pe) => Failure {
+                reason: e.to_string(),
+                shortfall: pe.shortfall(),
+            },
+            _ => Failure::from(e.to_string()),
+        })?;
         // Bottoming earlier falls further short: 1 at touchdown, → 0 at the end.
         let r = crate::sim::run(&p).map_err(|e| match e {
             SimError::Bottomed { gear, t_s } => Failure {

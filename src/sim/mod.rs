@@ -50,6 +50,9 @@ pub enum SimError {
     /// The model cannot be simulated as given (exit 1).
     #[error("{0}")]
     Setup(String),
+    /// A study's `static_stroke` cannot be met (exit 1).
+    #[error("{0}")]
+    Preload(crate::gear::PreloadError),
     /// The integration failed (exit 3).
     #[error("{0}")]
     Integration(IntegratorError),

@@ -2,7 +2,9 @@
 //! steady descent with lift equal to weight, the lowest tyre just touching
 //! the road at t = 0, the gears extended in static equilibrium on their
 //! extension stops and attachment springs, the wings in their static shape
-//! under the gear weight, wheels not spinning (Table 3.18).
+//! under the gear weight, wheels not spinning (Table 3.18). A study's
+//! `static_stroke` preloads the struts first ([`crate::gear::preload()`]), so
+//! the extension stops also carry the preloads.
 
 use std::collections::BTreeMap;
 
@@ -11,6 +13,7 @@ use super::integrator::{IntegratorParams, OdeSystem};
 use super::system::{rotation, Aircraft, GearSlot, StationSlot, G};
 use super::{SimError, SimOptions};
 use crate::airframe::ModalBasis;
+use crate::gear::GearPreload;
 use crate::model::{Flexibility, ItemDef, ItemId, LandingDef, Model, RoadDef, StudyDef};
 use crate::tyre::TyreOptions;
 
@@ -29,6 +32,8 @@ pub struct Prepared {
     pub cutoff_hz: f64,
     /// See [`SimOptions::stop_at_bottoming`].
     pub stop_at_bottoming: bool,
+    /// The strut preloads of the study's `static_stroke` (empty without).
+    pub preloads: Vec<GearPreload>,
 }
 
 /// Builds the system of a study.
@@ -137,6 +142,8 @@ pub fn prepare_def(
         .map(|ov| (ov.gear, &ov.strut))
         .collect();
     let mut slots = Vec::new();
+    // Per slot: whether the study's `static_stroke` applies to its gear.
+    let mut preloaded = Vec::new();
     for gid in &ac.gears {
         let gi = model.item(*gid);
         let ItemDef::Gear(gd) = &gi.def else {
@@ -157,6 +164,7 @@ pub fn prepare_def(
                 })
                 .collect();
             let rho0 = sub(gear.attach_m, basis.cg_m);
+            preloaded.push(sd.preload.as_ref().is_some_and(|p| p.applies_to(*gid)));
             slots.push(GearSlot {
                 gear,
                 rho0,
@@ -165,6 +173,24 @@ pub fn prepare_def(
                 tyre_at: 0,
             });
         }
+    }
+    let preloads = match &sd.preload {
+        Some(p) => {
+            let gears: Vec<&crate::gear::Gear> = slots.iter().map(|s| &s.gear).collect();
+            crate::gear::preload(
+                &gears,
+                &preloaded,
+                basis.mass_kg,
+                basis.cg_m,
+                p.static_stroke,
+                G,
+            )
+            .map_err(SimError::Preload)?
+        }
+        None => Vec::new(),
+    };
+    for p in &preloads {
+        slots[p.index].gear.strut.preload_n = p.preload_n;
     }
     let stations = match &model.item(ac.airframe).def {
         ItemDef::Airframe(af) => af
@@ -271,6 +297,7 @@ pub fn prepare_def(
         flexibility,
         cutoff_hz,
         stop_at_bottoming: o.stop_at_bottoming,
+        preloads,
     })
 }
 
