@@ -92,6 +92,8 @@ pub struct IntegratorInfo {
     pub rejected: usize,
     pub rhs_evals: usize,
     pub jacobians: usize,
+    /// LU factorisations of the iteration matrix.
+    pub factorisations: usize,
     pub events: usize,
 }
 
@@ -114,6 +116,10 @@ impl std::fmt::Display for IntegratorError {
 }
 
 const D: f64 = 0.292_893_218_813_452_5; // 1/(2 + √2)
+
+/// Step-size factors proposed after an accepted step within which the step
+/// is kept as it is, so that the iteration matrix's factorisation is reused.
+const HOLD: std::ops::RangeInclusive<f64> = 0.9..=1.15;
 const E32: f64 = 7.414_213_562_373_095; // 6 + √2
 
 /// One accepted step with its continuous extension.
@@ -176,6 +182,7 @@ pub fn integrate_while<S: OdeSystem>(
     let mut jac = vec![0.0; n * n];
     let mut jac_age = usize::MAX;
     let integrators = sys.integrators();
+    let mut lu: Option<(f64, IterationMatrix)> = None;
     let (mut k1, mut k2, mut k3) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let (mut f1, mut f2) = (vec![0.0; n], vec![0.0; n]);
     let (mut ytmp, mut ynew) = (vec![0.0; n], vec![0.0; n]);
@@ -217,9 +224,14 @@ pub fn integrate_while<S: OdeSystem>(
             info.rhs_evals += evals;
             info.jacobians += 1;
             jac_age = 0;
+            lu = None;
         }
-        // W = I − h d J.
-        let Some(lu) = IterationMatrix::new(&jac, n, nc, h * D, &integrators) else {
+        // W = I − h d J, refactored only when h or J changed.
+        if lu.as_ref().is_none_or(|(lu_h, _)| *lu_h != h) {
+            lu = IterationMatrix::new(&jac, n, nc, h * D, &integrators).map(|w| (h, w));
+            info.factorisations += 1;
+        }
+        let Some((_, lu)) = &mut lu else {
             h *= 0.25;
             last_reject_cause = "singular iteration matrix".into();
             info.rejected += 1;
@@ -335,7 +347,10 @@ pub fn integrate_while<S: OdeSystem>(
         } else {
             5.0
         };
-        h = (h * fac).min(p.h_max);
+        // A small change is not worth a new factorisation.
+        if !HOLD.contains(&fac) {
+            h = (h * fac).min(p.h_max);
+        }
         last_reject_cause.clear();
         if !go_on {
             break;

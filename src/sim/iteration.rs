@@ -22,6 +22,8 @@ pub(crate) struct IterationMatrix {
     /// hγ.
     hg: f64,
     lu: Lu,
+    /// The kept states' right-hand side (a buffer).
+    xk: Vec<f64>,
 }
 
 impl IterationMatrix {
@@ -86,25 +88,23 @@ impl IterationMatrix {
             downstream,
             hg,
             lu,
+            xk: Vec::new(),
         })
     }
 
     /// Overwrites `x` with W⁻¹ x.
-    pub(crate) fn solve(&self, x: &mut [f64]) {
+    pub(crate) fn solve(&mut self, x: &mut [f64]) {
         let ne = self.elim.len();
-        let mut xk: Vec<f64> = self
-            .kept
-            .iter()
-            .enumerate()
-            .map(|(a, &i)| {
-                let w = &self.w_ke[a * ne..(a + 1) * ne];
-                x[i] - w
-                    .iter()
-                    .zip(&self.elim)
-                    .map(|(w, &(e, _))| w * x[e])
-                    .sum::<f64>()
-            })
-            .collect();
+        let mut xk = std::mem::take(&mut self.xk);
+        xk.clear();
+        xk.extend(self.kept.iter().enumerate().map(|(a, &i)| {
+            let w = &self.w_ke[a * ne..(a + 1) * ne];
+            x[i] - w
+                .iter()
+                .zip(&self.elim)
+                .map(|(w, &(e, _))| w * x[e])
+                .sum::<f64>()
+        }));
         self.lu.solve(&mut xk);
         for &(e, jp) in &self.elim {
             x[e] += self.hg * xk[jp];
@@ -112,6 +112,7 @@ impl IterationMatrix {
         for (&i, v) in self.kept.iter().zip(&xk) {
             x[i] = *v;
         }
+        self.xk = xk;
         for (i, row) in &self.downstream {
             let s: f64 = row.iter().zip(x.iter()).map(|(j, xj)| j * xj).sum();
             x[*i] += self.hg * s;

@@ -76,6 +76,9 @@ pub(crate) struct MassFactor {
     /// With fewer coordinates than point rows (few modes): the factor of
     /// the whole matrix in scaled coordinates, Φ⁻¹ M Φ⁻ᵀ, instead.
     dense: Option<Vec<f64>>,
+    /// Buffers of [`MassFactor::solve`].
+    per_gear: Vec<([f64; 3], [f64; 3])>,
+    w: Vec<f64>,
 }
 
 impl MassFactor {
@@ -334,7 +337,7 @@ impl MassFactor {
 
     /// Overwrites `x` (6 rigid, the modal, then the gear coordinates) with
     /// M⁻¹ x, using the last [`MassFactor::factor`].
-    pub(crate) fn solve(&self, x: &mut [f64]) {
+    pub(crate) fn solve(&mut self, x: &mut [f64]) {
         let (nm, ng, r) = (self.nm, self.ng, 3 * self.points.len());
         let l = &self.l;
         {
@@ -354,15 +357,16 @@ impl MassFactor {
         let (xa, xg) = x.split_at_mut(6 + nm);
         // w = (I + H)⁻¹ Ũ g, the modal part per gear: T g_m and R g_m.
         let (rigid, modal) = xa.split_at_mut(6);
-        let per_gear: Vec<([f64; 3], [f64; 3])> = (0..self.shapes.t.len())
-            .map(|gi| {
-                (
-                    mat_t_vec(&self.shapes.t[gi], modal),
-                    mat_t_vec(&self.shapes.r[gi], modal),
-                )
-            })
-            .collect();
-        let mut w = Vec::with_capacity(r);
+        let mut per_gear = std::mem::take(&mut self.per_gear);
+        per_gear.clear();
+        per_gear.extend((0..self.shapes.t.len()).map(|gi| {
+            (
+                mat_t_vec(&self.shapes.t[gi], modal),
+                mat_t_vec(&self.shapes.r[gi], modal),
+            )
+        }));
+        let mut w = std::mem::take(&mut self.w);
+        w.clear();
         for p in &self.points {
             let (tg, rg) = per_gear[p.gear];
             let m = sub3(tg, cross3(p.d, rg));
@@ -383,7 +387,8 @@ impl MassFactor {
             *wp += dot(&self.hg[p * ng..(p + 1) * ng], xg);
         }
         backward(&self.h, r, &mut w);
-        let mut sums = vec![([0.0; 3], [0.0; 3]); self.shapes.t.len()];
+        let sums = &mut per_gear;
+        sums.iter_mut().for_each(|s| *s = ([0.0; 3], [0.0; 3]));
         for (pi, p) in self.points.iter().enumerate() {
             let lam = [w[3 * pi], w[3 * pi + 1], w[3 * pi + 2]];
             for (a, v) in rigid.iter_mut().enumerate() {
@@ -400,6 +405,8 @@ impl MassFactor {
                 *v -= rr[0] * b[0] + rr[1] * b[1] + rr[2] * b[2];
             }
         }
+        self.per_gear = per_gear;
+        self.w = w;
         self.unscale(x);
     }
 

@@ -68,12 +68,25 @@ pub struct Aircraft {
     scratch: Scratch,
 }
 
+/// Per-gear sums of one evaluation.
+#[derive(Debug, Clone, Copy, Default)]
+struct GearSums {
+    /// Strut force without the inerter term (N).
+    strut_nonacc: f64,
+    /// Power of the tyre forces (W) and the summed tyre forces (N).
+    tyre_power: f64,
+    tyre_fz: f64,
+    tyre_fx: f64,
+}
+
 #[derive(Debug, Clone, Default)]
 struct Scratch {
     /// The mass matrix of the last full evaluation, factored if `factored`.
     mass: Option<MassFactor>,
     factored: bool,
     f: Vec<f64>,
+    ud: Vec<f64>,
+    gear_sums: Vec<GearSums>,
 }
 
 /// What the right-hand side saw at one state (for output).
@@ -474,11 +487,11 @@ impl Aircraft {
         if let Some(p) = probe.as_deref_mut() {
             *p = Probe::default();
         }
-        let mut strut_nonacc = vec![0.0; self.gears.len()];
-        let mut tyre_power = vec![0.0; self.gears.len()];
-        let mut tyre_fz = vec![0.0; self.gears.len()];
-        let mut tyre_fx = vec![0.0; self.gears.len()];
-        let mut ext_forces: Vec<Vec<[f64; 3]>> = Vec::with_capacity(self.gears.len());
+        let ng = self.gears.len();
+        let mut sums = std::mem::take(&mut sc.gear_sums);
+        sums.clear();
+        sums.resize(ng, GearSums::default());
+        let mut ext_forces: Vec<Vec<[f64; 3]>> = Vec::new();
         for gi in 0..self.gears.len() {
             let si = self.s_index(gi);
             let slot = &self.gears[gi];
@@ -500,7 +513,7 @@ impl Aircraft {
                         g.name, b.stroke_m, g.strut.stroke_m
                     ))
                 })?;
-            strut_nonacc[gi] = sf.force_n;
+            sums[gi].strut_nonacc = sf.force_n;
             f[si] -= sf.force_n;
             f[si + 1] -= g.attachment_stiffness * beta;
             if assemble {
@@ -512,7 +525,7 @@ impl Aircraft {
                 p.stop_n.push(sf.stop_n);
             }
             // Point masses: Kane's partial velocities.
-            let mut forces = Vec::with_capacity(g.points.len());
+            let mut forces = Vec::new();
             let (mut gear_force, mut gear_moment) = ([0.0; 3], [0.0; 3]);
             let attachment = self.attachment(y, gi);
             for (pi, pt) in g.points.iter().enumerate() {
@@ -542,17 +555,19 @@ impl Aircraft {
                         (-tf.fx_n * tf.rolling_radius_m - tf.rr_moment_n_m) / g.wheel_inertia_kg_m2;
                     dy[at + 1] = tf.slip_rate;
                     force = add(force, add(scale(fwd, tf.fx_n), [0.0, 0.0, tf.fz_n]));
-                    tyre_power[gi] += -tf.fz_n * pk.vel[2]
+                    sums[gi].tyre_power += -tf.fz_n * pk.vel[2]
                         - tf.fx_n * (vx - c.spin_rad_s * tf.rolling_radius_m)
                         + tf.rr_moment_n_m * c.spin_rad_s;
-                    tyre_fz[gi] += tf.fz_n;
-                    tyre_fx[gi] += tf.fx_n;
+                    sums[gi].tyre_fz += tf.fz_n;
+                    sums[gi].tyre_fx += tf.fx_n;
                     if let Some(p) = probe.as_deref_mut() {
                         p.tyre_each_fz_n.push(tf.fz_n);
                         p.spin_rad_s.push(c.spin_rad_s);
                     }
                 }
-                forces.push(force);
+                if probe.is_some() {
+                    forces.push(force);
+                }
                 // Kane: f += J_Pᵀ (F − m a_bias), M += m J_Pᵀ J_P, in body
                 // axes (R drops out of both). The columns: the rigid speeds,
                 // the modes (tₖ + rₖ × d, summed per gear below), ṡ and β̇.
@@ -595,7 +610,9 @@ impl Aircraft {
         }
         mass.solve(&mut sc.f);
         let f = &sc.f;
-        let ud = f.clone();
+        let mut ud = std::mem::take(&mut sc.ud);
+        ud.clear();
+        ud.extend_from_slice(f);
         if !ud.iter().all(|x| x.is_finite()) {
             return Err(RhsError("non-finite accelerations".into()));
         }
@@ -613,16 +630,15 @@ impl Aircraft {
         dy[6..nq].copy_from_slice(&y[nq + 6..2 * nq]);
         dy[nq..2 * nq].copy_from_slice(&ud);
         // Quadratures: strut work, tyre work, structural dissipation.
-        let ng = self.gears.len();
         for gi in 0..ng {
             let si = self.s_index(gi);
-            let total = strut_nonacc[gi] + self.gears[gi].gear.strut.binf * ud[si];
+            let total = sums[gi].strut_nonacc + self.gears[gi].gear.strut.binf * ud[si];
             dy[self.quad_at + gi] = total * y[nq + si];
-            dy[self.quad_at + ng + gi] = tyre_power[gi];
+            dy[self.quad_at + ng + gi] = sums[gi].tyre_power;
             if let Some(p) = probe.as_deref_mut() {
                 p.strut_n.push(total);
-                p.tyre_fz_n.push(tyre_fz[gi]);
-                p.tyre_fx_n.push(tyre_fx[gi]);
+                p.tyre_fz_n.push(sums[gi].tyre_fz);
+                p.tyre_fx_n.push(sums[gi].tyre_fx);
             }
         }
         dy[self.quad_at + 2 * ng] = d_struct;
@@ -655,6 +671,8 @@ impl Aircraft {
                 p.station_accel.push(mul_t(&r, a));
             }
         }
+        sc.ud = ud;
+        sc.gear_sums = sums;
         Ok(())
     }
 
@@ -708,7 +726,7 @@ impl Aircraft {
         self.eval(y, &mut vec![0.0; n], None)?;
         let modal = |j: usize| (6..6 + nm).contains(&j) || (nq + 6..nq + 6 + nm).contains(&j);
         let evals = 1 + fd_columns(self, y, f0, (0..nc).filter(|&j| !modal(j)), jac)?;
-        let (true, Some(mass)) = (self.scratch.factored, &self.scratch.mass) else {
+        let (true, Some(mass)) = (self.scratch.factored, &mut self.scratch.mass) else {
             return Err(RhsError("no mass matrix factor".into()));
         };
         let mut v = vec![0.0; nq];
