@@ -7,10 +7,15 @@ pub const MLM_KG: f64 = 58_740.0;
 
 /// η_s = ∫ F ds over the compression up to the maximum stroke / (s_max · F_max), Eq. 3.35.
 ///
-/// The integral is the trapezoidal work along the samples from the first one
-/// to the first sample at the largest stroke; stroke is measured from its first
-/// value, and F_max is the largest force of the whole record. A record that
-/// never compresses or never pushes has η_s = 0.
+/// The integral is the trapezoidal work over each new stretch of stroke on
+/// the way to the largest one: a sample adds F ds only for the part of its
+/// stroke beyond the largest stroke so far, so a strut that vibrates before
+/// (or instead of) its real compression does not count the damper's work of
+/// every cycle, and η_s ≤ 1 whatever the history. For a compression that
+/// only increases up to its maximum (the main gears' case), this is the
+/// plain ∫ F ds. Stroke is measured from its first value, and F_max is the
+/// largest force of the whole record. A record that never compresses or
+/// never pushes has η_s = 0.
 pub fn try_stroke_efficiency(stroke_m: &[f64], force_n: &[f64]) -> Result<f64, MetricsError> {
     if stroke_m.len() != force_n.len() {
         return Err(MetricsError::LengthMismatch {
@@ -40,9 +45,23 @@ pub fn try_stroke_efficiency(stroke_m: &[f64], force_n: &[f64]) -> Result<f64, M
     if range <= 0.0 || f_max <= 0.0 {
         return Ok(0.0);
     }
-    let work: f64 = (0..i_max)
-        .map(|i| 0.5 * (force_n[i] + force_n[i + 1]) * (stroke_m[i + 1] - stroke_m[i]))
-        .sum();
+    let mut reached = s0;
+    let mut work = 0.0;
+    for i in 0..i_max {
+        let (a, b) = (stroke_m[i], stroke_m[i + 1]);
+        if b <= reached {
+            continue;
+        }
+        // The force at the stroke `reached`, if the step starts below it.
+        let lo = reached.max(a);
+        let f_lo = if b > a {
+            force_n[i] + (force_n[i + 1] - force_n[i]) * (lo - a) / (b - a)
+        } else {
+            force_n[i + 1]
+        };
+        work += 0.5 * (f_lo + force_n[i + 1]) * (b - lo);
+        reached = b;
+    }
     Ok(work / (range * f_max))
 }
 
@@ -72,6 +91,29 @@ mod tests {
         assert_eq!(try_stroke_efficiency(&[], &[]), Ok(0.0));
         assert_eq!(try_stroke_efficiency(&[0.1, 0.1], &[5.0, 6.0]), Ok(0.0));
         assert_eq!(try_stroke_efficiency(&[0.0, 0.1], &[0.0, 0.0]), Ok(0.0));
+    }
+
+    #[test]
+    fn vibration_before_the_compression_counts_once() {
+        // Monotone compression at constant force: η = 1.
+        let s: Vec<f64> = (0..=10).map(|i| 0.01 * i as f64).collect();
+        let f = vec![100.0; 11];
+        assert!((try_stroke_efficiency(&s, &f).expect("valid") - 1.0).abs() < 1e-12);
+        // 50 cycles over the first millimetre, pushing harder on the way in
+        // (a damper) than out, then the same compression: still η = 1, where
+        // the plain ∫ F ds would add every cycle's loop.
+        let mut s2 = Vec::new();
+        let mut f2 = Vec::new();
+        for _ in 0..50 {
+            s2.extend([0.0, 0.001]);
+            f2.extend([100.0, 100.0]);
+            s2.push(0.0005);
+            f2.push(0.0);
+        }
+        s2.extend(s.iter().copied());
+        f2.extend(f.iter().copied());
+        let eta = try_stroke_efficiency(&s2, &f2).expect("valid");
+        assert!(eta <= 1.0 + 1e-12 && eta > 0.95, "{eta}");
     }
 
     #[test]

@@ -119,7 +119,7 @@ const D: f64 = 0.292_893_218_813_452_5; // 1/(2 + √2)
 
 /// Step-size factors proposed after an accepted step within which the step
 /// is kept as it is, so that the iteration matrix's factorisation is reused.
-const HOLD: std::ops::RangeInclusive<f64> = 0.9..=1.15;
+const HOLD: std::ops::RangeInclusive<f64> = 0.95..=1.15;
 const E32: f64 = 7.414_213_562_373_095; // 6 + √2
 
 /// One accepted step with its continuous extension.

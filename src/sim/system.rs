@@ -492,7 +492,7 @@ impl Aircraft {
         sums.clear();
         sums.resize(ng, GearSums::default());
         let mut ext_forces: Vec<Vec<[f64; 3]>> = Vec::new();
-        for gi in 0..self.gears.len() {
+        for (gi, sum) in sums.iter_mut().enumerate() {
             let si = self.s_index(gi);
             let slot = &self.gears[gi];
             let g = &slot.gear;
@@ -513,7 +513,7 @@ impl Aircraft {
                         g.name, b.stroke_m, g.strut.stroke_m
                     ))
                 })?;
-            sums[gi].strut_nonacc = sf.force_n;
+            sum.strut_nonacc = sf.force_n;
             f[si] -= sf.force_n;
             f[si + 1] -= g.attachment_stiffness * beta;
             if assemble {
@@ -555,11 +555,11 @@ impl Aircraft {
                         (-tf.fx_n * tf.rolling_radius_m - tf.rr_moment_n_m) / g.wheel_inertia_kg_m2;
                     dy[at + 1] = tf.slip_rate;
                     force = add(force, add(scale(fwd, tf.fx_n), [0.0, 0.0, tf.fz_n]));
-                    sums[gi].tyre_power += -tf.fz_n * pk.vel[2]
+                    sum.tyre_power += -tf.fz_n * pk.vel[2]
                         - tf.fx_n * (vx - c.spin_rad_s * tf.rolling_radius_m)
                         + tf.rr_moment_n_m * c.spin_rad_s;
-                    sums[gi].tyre_fz += tf.fz_n;
-                    sums[gi].tyre_fx += tf.fx_n;
+                    sum.tyre_fz += tf.fz_n;
+                    sum.tyre_fx += tf.fx_n;
                     if let Some(p) = probe.as_deref_mut() {
                         p.tyre_each_fz_n.push(tf.fz_n);
                         p.spin_rad_s.push(c.spin_rad_s);
