@@ -9,7 +9,9 @@ use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use super::study::{run_opt_study, EXIT_INTERRUPTED};
+use rayon::prelude::*;
+
+use super::study::{run_opt_study_with, EXIT_INTERRUPTED};
 use super::{CompileArgs, Reporter, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
 use crate::compile_paths;
 use crate::fmt::write_atomically;
@@ -111,7 +113,11 @@ fn execute(args: &ReportArgs) -> Result<u8, u8> {
         if c.has_errors() {
             return Err(EXIT_INPUT);
         }
+        // The studies run at once (each one's batches in the same pool), so
+        // that Nelder–Mead, which evaluates one point at a time, does not
+        // leave a core idle. Each study's result does not depend on this.
         let mut bases = crate::optimise::BasisCache::default();
+        let mut runs = Vec::new();
         for (id, item) in c.model.root_items() {
             let ItemDef::Study(study) = &item.def else {
                 continue;
@@ -119,14 +125,25 @@ fn execute(args: &ReportArgs) -> Result<u8, u8> {
             if study.vars.is_empty() {
                 continue;
             }
-            let report = pool
-                .install(|| run_opt_study(&c.model, id, &item.name, study, &mut bases, show))
+            let sim = crate::optimise::simulator(&c.model, id, &mut bases)
                 .map_err(|m| fail(EXIT_INPUT, m))?;
+            runs.push((item.name.clone(), study, sim));
+        }
+        let bars = indicatif::MultiProgress::new();
+        let reports: Vec<OptReport> = pool.install(|| {
+            runs.par_iter()
+                .map(|(name, study, sim)| {
+                    let bar = bars.add(crate::cli::study::progress(show, name));
+                    run_opt_study_with(name, study, sim.as_ref(), bar)
+                })
+                .collect()
+        });
+        for ((name, study, _), report) in runs.iter().zip(reports) {
             done.insert(
-                item.name.clone(),
+                name.clone(),
                 Done {
                     report,
-                    study: study.clone(),
+                    study: (*study).clone(),
                 },
             );
         }

@@ -190,26 +190,24 @@ fn execute(args: &StudyArgs, mode: Mode) -> Result<u8, u8> {
 
 type Selected<'m> = Vec<(ItemId, String, &'m StudyDef)>;
 
-/// Runs one optimisation study to its report (for `lgnc report`).
-pub(crate) fn run_opt_study(
-    model: &Model,
-    id: ItemId,
+/// Runs one optimisation study with its simulator built and its progress bar
+/// given (the report runs several studies at once, their bars in one
+/// `MultiProgress`).
+pub(crate) fn run_opt_study_with(
     name: &str,
     study: &StudyDef,
-    bases: &mut crate::optimise::BasisCache,
-    show: bool,
-) -> Result<OptReport, String> {
+    sim: &dyn crate::optimise::Simulate,
+    bar: ProgressBar,
+) -> OptReport {
     let problem = StudyProblem::new(study);
-    let sim = crate::optimise::simulator(model, id, bases)?;
-    let bar = progress(show, name);
     let tick = || bar.inc(1);
-    let objective = StudyObjective::new(&problem, sim.as_ref(), &INTERRUPTED, &tick);
+    let objective = StudyObjective::new(&problem, sim, &INTERRUPTED, &tick);
     let report = match &study.method {
         Method::MultiStart { .. } => starts(name, study, &problem, &objective, Shard::ALL, &bar).0,
         _ => single(name, study, &problem, &objective),
     };
     bar.finish_and_clear();
-    Ok(report)
+    report
 }
 
 /// The root studies to run: named ones, or every one that fits the command.
