@@ -7,7 +7,7 @@
 //! LU. On the A220 stick model that is 84 of 150 states, a sixth of the
 //! factorisation's work.
 
-use super::dense::Lu;
+use super::dense::{dot, Lu};
 
 /// W = I − hγJ, ready to solve W x = b.
 pub(crate) struct IterationMatrix {
@@ -22,8 +22,9 @@ pub(crate) struct IterationMatrix {
     /// hγ.
     hg: f64,
     lu: Lu,
-    /// The kept states' right-hand side (a buffer).
+    /// The kept and eliminated states' right-hand sides (buffers).
     xk: Vec<f64>,
+    xe: Vec<f64>,
 }
 
 impl IterationMatrix {
@@ -89,22 +90,26 @@ impl IterationMatrix {
             hg,
             lu,
             xk: Vec::new(),
+            xe: Vec::new(),
         })
     }
 
     /// Overwrites `x` with W⁻¹ x.
     pub(crate) fn solve(&mut self, x: &mut [f64]) {
         let ne = self.elim.len();
+        // The eliminated states' right-hand sides, gathered once so that
+        // each kept row's product is over contiguous memory.
+        let mut xe = std::mem::take(&mut self.xe);
+        xe.clear();
+        xe.extend(self.elim.iter().map(|&(e, _)| x[e]));
         let mut xk = std::mem::take(&mut self.xk);
         xk.clear();
-        xk.extend(self.kept.iter().enumerate().map(|(a, &i)| {
-            let w = &self.w_ke[a * ne..(a + 1) * ne];
-            x[i] - w
+        xk.extend(
+            self.kept
                 .iter()
-                .zip(&self.elim)
-                .map(|(w, &(e, _))| w * x[e])
-                .sum::<f64>()
-        }));
+                .enumerate()
+                .map(|(a, &i)| x[i] - dot(&self.w_ke[a * ne..(a + 1) * ne], &xe)),
+        );
         self.lu.solve(&mut xk);
         for &(e, jp) in &self.elim {
             x[e] += self.hg * xk[jp];
@@ -113,6 +118,7 @@ impl IterationMatrix {
             x[i] = *v;
         }
         self.xk = xk;
+        self.xe = xe;
         for (i, row) in &self.downstream {
             let s: f64 = row.iter().zip(x.iter()).map(|(j, xj)| j * xj).sum();
             x[*i] += self.hg * s;

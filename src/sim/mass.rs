@@ -24,6 +24,8 @@
 //! Cholesky of the full matrix. In the
 //! scaled rows Ũ = U Φ⁻ᵀ, where D = Φ Φᵀ, H is a Gram matrix of rows.
 
+use super::dense::dot;
+
 /// The modal part of a point's partial velocities: at gear g, mode k moves
 /// a point at gear-frame offset d by tₖ + rₖ × d, so its rows are
 /// √m (T_g − [d×] R_g) with T_g, R_g the attachment's mode shapes (3 × modes).
@@ -451,26 +453,6 @@ fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 
 fn scale3(a: [f64; 3], k: f64) -> [f64; 3] {
     [a[0] * k, a[1] * k, a[2] * k]
-}
-
-/// A dot product in four independent sums, so that it vectorises (a single
-/// running sum is a chain of dependent additions).
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a4, b4) = (a[..n].chunks_exact(4), b[..n].chunks_exact(4));
-    let tail: f64 = a4
-        .remainder()
-        .iter()
-        .zip(b4.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    let mut acc = [0.0; 4];
-    for (x, y) in a4.zip(b4) {
-        for k in 0..4 {
-            acc[k] += x[k] * y[k];
-        }
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// In-place Cholesky A = L Lᵀ of the lower triangle of a row-major n × n

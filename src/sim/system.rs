@@ -646,8 +646,11 @@ impl Aircraft {
             // Attachment forces: external forces on the gear minus its inertia.
             for (gi, g) in self.gears.iter().enumerate() {
                 let mut fa = [0.0; 3];
+                let at = self.attachment(y, gi);
+                let modal = self.modal_accel(&ud, gi);
                 for (pi, pt) in g.gear.points.iter().enumerate() {
-                    let a = self.point_accel(y, &ud, &r, gi, pi);
+                    let b = self.point_body_at(y, gi, pi, &at);
+                    let a = self.point_accel(y, &ud, &r, self.s_index(gi), &b, &modal);
                     fa = add(fa, add(ext_forces[gi][pi], scale(a, -pt.mass_kg)));
                 }
                 p.attach_n.push(fa);
@@ -677,25 +680,34 @@ impl Aircraft {
     }
 
     /// Inertial acceleration of a gear point given u̇.
+    /// `b` is the point's body kinematics, `si` its gear's stroke index and
+    /// `modal` the gear's [`Aircraft::modal_accel`].
     fn point_accel(
         &self,
         y: &[f64],
         ud: &[f64],
         r: &[[f64; 3]; 3],
-        gi: usize,
-        pi: usize,
+        si: usize,
+        b: &BodyPoint,
+        modal: &([f64; 3], [f64; 3]),
     ) -> [f64; 3] {
-        let b = self.point_body(y, gi, pi);
-        let BodyPoint { rho, d, ds, db, .. } = b;
-        let slot = &self.gears[gi];
-        let si = self.s_index(gi);
-        let mut jb = cross([ud[3], ud[4], ud[5]], rho);
-        for (k, (t, rt)) in slot.shape.iter().enumerate() {
-            jb = add(jb, scale(add(*t, cross(*rt, d)), ud[6 + k]));
-        }
-        jb = add(jb, add(scale(ds, ud[si]), scale(db, ud[si + 1])));
+        // Σ (tₖ + rₖ × d) η̈ₖ = Σ tₖ η̈ₖ + (Σ rₖ η̈ₖ) × d.
+        let (t_acc, r_acc) = modal;
+        let mut jb = cross([ud[3], ud[4], ud[5]], b.rho);
+        jb = add(jb, add(*t_acc, cross(*r_acc, b.d)));
+        jb = add(jb, add(scale(b.ds, ud[si]), scale(b.db, ud[si + 1])));
         let pk = self.point_from(y, r, b.rho, b.rho_dot, b.acc);
         add(add([ud[0], ud[1], ud[2]], mul(r, jb)), pk.bias)
+    }
+
+    /// A gear's attachment acceleration from the modes: Σ tₖ η̈ₖ and Σ rₖ η̈ₖ.
+    fn modal_accel(&self, ud: &[f64], gi: usize) -> ([f64; 3], [f64; 3]) {
+        let mut out = ([0.0; 3], [0.0; 3]);
+        for (k, (t, rt)) in self.gears[gi].shape.iter().enumerate() {
+            out.0 = add(out.0, scale(*t, ud[6 + k]));
+            out.1 = add(out.1, scale(*rt, ud[6 + k]));
+        }
+        out
     }
 }
 
