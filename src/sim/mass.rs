@@ -49,6 +49,9 @@ struct Point {
     sqrt_m: f64,
     /// Gear-frame offset d (before the modal rotation).
     d: [f64; 3],
+    /// Weight of the attachment's translation tₖ in the modal rows: 1 for a
+    /// point, 0 for the rows of a group's lateral spread (which only turn).
+    t: f64,
     /// Rows of Ũ over the rigid speeds (3 × 6).
     rigid: [[f64; 6]; 3],
     /// Its two gear coordinates and their mass-weighted columns.
@@ -186,24 +189,37 @@ impl MassFactor {
             gear,
             sqrt_m: sm,
             d,
+            t: 1.0,
             rigid: rows,
             gear_cols,
         });
+    }
+
+    /// Adds the spread of a group of points that move as one along an axis
+    /// `e` of the gear frame (wheels and axle along y): with the group's
+    /// mass at its centre (an [`MassFactor::add_point`]), Σ m (y − ȳ)² = `i`
+    /// times the rows of ∂J/∂y, whose rigid part is `rigid` and whose modal
+    /// part is rₖ × e. Exact, as J is affine in the offset.
+    pub(crate) fn add_spread(&mut self, i: f64, gear: usize, e: [f64; 3], rigid: &[[f64; 3]; 6]) {
+        let at = self.points.len();
+        self.add_point(i, gear, e, rigid, [(0, [0.0; 3]), (0, [0.0; 3])]);
+        self.points[at].t = 0.0;
     }
 
     /// The 3 × 3 block of H = Ũ Ũᵀ between points p and q.
     fn h_block(&self, p: &Point, q: &Point) -> M3 {
         let ng = self.shapes.t.len();
         let [tt, tr, rt, rr] = &self.shapes.pair[p.gear * ng + q.gear];
-        // T Tᵀ + T Rᵀ [d_q×] − [d_p×] (R Tᵀ + R Rᵀ [d_q×]).
+        // (w_p T − [d_p×] R)(w_q T − [d_q×] R)ᵀ
+        //   = w_p w_q T Tᵀ + w_p T Rᵀ [d_q×] − [d_p×] (w_q R Tᵀ + R Rᵀ [d_q×]).
         let mut x = [[0.0; 3]; 3];
         let mut m = [[0.0; 3]; 3];
         for i in 0..3 {
             let a = cross3(tr[i], q.d);
             let b = cross3(rr[i], q.d);
             for j in 0..3 {
-                m[i][j] = tt[i][j] + a[j];
-                x[i][j] = rt[i][j] + b[j];
+                m[i][j] = p.t * (q.t * tt[i][j] + a[j]);
+                x[i][j] = q.t * rt[i][j] + b[j];
             }
         }
         for j in 0..3 {
@@ -311,7 +327,7 @@ impl MassFactor {
                 rows[..6].copy_from_slice(&p.rigid[c]);
                 let (t, r) = (&self.shapes.t[p.gear], &self.shapes.r[p.gear]);
                 for k in 0..nm {
-                    rows[6 + k] = p.sqrt_m * (t[k][c] + cross3(r[k], p.d)[c]);
+                    rows[6 + k] = p.sqrt_m * (p.t * t[k][c] + cross3(r[k], p.d)[c]);
                 }
                 for (j, col) in p.gear_cols {
                     rows[na + j] += col[c];
@@ -371,7 +387,7 @@ impl MassFactor {
         w.clear();
         for p in &self.points {
             let (tg, rg) = per_gear[p.gear];
-            let m = sub3(tg, cross3(p.d, rg));
+            let m = sub3(scale3(tg, p.t), cross3(p.d, rg));
             for (row, mc) in p.rigid.iter().zip(m) {
                 let rg: f64 = row.iter().zip(rigid.iter()).map(|(a, b)| a * b).sum();
                 w.push(rg + p.sqrt_m * mc);
@@ -397,7 +413,7 @@ impl MassFactor {
                 *v -= (0..3).map(|c| p.rigid[c][a] * lam[c]).sum::<f64>();
             }
             let s = &mut sums[p.gear];
-            s.0 = add3(s.0, scale3(lam, p.sqrt_m));
+            s.0 = add3(s.0, scale3(lam, p.t * p.sqrt_m));
             s.1 = add3(s.1, scale3(cross3(p.d, lam), p.sqrt_m));
         }
         for (gi, (a, b)) in sums.iter().enumerate() {
@@ -572,14 +588,24 @@ mod tests {
                     (2 * gi, [lcg(&mut st), lcg(&mut st), 1.0]),
                     (2 * gi + 1, [1.0 + lcg(&mut st), lcg(&mut st), lcg(&mut st)]),
                 ];
-                mf.add_point(pm, gi, d, &rigid, gc);
+                // Every third row set is a lateral spread (no translation
+                // in the modes, no gear columns).
+                let spread = _point == 2;
+                if spread {
+                    mf.add_spread(pm, gi, d, &rigid);
+                } else {
+                    mf.add_point(pm, gi, d, &rigid, gc);
+                }
                 let mut full = vec![[0.0; 3]; n];
                 full[..6].copy_from_slice(&rigid);
+                let tw = if spread { 0.0 } else { 1.0 };
                 for (k, (t, r)) in shapes[gi].iter().enumerate() {
-                    full[6 + k] = add3(*t, cross3(*r, d));
+                    full[6 + k] = add3(scale3(*t, tw), cross3(*r, d));
                 }
-                for (j, c) in gc {
-                    full[na + j] = c;
+                if !spread {
+                    for (j, c) in gc {
+                        full[na + j] = c;
+                    }
                 }
                 for a in 0..n {
                     for b in 0..n {

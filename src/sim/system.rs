@@ -12,7 +12,7 @@
 //! measured from the 1-g flight shape, as gravity on the airframe (uniform,
 //! mean axes) excites no mode either.
 
-use crate::gear::Gear;
+use crate::gear::{Gear, GearPoint};
 use crate::tyre::{self, Contact, TyreOptions};
 
 use super::integrator::{fd_columns, OdeSystem, RhsError};
@@ -55,6 +55,8 @@ pub struct Aircraft {
     /// Per mode: the largest displacement per unit modal coordinate at a
     /// gear wheel or a station (m), which sets the mode's error weight.
     pub mode_reach: Vec<f64>,
+    /// Per gear: its points grouped by how they move (see [`MassGroup`]).
+    mass_groups: Vec<Vec<MassGroup>>,
     /// Lift (N, up) and its body-fixed point relative to the airframe CG.
     pub lift_n: f64,
     pub lift_at: [f64; 3],
@@ -66,6 +68,47 @@ pub struct Aircraft {
     pub quad_at: usize,
     pub n: usize,
     scratch: Scratch,
+}
+
+/// Points of a gear that move as one body along the gear frame's y axis
+/// (same length below the attachment, both sliding or both not: the axle and
+/// its wheels), for the mass matrix: their mass at its centre, and the
+/// second moment Σ m (y − ȳ)².
+#[derive(Debug, Clone, Copy)]
+struct MassGroup {
+    centre: GearPoint,
+    spread: f64,
+}
+
+/// Groups `points` into [`MassGroup`]s, in the order of their first point.
+fn mass_groups(points: &[GearPoint]) -> Vec<MassGroup> {
+    let mut groups: Vec<(GearPoint, Vec<GearPoint>)> = Vec::new();
+    for p in points {
+        let same = |g: &GearPoint| g.sliding == p.sliding && g.length_m == p.length_m;
+        match groups.iter_mut().find(|(g, _)| same(g)) {
+            Some((_, members)) => members.push(*p),
+            None => groups.push((*p, vec![*p])),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(first, members)| {
+            let mass: f64 = members.iter().map(|p| p.mass_kg).sum();
+            let y_mean = members.iter().map(|p| p.mass_kg * p.y_m).sum::<f64>() / mass;
+            let spread = members
+                .iter()
+                .map(|p| p.mass_kg * (p.y_m - y_mean).powi(2))
+                .sum();
+            MassGroup {
+                centre: GearPoint {
+                    mass_kg: mass,
+                    y_m: y_mean,
+                    ..first
+                },
+                spread,
+            }
+        })
+        .collect()
 }
 
 /// Per-gear sums of one evaluation.
@@ -222,6 +265,7 @@ impl Aircraft {
                 at_gears.chain(at_stations).fold(0.0, f64::max)
             })
             .collect();
+        let mass_groups = gears.iter().map(|g| mass_groups(&g.gear.points)).collect();
         let shapes: Vec<&[([f64; 3], [f64; 3])]> =
             gears.iter().map(|g| g.shape.as_slice()).collect();
         let scratch = Scratch {
@@ -243,6 +287,7 @@ impl Aircraft {
             quad_at,
             n,
             mode_reach,
+            mass_groups,
             scratch,
         }
     }
@@ -293,7 +338,11 @@ impl Aircraft {
 
     /// [`Aircraft::point_body`] given the gear's [`Aircraft::attachment`].
     fn point_body_at(&self, y: &[f64], gi: usize, pi: usize, at: &Attachment) -> BodyPoint {
-        let p = &self.gears[gi].gear.points[pi];
+        self.point_body_of(y, gi, &self.gears[gi].gear.points[pi], at)
+    }
+
+    /// [`Aircraft::point_body_at`] for any point `p` of gear `gi`.
+    fn point_body_of(&self, y: &[f64], gi: usize, p: &GearPoint, at: &Attachment) -> BodyPoint {
         let si = self.s_index(gi);
         let (s, beta) = (y[si], y[si + 1]);
         let (sd, bd) = (y[self.nq + si], y[self.nq + si + 1]);
@@ -587,10 +636,10 @@ impl Aircraft {
                 f[si + 1] += dot(db, rhs);
                 gear_force = add(gear_force, rhs);
                 gear_moment = add(gear_moment, cross(d, rhs));
-                if assemble {
-                    if let Some(mass) = &mut sc.mass {
-                        mass.add_point(pt.mass_kg, gi, d, &rigid, [(2 * gi, ds), (2 * gi + 1, db)]);
-                    }
+            }
+            if assemble {
+                if let Some(mass) = &mut sc.mass {
+                    self.add_gear_mass(mass, y, gi, &attachment);
                 }
             }
             // (tₖ + rₖ × d)·F = tₖ·F + rₖ·(d × F), summed over the gear's points.
@@ -698,6 +747,39 @@ impl Aircraft {
         jb = add(jb, add(scale(b.ds, ud[si]), scale(b.db, ud[si + 1])));
         let pk = self.point_from(y, r, b.rho, b.rho_dot, b.acc);
         add(add([ud[0], ud[1], ud[2]], mul(r, jb)), pk.bias)
+    }
+
+    /// Adds gear `gi`'s points to the mass matrix, a [`MassGroup`] at a time.
+    fn add_gear_mass(&self, mass: &mut MassFactor, y: &[f64], gi: usize, at: &Attachment) {
+        let r = rotation([y[3], y[4], y[5]]);
+        let axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        for group in &self.mass_groups[gi] {
+            let b = self.point_body_of(y, gi, &group.centre, at);
+            let rigid = [
+                r[0],
+                r[1],
+                r[2],
+                cross(axes[0], b.rho),
+                cross(axes[1], b.rho),
+                cross(axes[2], b.rho),
+            ];
+            let cols = [(2 * gi, b.ds), (2 * gi + 1, b.db)];
+            mass.add_point(group.centre.mass_kg, gi, b.d, &rigid, cols);
+            if group.spread > 0.0 {
+                // ∂ρ/∂y = (I + [θ×]) e_y.
+                let e = axes[1];
+                let te = add(e, cross(at.rot, e));
+                let rigid = [
+                    [0.0; 3],
+                    [0.0; 3],
+                    [0.0; 3],
+                    cross(axes[0], te),
+                    cross(axes[1], te),
+                    cross(axes[2], te),
+                ];
+                mass.add_spread(group.spread, gi, e, &rigid);
+            }
+        }
     }
 
     /// A gear's attachment acceleration from the modes: Σ tₖ η̈ₖ and Σ rₖ η̈ₖ.
