@@ -3,36 +3,61 @@
 //! times faster than a textbook loop at n ≈ 150. The mass matrix has its
 //! own structured solve ([`super::mass`]).
 
-use faer::linalg::solvers::{PartialPivLu, Solve};
-use faer::{MatMut, MatRef};
+use faer::MatRef;
 
-/// LU with partial pivoting of a row-major n × n matrix.
-pub(crate) struct Lu(PartialPivLu<f64>);
+/// LU with partial pivoting of a row-major n × n matrix: factored by faer,
+/// then kept as row-major factors, so that a solve is two substitutions over
+/// contiguous rows (faer's general solve costs as much again at n ≈ 80).
+pub(crate) struct Lu {
+    n: usize,
+    /// L (unit, strictly below the diagonal) and U, row-major.
+    lu: Vec<f64>,
+    /// Row i of P A is row `perm[i]` of A.
+    perm: Vec<usize>,
+}
 
 impl Lu {
     /// `None` when the matrix is singular or not finite.
     pub(crate) fn new(a: &[f64], n: usize) -> Option<Lu> {
         // Row-major data read as column-major is Aᵀ; factor A itself.
         let at = MatRef::from_column_major_slice(a, n, n);
-        let lu = at.transpose().partial_piv_lu();
-        let u = lu.U();
+        let f = at.transpose().partial_piv_lu();
+        let (l, u) = (f.L(), f.U());
         let ok = (0..n).all(|i| {
             let d = u[(i, i)];
             d != 0.0 && d.is_finite()
         });
-        ok.then_some(Lu(lu))
+        if !ok {
+            return None;
+        }
+        let mut lu = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                lu[i * n + j] = if j < i { l[(i, j)] } else { u[(i, j)] };
+            }
+        }
+        let perm = f.P().arrays().0.to_vec();
+        Some(Lu { n, lu, perm })
     }
 
     /// Overwrites `x` with A⁻¹ x.
     pub(crate) fn solve(&self, x: &mut [f64]) {
-        let n = x.len();
-        self.0
-            .solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
+        let n = self.n;
+        let b: Vec<f64> = self.perm.iter().map(|&p| x[p]).collect();
+        x.copy_from_slice(&b);
+        for i in 1..n {
+            x[i] -= dot(&self.lu[i * n..i * n + i], &x[..i]);
+        }
+        for i in (0..n).rev() {
+            let s = x[i] - dot(&self.lu[i * n + i + 1..(i + 1) * n], &x[i + 1..]);
+            x[i] = s / self.lu[i * n + i];
+        }
     }
 }
 
 /// A dot product in four independent sums, so that it vectorises (a single
 /// running sum is a chain of dependent additions).
+#[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a4, b4) = (a[..n].chunks_exact(4), b[..n].chunks_exact(4));
@@ -66,6 +91,25 @@ mod tests {
         Lu::new(&a, 3).expect("regular").solve(&mut b);
         for (bi, xi) in b.iter().zip(x) {
             assert!((bi - xi).abs() < 1e-14, "{b:?}");
+        }
+    }
+
+    #[test]
+    fn lu_solves_a_larger_pivoting_system() {
+        let n = 40;
+        let mut st = 11u64;
+        let mut rnd = || {
+            st = st.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            ((st >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let a: Vec<f64> = (0..n * n).map(|_| rnd()).collect();
+        let x: Vec<f64> = (0..n).map(|_| rnd()).collect();
+        let mut b: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| a[i * n + j] * x[j]).sum())
+            .collect();
+        Lu::new(&a, n).expect("regular").solve(&mut b);
+        for (bi, xi) in b.iter().zip(&x) {
+            assert!((bi - xi).abs() < 1e-10, "{bi} vs {xi}");
         }
     }
 
