@@ -9,8 +9,9 @@
 //!     [GᵀU       B+GᵀG]      B = diag(b∞ on each stroke, 0 on each angle)
 //! ```
 //!
-//! where each gear point adds three rows √m·J_P = [U | G]. On the A220 that
-//! is 36 rows against 69 coordinates. With λ = U x_a + G x_g (the points'
+//! where each gear point adds three rows √m·J_P = [U | G] (and a body of
+//! points, three more for its spread: [`MassFactor::add_spread`]). On the
+//! A220 that is 27 rows against 69 coordinates. With λ = U x_a + G x_g (the points'
 //! mass-weighted accelerations), M x = f becomes
 //!
 //! ```text
