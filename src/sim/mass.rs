@@ -106,6 +106,10 @@ impl MassFactor {
         if mass_kg.is_nan() || mass_kg <= 0.0 || !cholesky(&mut l, 3) {
             return None;
         }
+        // Φ's formulas below divide by the diagonal itself.
+        for i in 0..3 {
+            l[i * 3 + i] = 1.0 / l[i * 3 + i];
+        }
         let nm = shapes.first().map_or(0, |s| s.len());
         let t: Vec<Vec<[f64; 3]>> = shapes
             .iter()
@@ -289,7 +293,7 @@ impl MassFactor {
             col.iter_mut().for_each(|c| *c = 0.0);
             for p in first..r {
                 let s = self.g[p * ng + j] - dot(&self.h[p * r + first..p * r + p], &col[first..p]);
-                col[p] = s / self.h[p * r + p];
+                col[p] = s * self.h[p * r + p];
             }
             for (p, c) in col.iter().enumerate() {
                 self.hg[p * ng + j] = *c;
@@ -473,7 +477,9 @@ fn scale3(a: [f64; 3], k: f64) -> [f64; 3] {
 }
 
 /// In-place Cholesky A = L Lᵀ of the lower triangle of a row-major n × n
-/// matrix; `false` unless positive definite and finite.
+/// matrix, with the reciprocals of L's diagonal stored on the diagonal (the
+/// substitutions then multiply: a division's latency dominated them);
+/// `false` unless positive definite and finite.
 fn cholesky(a: &mut [f64], n: usize) -> bool {
     for j in 0..n {
         let row_j = &mut a[j * n..(j + 1) * n];
@@ -484,14 +490,14 @@ fn cholesky(a: &mut [f64], n: usize) -> bool {
         if d.is_nan() || d <= 0.0 || !d.is_finite() {
             return false;
         }
-        let d = d.sqrt();
-        row_j[j] = d;
+        let inv = 1.0 / d.sqrt();
+        row_j[j] = inv;
         for i in j + 1..n {
             let (top, bottom) = a.split_at_mut(i * n);
             let lj = &top[j * n..j * n + j];
             let row_i = &mut bottom[..n];
             let s = row_i[j] - dot(&row_i[..j], lj);
-            row_i[j] = s / d;
+            row_i[j] = s * inv;
         }
     }
     true
@@ -507,14 +513,14 @@ fn chol_solve(l: &[f64], n: usize, x: &mut [f64]) {
 fn forward(l: &[f64], n: usize, x: &mut [f64]) {
     for i in 0..n {
         let s = x[i] - dot(&l[i * n..i * n + i], &x[..i]);
-        x[i] = s / l[i * n + i];
+        x[i] = s * l[i * n + i];
     }
 }
 
 /// x ← L⁻ᵀ x, by columns of Lᵀ (rows of L), which are contiguous.
 fn backward(l: &[f64], n: usize, x: &mut [f64]) {
     for i in (0..n).rev() {
-        x[i] /= l[i * n + i];
+        x[i] *= l[i * n + i];
         let xi = x[i];
         for (xk, lik) in x[..i].iter_mut().zip(&l[i * n..i * n + i]) {
             *xk -= lik * xi;
