@@ -410,6 +410,11 @@ impl Checker<'_> {
             ));
             return None;
         }
+        self.no_with(v)
+    }
+
+    /// Refuses a `with` clause (only an aircraft in a study takes one).
+    pub fn no_with(&mut self, v: &ast::Value) -> Option<()> {
         if let Some(o) = v.with.first() {
             self.report(Diagnostic::error(
                 "E0122",

@@ -163,15 +163,7 @@ impl Checker<'_> {
         aircraft: Option<&AircraftRef>,
         module: ModuleId,
     ) -> Option<Preload> {
-        if let Some(o) = v.with.first() {
-            self.report(Diagnostic::error(
-                "E0122",
-                "invalid value",
-                o.span,
-                "`with` is allowed only after an aircraft in a study",
-            ));
-            return None;
-        }
+        self.no_with(v)?;
         let scope = Scope {
             module,
             ctx: Ctx::Const,

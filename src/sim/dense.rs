@@ -76,6 +76,15 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
+/// A small deterministic pseudo-random stream in [−0.5, 0.5), for tests.
+#[cfg(test)]
+pub(crate) fn lcg(state: &mut u64) -> f64 {
+    *state = state
+        .wrapping_mul(6_364_136_223_846_793_005)
+        .wrapping_add(1);
+    ((*state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -98,10 +107,7 @@ mod tests {
     fn lu_solves_a_larger_pivoting_system() {
         let n = 40;
         let mut st = 11u64;
-        let mut rnd = || {
-            st = st.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            ((st >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
+        let mut rnd = || lcg(&mut st);
         let a: Vec<f64> = (0..n * n).map(|_| rnd()).collect();
         let x: Vec<f64> = (0..n).map(|_| rnd()).collect();
         let mut b: Vec<f64> = (0..n)

@@ -135,10 +135,7 @@ mod tests {
         // y = (q0, q1, u0, u1, z, w): q̇ = u, w a quadrature of the rest.
         let n = 6;
         let mut st = 3u64;
-        let mut rnd = || {
-            st = st.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            ((st >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
+        let mut rnd = || super::super::dense::lcg(&mut st);
         let mut jac = vec![0.0; n * n];
         jac[2] = 1.0;
         jac[n + 3] = 1.0;

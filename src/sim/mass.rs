@@ -530,15 +530,8 @@ fn backward(l: &[f64], n: usize, x: &mut [f64]) {
 
 #[cfg(test)]
 mod tests {
+    use super::super::dense::lcg;
     use super::*;
-
-    /// A small deterministic pseudo-random stream.
-    fn lcg(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1);
-        ((*state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-    }
 
     #[test]
     fn both_solves_equal_the_dense_mass_matrix() {

@@ -639,14 +639,16 @@ impl Aircraft {
             }
             if assemble {
                 if let Some(mass) = &mut sc.mass {
-                    self.add_gear_mass(mass, y, gi, &attachment);
+                    self.add_gear_mass(mass, y, &r, gi, &attachment);
                 }
             }
             // (tₖ + rₖ × d)·F = tₖ·F + rₖ·(d × F), summed over the gear's points.
             for (k, (t, rt)) in slot.shape.iter().enumerate() {
                 f[6 + k] += dot(*t, gear_force) + dot(*rt, gear_moment);
             }
-            ext_forces.push(forces);
+            if probe.is_some() {
+                ext_forces.push(forces);
+            }
         }
         let Some(mass) = &mut sc.mass else {
             return Err(RhsError("no mass matrix".into()));
@@ -750,8 +752,14 @@ impl Aircraft {
     }
 
     /// Adds gear `gi`'s points to the mass matrix, a [`MassGroup`] at a time.
-    fn add_gear_mass(&self, mass: &mut MassFactor, y: &[f64], gi: usize, at: &Attachment) {
-        let r = rotation([y[3], y[4], y[5]]);
+    fn add_gear_mass(
+        &self,
+        mass: &mut MassFactor,
+        y: &[f64],
+        r: &[[f64; 3]; 3],
+        gi: usize,
+        at: &Attachment,
+    ) {
         let axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
         for group in &self.mass_groups[gi] {
             let b = self.point_body_of(y, gi, &group.centre, at);
