@@ -163,6 +163,38 @@ fn infeasible_points_never_win() {
 }
 
 #[test]
+fn the_poll_batch_changes_the_evaluations_but_not_the_iterates() {
+    // A 4-D quadratic with unequal curvatures, whose successes come at
+    // every position of the poll set.
+    let space = Space::new((0..4).map(|i| var(&format!("x{i}"), -2.0, 2.0)).collect());
+    let f = |x: &[f64]| {
+        plain(
+            x.iter()
+                .enumerate()
+                .map(|(i, v)| (i + 1) as f64 * (v - 0.3 * i as f64).powi(2))
+                .sum(),
+        )
+    };
+    let run = |batch: usize| {
+        let mut ev = Evaluator::new(&space, &f);
+        let opts = PatternOptions {
+            poll_batch: batch,
+            ..PatternOptions::default()
+        };
+        let r = pattern_search(&mut ev, &[0.9, 0.1, 0.5, 0.2], &opts, &extreme_barrier);
+        (best_x(&r), r.iterations, ev.evaluations())
+    };
+    let (x1, it1, n1) = run(1);
+    let (x2, it2, n2) = run(2);
+    let (xall, itall, nall) = run(usize::MAX);
+    assert_eq!(x1, x2, "the iterates must not depend on the batch");
+    assert_eq!(x1, xall);
+    assert_eq!((it1, it2), (itall, itall));
+    assert!(n1 <= n2 && n2 < nall, "evaluations {n1} ≤ {n2} < {nall}");
+    assert_near(&x1, &[0.0, 0.3, 0.6, 0.9], 1e-5);
+}
+
+#[test]
 fn the_cache_never_evaluates_a_point_twice() {
     let space = Space::new(vec![var("x", -1.0, 1.0), var("y", -1.0, 1.0)]);
     let f = |x: &[f64]| plain(x[0].abs() + 2.0 * x[1].abs());

@@ -707,11 +707,28 @@ impl Checker<'_> {
                         "max_iterations" if v >= 1.0 && v.fract() == 0.0 => {
                             o.max_iterations = Some(v as usize)
                         }
+                        "poll_batch"
+                            if name.name == "pattern_search" && v >= 1.0 && v.fract() == 0.0 =>
+                        {
+                            o.poll_batch = Some(v as usize)
+                        }
                         _ => {
-                            self.report(
-                                Diagnostic::error("E0111", "unknown argument", a.value.span, format!("invalid option for `{}`", name.name))
-                                    .with_note("options: tol_x = positive, tol_fun = positive, max_iterations = whole number"),
-                            );
+                            let note = if name.name == "pattern_search" {
+                                "options: tol_x = positive, tol_fun = positive, max_iterations = whole number, poll_batch = whole number"
+                            } else {
+                                "options: tol_x = positive, tol_fun = positive, max_iterations = whole number"
+                            };
+                            let mut d = Diagnostic::error(
+                                "E0111",
+                                "unknown argument",
+                                a.value.span,
+                                format!("invalid option for `{}`", name.name),
+                            )
+                            .with_note(note);
+                            if key == "poll_batch" && name.name == "nelder_mead" {
+                                d = d.with_hint("`poll_batch` is an option of `pattern_search`: Nelder–Mead has no poll set and tries one point at a time");
+                            }
+                            self.report(d);
                             return None;
                         }
                     }

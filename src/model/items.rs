@@ -172,6 +172,8 @@ pub struct SearchOptions {
     pub tol_x: f64,
     pub tol_fun: f64,
     pub max_iterations: Option<usize>,
+    /// Pattern search only: poll points evaluated at once (default 2).
+    pub poll_batch: Option<usize>,
 }
 
 impl Default for SearchOptions {
@@ -181,6 +183,7 @@ impl Default for SearchOptions {
             tol_x: 1e-4,
             tol_fun: 1e-4,
             max_iterations: None,
+            poll_batch: None,
         }
     }
 }

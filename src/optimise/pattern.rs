@@ -5,10 +5,15 @@
 //! constraint the poll set gains directions tangent to it (Lewis & Torczon
 //! 2000), so the search can slide along the constraint.
 //!
-//! The whole poll set is evaluated as one parallel batch and scanned in
-//! order, which yields exactly the iterates of MATLAB's opportunistic
-//! consecutive poll whatever the number of threads (at the price of the
-//! evaluations after the first success; the cache keeps revisits free).
+//! The poll set is evaluated in chunks of [`PatternOptions::poll_batch`]
+//! points (default 2), each chunk in parallel and scanned in order, and the
+//! poll stops at the first chunk holding a success. That yields exactly the
+//! iterates of MATLAB's opportunistic consecutive poll whatever the chunk
+//! and the number of threads; a chunk costs at most `poll_batch − 1`
+//! evaluations past the first success (the cache keeps revisits free). The
+//! chunk is fixed rather than the number of threads, so that the
+//! evaluations — and, under nonlinear constraints, the best feasible point
+//! among them — are the same with `-j 1` and `-j 32`.
 //! lgnc's difference: the mesh lives in normalised coordinates and starts at
 //! a quarter of each range (MATLAB's InitialMeshSize = 1 is in raw units).
 
@@ -28,6 +33,10 @@ pub struct PatternOptions {
     /// Defaults: 100·n iterations and 2000·n evaluations (MATLAB's).
     pub max_iterations: Option<usize>,
     pub max_evaluations: Option<usize>,
+    /// Poll points evaluated at once, in parallel; the poll stops at the
+    /// first chunk holding a success. A fixed number, so that the
+    /// evaluations do not depend on the number of threads.
+    pub poll_batch: usize,
 }
 
 impl Default for PatternOptions {
@@ -41,6 +50,7 @@ impl Default for PatternOptions {
             contraction: 0.5,
             max_iterations: None,
             max_evaluations: None,
+            poll_batch: 2,
         }
     }
 }
@@ -76,12 +86,18 @@ pub fn pattern_search(
             .iter()
             .map(|d| u.iter().zip(d).map(|(u, d)| u + mesh * d).collect())
             .collect();
-        let outcomes = ev.eval_batch(&trial);
-        let success = trial
-            .into_iter()
-            .zip(outcomes)
-            .map(|(t, o)| (merit(&o), t, o))
-            .find(|(ft, _, _)| *ft < f);
+        let mut success = None;
+        for chunk in trial.chunks(opts.poll_batch.max(1)) {
+            let outcomes = ev.eval_batch(chunk);
+            success = chunk
+                .iter()
+                .zip(outcomes)
+                .map(|(t, o)| (merit(&o), t.clone(), o))
+                .find(|(ft, _, _)| *ft < f);
+            if success.is_some() {
+                break;
+            }
+        }
         match success {
             Some((ft, t, o)) => {
                 let step = t

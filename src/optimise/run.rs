@@ -151,6 +151,7 @@ fn gps_options(o: &SearchOptions) -> super::PatternOptions {
         tol_x: o.tol_x,
         tol_fun: o.tol_fun,
         max_iterations: o.max_iterations,
+        poll_batch: o.poll_batch.unwrap_or(2),
         ..Default::default()
     }
 }
