@@ -103,7 +103,13 @@ fn execute(args: &ReportArgs) -> Result<u8, u8> {
     let started = std::time::Instant::now();
     let reporter = Reporter::new(&args.compile);
     let mut done: BTreeMap<String, Done> = BTreeMap::new();
-    for file in ["op_doe.lgn", "candidates.lgn", "syn1.lgn"] {
+    // Every study of the three files runs at once (each one's batches in
+    // the same pool), so that neither Nelder–Mead, which evaluates one point
+    // at a time, nor the last study of a file leaves a core idle. Each
+    // study's result does not depend on this. The multi-start file comes
+    // first: its starts are the longest chains of evaluations.
+    let mut compiled = Vec::new();
+    for file in ["syn1.lgn", "op_doe.lgn", "candidates.lgn"] {
         let path = args.dir.join(file);
         if !path.is_file() {
             continue;
@@ -113,11 +119,11 @@ fn execute(args: &ReportArgs) -> Result<u8, u8> {
         if c.has_errors() {
             return Err(EXIT_INPUT);
         }
-        // The studies run at once (each one's batches in the same pool), so
-        // that Nelder–Mead, which evaluates one point at a time, does not
-        // leave a core idle. Each study's result does not depend on this.
+        compiled.push(c);
+    }
+    let mut runs = Vec::new();
+    for c in &compiled {
         let mut bases = crate::optimise::BasisCache::default();
-        let mut runs = Vec::new();
         for (id, item) in c.model.root_items() {
             let ItemDef::Study(study) = &item.def else {
                 continue;
@@ -129,24 +135,24 @@ fn execute(args: &ReportArgs) -> Result<u8, u8> {
                 .map_err(|m| fail(EXIT_INPUT, m))?;
             runs.push((item.name.clone(), study, sim));
         }
-        let bars = indicatif::MultiProgress::new();
-        let reports: Vec<OptReport> = pool.install(|| {
-            runs.par_iter()
-                .map(|(name, study, sim)| {
-                    let bar = bars.add(crate::cli::study::progress(show, name));
-                    run_opt_study_with(name, study, sim.as_ref(), bar)
-                })
-                .collect()
-        });
-        for ((name, study, _), report) in runs.iter().zip(reports) {
-            done.insert(
-                name.clone(),
-                Done {
-                    report,
-                    study: (*study).clone(),
-                },
-            );
-        }
+    }
+    let bars = indicatif::MultiProgress::new();
+    let reports: Vec<OptReport> = pool.install(|| {
+        runs.par_iter()
+            .map(|(name, study, sim)| {
+                let bar = bars.add(crate::cli::study::progress(show, name));
+                run_opt_study_with(name, study, sim.as_ref(), bar)
+            })
+            .collect()
+    });
+    for ((name, study, _), report) in runs.iter().zip(reports) {
+        done.insert(
+            name.clone(),
+            Done {
+                report,
+                study: (*study).clone(),
+            },
+        );
     }
     if done.is_empty() {
         return Err(fail(

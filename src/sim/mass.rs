@@ -433,6 +433,138 @@ impl MassFactor {
         self.unscale(x);
     }
 
+    /// M⁻¹ e_{6+k} for every mode k, one column after another in `out`
+    /// (each `6 + modes + gear coordinates` long): the Jacobian's modal
+    /// columns. It is [`MassFactor::solve`] on all of them at once — the
+    /// substitutions run along rows of all the columns, and the modal block,
+    /// I − Ũₘᵀ Λ, is symmetric, so half of it is copied — instead of one
+    /// solve per mode.
+    pub(crate) fn modal_columns(&mut self, out: &mut Vec<f64>) {
+        let (nm, ng, r) = (self.nm, self.ng, 3 * self.points.len());
+        let nq = 6 + nm + ng;
+        out.clear();
+        out.resize(nm * nq, 0.0);
+        if self.dense.is_some() {
+            for k in 0..nm {
+                let col = &mut out[k * nq..(k + 1) * nq];
+                col[6 + k] = 1.0;
+                self.solve(col);
+            }
+            return;
+        }
+        // Z = Ũ Eₘ (rows × modes): a modal unit vector needs no scaling.
+        let mut z = vec![0.0; r * nm];
+        for (pi, p) in self.points.iter().enumerate() {
+            let (t, rr) = (&self.shapes.t[p.gear], &self.shapes.r[p.gear]);
+            for k in 0..nm {
+                let m = sub3(scale3(t[k], p.t), cross3(p.d, rr[k]));
+                for c in 0..3 {
+                    z[(3 * pi + c) * nm + k] = p.sqrt_m * m[c];
+                }
+            }
+        }
+        // Z ← L⁻¹ Z, row by row.
+        for i in 0..r {
+            let (done, rest) = z.split_at_mut(i * nm);
+            let row = &mut rest[..nm];
+            for j in 0..i {
+                let lij = self.h[i * r + j];
+                if lij != 0.0 {
+                    for (v, w) in row.iter_mut().zip(&done[j * nm..(j + 1) * nm]) {
+                        *v -= lij * w;
+                    }
+                }
+            }
+            let d = self.h[i * r + i];
+            row.iter_mut().for_each(|v| *v *= d);
+        }
+        // X_g = −S⁻¹ Yᵀ Z, a column at a time (ng is small).
+        let mut xg = vec![0.0; ng * nm];
+        let mut col = vec![0.0; ng];
+        for k in 0..nm {
+            for (j, c) in col.iter_mut().enumerate() {
+                *c = -(0..r)
+                    .map(|p| self.hg[p * ng + j] * z[p * nm + k])
+                    .sum::<f64>();
+            }
+            chol_solve(&self.s, ng, &mut col);
+            for (j, c) in col.iter().enumerate() {
+                xg[j * nm + k] = *c;
+            }
+        }
+        // Λ = L⁻ᵀ (Z + Y X_g), row by row from the last.
+        for p in 0..r {
+            let row = &mut z[p * nm..(p + 1) * nm];
+            for j in 0..ng {
+                let y = self.hg[p * ng + j];
+                if y != 0.0 {
+                    for (v, x) in row.iter_mut().zip(&xg[j * nm..(j + 1) * nm]) {
+                        *v += y * x;
+                    }
+                }
+            }
+        }
+        for i in (0..r).rev() {
+            let (head, tail) = z.split_at_mut(i * nm);
+            let row = &mut tail[..nm];
+            let d = self.h[i * r + i];
+            row.iter_mut().for_each(|v| *v *= d);
+            for k in 0..i {
+                let lik = self.h[i * r + k];
+                if lik != 0.0 {
+                    for (v, w) in head[k * nm..(k + 1) * nm].iter_mut().zip(row.iter()) {
+                        *v -= lik * w;
+                    }
+                }
+            }
+        }
+        // Per gear, Σ √m t λ and Σ √m d × λ over its points (3 × modes each).
+        let ngears = self.shapes.t.len();
+        let mut sums = vec![[[0.0; 3]; 2]; ngears * nm];
+        for (pi, p) in self.points.iter().enumerate() {
+            for k in 0..nm {
+                let lam = [
+                    z[3 * pi * nm + k],
+                    z[(3 * pi + 1) * nm + k],
+                    z[(3 * pi + 2) * nm + k],
+                ];
+                let s = &mut sums[p.gear * nm + k];
+                s[0] = add3(s[0], scale3(lam, p.t * p.sqrt_m));
+                s[1] = add3(s[1], scale3(cross3(p.d, lam), p.sqrt_m));
+            }
+        }
+        for k in 0..nm {
+            let (prev, cur) = out.split_at_mut(k * nq);
+            let col = &mut cur[..nq];
+            // Rigid rows: −Ũᵣᵀ λ, then Φ⁻ᵀ.
+            for (pi, p) in self.points.iter().enumerate() {
+                for c in 0..3 {
+                    let lam = z[(3 * pi + c) * nm + k];
+                    for (a, v) in col[..6].iter_mut().enumerate() {
+                        *v -= p.rigid[c][a] * lam;
+                    }
+                }
+            }
+            // Modal rows j ≥ k: δⱼₖ − Σ_g tⱼ·a + rⱼ·b; the rest by symmetry.
+            col[6 + k] = 1.0;
+            for gi in 0..ngears {
+                let [a, b] = sums[gi * nm + k];
+                let (t, rr) = (&self.shapes.t[gi], &self.shapes.r[gi]);
+                for j in k..nm {
+                    col[6 + j] -= t[j][0] * a[0] + t[j][1] * a[1] + t[j][2] * a[2];
+                    col[6 + j] -= rr[j][0] * b[0] + rr[j][1] * b[1] + rr[j][2] * b[2];
+                }
+            }
+            for j in 0..k {
+                col[6 + j] = prev[j * nq + 6 + k];
+            }
+            for (j, v) in col[6 + nm..].iter_mut().enumerate() {
+                *v = xg[j * nm + k];
+            }
+            self.unscale(col);
+        }
+    }
+
     /// x_a ← Φ⁻ᵀ x_a on the rigid coordinates.
     fn unscale(&self, x: &mut [f64]) {
         let l = &self.l;
@@ -626,6 +758,20 @@ mod tests {
         mf.solve(&mut f);
         for (a, b) in f.iter().zip(&x) {
             assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{f:?} vs {x:?}");
+        }
+        // The batched modal columns equal one solve per mode.
+        let mut cols = Vec::new();
+        mf.modal_columns(&mut cols);
+        for k in 0..nm {
+            let mut e = vec![0.0; n];
+            e[6 + k] = 1.0;
+            mf.solve(&mut e);
+            for (a, b) in cols[k * n..(k + 1) * n].iter().zip(&e) {
+                assert!(
+                    (a - b).abs() < 1e-12 * (1.0 + b.abs()),
+                    "mode {k}: {a} vs {b}"
+                );
+            }
         }
     }
 

@@ -831,11 +831,10 @@ impl Aircraft {
         let (true, Some(mass)) = (self.scratch.factored, &mut self.scratch.mass) else {
             return Err(RhsError("no mass matrix factor".into()));
         };
-        let mut v = vec![0.0; nq];
+        let mut cols = Vec::new();
+        mass.modal_columns(&mut cols);
         for (k, &(w, z)) in self.modes.iter().enumerate() {
-            v.iter_mut().for_each(|x| *x = 0.0);
-            v[6 + k] = 1.0;
-            mass.solve(&mut v);
+            let v = &cols[k * nq..(k + 1) * nq];
             for (i, vi) in v.iter().enumerate() {
                 jac[(nq + i) * n + 6 + k] = -w * w * vi;
                 jac[(nq + i) * n + nq + 6 + k] = -2.0 * z * w * vi;
