@@ -181,8 +181,9 @@ pub fn integrate_while<S: OdeSystem>(
     let scale: Vec<f64> = (0..n).map(|i| sys.scale(i)).collect();
     let mut jac = vec![0.0; n * n];
     let mut jac_age = usize::MAX;
-    let integrators = sys.integrators();
-    let mut lu: Option<(f64, IterationMatrix)> = None;
+    // The iteration matrix, and the h it was factored for (`None`: stale).
+    let mut lu = IterationMatrix::new(n, nc, &sys.integrators());
+    let mut lu_h: Option<f64> = None;
     let (mut k1, mut k2, mut k3) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let (mut f1, mut f2) = (vec![0.0; n], vec![0.0; n]);
     let (mut ytmp, mut ynew) = (vec![0.0; n], vec![0.0; n]);
@@ -224,19 +225,19 @@ pub fn integrate_while<S: OdeSystem>(
             info.rhs_evals += evals;
             info.jacobians += 1;
             jac_age = 0;
-            lu = None;
+            lu_h = None;
         }
         // W = I − h d J, refactored only when h or J changed.
-        if lu.as_ref().is_none_or(|(lu_h, _)| *lu_h != h) {
-            lu = IterationMatrix::new(&jac, n, nc, h * D, &integrators).map(|w| (h, w));
+        if lu_h != Some(h) {
+            lu_h = lu.factor(&jac, h * D).then_some(h);
             info.factorisations += 1;
         }
-        let Some((_, lu)) = &mut lu else {
+        if lu_h.is_none() {
             h *= 0.25;
             last_reject_cause = "singular iteration matrix".into();
             info.rejected += 1;
             continue;
-        };
+        }
         // Stages.
         k1.copy_from_slice(&f0);
         lu.solve(&mut k1);

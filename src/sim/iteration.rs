@@ -11,36 +11,39 @@ use super::dense::{dot, Lu};
 
 /// W = I − hγJ, ready to solve W x = b.
 pub(crate) struct IterationMatrix {
+    n: usize,
+    coupled: usize,
     /// The states kept in the LU, in order.
     kept: Vec<usize>,
     /// The eliminated states: (state i, position in `kept` of its j).
     elim: Vec<(usize, usize)>,
     /// W[kept, eliminated] (kept × elim, row-major).
     w_ke: Vec<f64>,
-    /// The uncoupled states with their rows of J over the coupled ones.
-    downstream: Vec<(usize, Vec<f64>)>,
+    /// The uncoupled states, with their rows of J over the coupled ones
+    /// (row-major, `coupled` long each).
+    downstream: Vec<usize>,
+    j_down: Vec<f64>,
     /// hγ.
     hg: f64,
-    lu: Lu,
+    /// The reduced matrix, then its factor; `None` until factored (or
+    /// when singular).
+    reduced: Vec<f64>,
+    lu: Option<Lu>,
     /// The kept and eliminated states' right-hand sides (buffers).
     xk: Vec<f64>,
     xe: Vec<f64>,
 }
 
 impl IterationMatrix {
-    /// Factors W = I − hγJ for the row-major n × n Jacobian `jac`, where
-    /// every (i, j) in `integrators` declares f_i = y_j (so J's row i is
-    /// the unit row j, and j is not itself declared), and the states from
-    /// `coupled` on influence no state (their columns of J are zero), so
-    /// they follow from the others. `None` when the reduced matrix is
-    /// singular.
-    pub(crate) fn new(
-        jac: &[f64],
-        n: usize,
-        coupled: usize,
-        hg: f64,
-        integrators: &[(usize, usize)],
-    ) -> Option<IterationMatrix> {
+    /// The structure of W for n states, where every (i, j) in
+    /// `integrators` declares f_i = y_j (so J's row i is the unit row j, and
+    /// j is not itself declared), and the states from `coupled` on
+    /// influence no state (their columns of J are zero), so they follow
+    /// from the others. Nothing is factored yet: see
+    /// [`IterationMatrix::factor`]; the buffers are kept across
+    /// factorisations.
+    pub(crate) fn new(n: usize, coupled: usize, integrators: &[(usize, usize)]) -> IterationMatrix {
+        let coupled = coupled.min(n);
         let mut declared = vec![false; n];
         for &(i, _) in integrators {
             declared[i] = true;
@@ -51,7 +54,7 @@ impl IterationMatrix {
                 eliminated[i] = Some(j);
             }
         }
-        let kept: Vec<usize> = (0..coupled.min(n))
+        let kept: Vec<usize> = (0..coupled)
             .filter(|&i| eliminated[i].is_none())
             .collect();
         let mut pos = vec![usize::MAX; n];
@@ -61,41 +64,59 @@ impl IterationMatrix {
         let elim: Vec<(usize, usize)> = (0..n)
             .filter_map(|i| eliminated[i].map(|j| (i, pos[j])))
             .collect();
-        let (nk, ne) = (kept.len(), elim.len());
-        let mut w_ke = vec![0.0; nk * ne];
-        let mut r = vec![0.0; nk * nk];
-        for (a, &i) in kept.iter().enumerate() {
-            let row = &jac[i * n..(i + 1) * n];
-            for (b, &j) in kept.iter().enumerate() {
-                r[a * nk + b] = -hg * row[j];
-            }
-            r[a * nk + a] += 1.0;
-            // Substituting x_e = b_e + hγ x_j adds hγ W[i, e] to column j.
-            for (c, &(e, jp)) in elim.iter().enumerate() {
-                let w = -hg * row[e];
-                w_ke[a * ne + c] = w;
-                r[a * nk + jp] += hg * w;
-            }
-        }
-        let lu = Lu::new(&r, nk)?;
-        // The uncoupled rows: x_i = b_i + hγ Σ J[i, j] x_j over the others.
-        let downstream = (coupled.min(n)..n)
-            .map(|i| (i, jac[i * n..i * n + coupled.min(n)].to_vec()))
-            .collect();
-        Some(IterationMatrix {
+        IterationMatrix {
+            n,
+            coupled,
             kept,
             elim,
-            w_ke,
-            downstream,
-            hg,
-            lu,
+            w_ke: Vec::new(),
+            downstream: (coupled..n).collect(),
+            j_down: Vec::new(),
+            hg: 0.0,
+            reduced: Vec::new(),
+            lu: None,
             xk: Vec::new(),
             xe: Vec::new(),
-        })
+        }
     }
 
-    /// Overwrites `x` with W⁻¹ x.
+    /// Factors W = I − hγJ for the row-major n × n Jacobian `jac`; `false`
+    /// when the reduced matrix is singular.
+    pub(crate) fn factor(&mut self, jac: &[f64], hg: f64) -> bool {
+        let (n, nk, ne) = (self.n, self.kept.len(), self.elim.len());
+        self.hg = hg;
+        self.w_ke.resize(nk * ne, 0.0);
+        self.reduced.resize(nk * nk, 0.0);
+        for (a, &i) in self.kept.iter().enumerate() {
+            let row = &jac[i * n..(i + 1) * n];
+            let r = &mut self.reduced[a * nk..(a + 1) * nk];
+            for (v, &j) in r.iter_mut().zip(&self.kept) {
+                *v = -hg * row[j];
+            }
+            r[a] += 1.0;
+            // Substituting x_e = b_e + hγ x_j adds hγ W[i, e] to column j.
+            let w_row = &mut self.w_ke[a * ne..(a + 1) * ne];
+            for (w, &(e, jp)) in w_row.iter_mut().zip(&self.elim) {
+                *w = -hg * row[e];
+                r[jp] += hg * *w;
+            }
+        }
+        self.lu = Lu::new(&self.reduced, nk);
+        // The uncoupled rows: x_i = b_i + hγ Σ J[i, j] x_j over the others.
+        let c = self.coupled;
+        self.j_down.clear();
+        for &i in &self.downstream {
+            self.j_down.extend_from_slice(&jac[i * n..i * n + c]);
+        }
+        self.lu.is_some()
+    }
+
+    /// Overwrites `x` with W⁻¹ x, using the last successful
+    /// [`IterationMatrix::factor`].
     pub(crate) fn solve(&mut self, x: &mut [f64]) {
+        let Some(lu) = &self.lu else {
+            return;
+        };
         let ne = self.elim.len();
         // The eliminated states' right-hand sides, gathered once so that
         // each kept row's product is over contiguous memory.
@@ -110,7 +131,7 @@ impl IterationMatrix {
                 .enumerate()
                 .map(|(a, &i)| x[i] - dot(&self.w_ke[a * ne..(a + 1) * ne], &xe)),
         );
-        self.lu.solve(&mut xk);
+        lu.solve(&mut xk);
         for &(e, jp) in &self.elim {
             x[e] += self.hg * xk[jp];
         }
@@ -119,9 +140,10 @@ impl IterationMatrix {
         }
         self.xk = xk;
         self.xe = xe;
-        for (i, row) in &self.downstream {
-            let s: f64 = row.iter().zip(x.iter()).map(|(j, xj)| j * xj).sum();
-            x[*i] += self.hg * s;
+        let c = self.coupled;
+        for (k, &i) in self.downstream.iter().enumerate() {
+            let s = dot(&self.j_down[k * c..(k + 1) * c], &x[..c]);
+            x[i] += self.hg * s;
         }
     }
 }
@@ -156,9 +178,9 @@ mod tests {
         let mut full = b.clone();
         Lu::new(&w, n).expect("regular").solve(&mut full);
         let mut reduced = b.clone();
-        IterationMatrix::new(&jac, n, n - 1, hg, &[(0, 2), (1, 3)])
-            .expect("regular")
-            .solve(&mut reduced);
+        let mut w = IterationMatrix::new(n, n - 1, &[(0, 2), (1, 3)]);
+        assert!(w.factor(&jac, hg), "regular");
+        w.solve(&mut reduced);
         for (a, r) in full.iter().zip(&reduced) {
             assert!(
                 (a - r).abs() < 1e-12 * (1.0 + a.abs()),
