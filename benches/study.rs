@@ -15,12 +15,16 @@ fn main() {
 fn thesis_report_two_threads() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let out = std::env::temp_dir().join(format!("lgnc-bench-study-{}", std::process::id()));
-    let status = Command::new(env!("CARGO_BIN_EXE_lgnc"))
+    let run = Command::new(env!("CARGO_BIN_EXE_lgnc"))
         .current_dir(root)
         .args(["report", "examples/thesis", "-q", "-j", "2", "-o"])
         .arg(out.join("thesis-reproduction.md"))
-        .status()
+        .output()
         .expect("lgnc runs");
-    assert!(status.success(), "lgnc report failed: {status}");
+    assert!(
+        run.status.success(),
+        "lgnc report failed: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -25,7 +25,7 @@ pub struct Cabin {
 }
 
 /// TC AIM 84.1 kg, 30 rows of 3 + 2 seats from x = 6.62 m to 29.07 m at
-/// z = 1.85 m, aisle 0.5 m, cabin width 3.28 m (Section 3.3.2, [APP]).
+/// z = 1.85 m, aisle 0.5 m, cabin width 3.28 m (Section 3.3.2, \[APP\]).
 pub const A220_CABIN: Cabin = Cabin {
     passenger_kg: 84.1,
     rows: 30,

@@ -134,7 +134,7 @@ impl Rational {
         }
     }
 
-    /// Removes zero–pole pairs that coincide within [`CANCEL_TOL`] (relative),
+    /// Removes zero–pole pairs that coincide within `CANCEL_TOL` (relative),
     /// by deflating both polynomials; returns the reduced function.
     pub fn cancel(&self) -> Rational {
         self.cancel_within(CANCEL_TOL)

@@ -185,18 +185,27 @@ pub fn did_you_mean<'a>(
         .map(|(_, c)| c)
 }
 
-/// Levenshtein distance over characters, ignoring ASCII case differences at cost 0.
+/// Edit distance over characters — insertions, deletions, substitutions and
+/// swaps of two neighbours (optimal string alignment), so that the typo
+/// `mgl` is one edit from `mlg` — ignoring ASCII case differences at cost 0.
 fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.chars().map(|c| c.to_ascii_lowercase()).collect();
     let b: Vec<char> = b.chars().map(|c| c.to_ascii_lowercase()).collect();
+    // Three rows of the table: i − 2, i − 1 and i.
+    let mut before: Vec<usize> = vec![0; b.len() + 1];
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     let mut cur = vec![0; b.len() + 1];
     for (i, ca) in a.iter().enumerate() {
         cur[0] = i + 1;
         for (j, cb) in b.iter().enumerate() {
             let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+            let mut d = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+            if i > 0 && j > 0 && *ca == b[j - 1] && a[i - 1] == *cb {
+                d = d.min(before[j - 1] + 1);
+            }
+            cur[j + 1] = d;
         }
+        std::mem::swap(&mut before, &mut prev);
         std::mem::swap(&mut prev, &mut cur);
     }
     prev[b.len()]
@@ -214,5 +223,9 @@ mod tests {
         );
         assert_eq!(did_you_mean("zzzz", ["stroke", "mass"]), None);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
+        // A swap of neighbours is one edit.
+        assert_eq!(edit_distance("mgl", "mlg"), 1);
+        assert_eq!(edit_distance("ab", "ba"), 1);
+        assert_eq!(did_you_mean("mgl", ["nlg", "mlg"]), Some("mlg"));
     }
 }

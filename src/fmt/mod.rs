@@ -1,4 +1,4 @@
-//! Canonical formatting: [`ast::File`] + comments → text. Idempotent:
+//! Canonical formatting: [`crate::ast::File`] + comments → text. Idempotent:
 //! formatting formatted text changes nothing. Comments are kept; a comment
 //! inside an expression moves to the line before the statement.
 

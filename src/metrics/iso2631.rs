@@ -17,7 +17,7 @@ pub const FS_ISO_HZ: f64 = 160.0;
 /// Anti-aliasing cut-off of thesis §2.2.2, Hz.
 pub const ANTI_ALIAS_CUTOFF_HZ: f64 = 80.0;
 
-/// Input-layer weights w[i][j] of the vertical network: rows 0..4 multiply the
+/// Input-layer weights `w[i][j]` of the vertical network: rows 0..4 multiply the
 /// lumbar output A(n−1)…A(n−4), rows 4..12 the seat input a(n−1)…a(n−8),
 /// row 12 is the hidden bias; columns are the 7 tanh units.
 const W_IN: [[f64; 7]; 13] = [
@@ -78,7 +78,7 @@ const XY_A: [f64; 2] = [-1.957115, 0.963949];
 /// Samples `filtfilt` pads on each side (3 · max(len a, len b) for a biquad).
 pub const FILTFILT_PAD: usize = 9;
 
-/// Biquad coefficients b (numerator) and a (denominator, a[0] = 1).
+/// Biquad coefficients b (numerator) and a (denominator, `a[0]` = 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Biquad {
     /// Numerator b0, b1, b2.

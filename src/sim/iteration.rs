@@ -54,9 +54,7 @@ impl IterationMatrix {
                 eliminated[i] = Some(j);
             }
         }
-        let kept: Vec<usize> = (0..coupled)
-            .filter(|&i| eliminated[i].is_none())
-            .collect();
+        let kept: Vec<usize> = (0..coupled).filter(|&i| eliminated[i].is_none()).collect();
         let mut pos = vec![usize::MAX; n];
         for (p, &i) in kept.iter().enumerate() {
             pos[i] = p;
