@@ -198,6 +198,7 @@ pub fn integrate_while<S: OdeSystem>(
     let mut last_reject_cause = String::new();
     let mut fresh_jac_rejected = 0usize;
     let mut onto_event = false;
+    let trace = std::env::var_os("LGNC_TRACE").is_some();
     while t < t1 {
         if info.steps + info.rejected >= p.max_steps {
             return Err(fail(t, format!("more than {} steps", p.max_steps)));
@@ -273,7 +274,7 @@ pub fn integrate_while<S: OdeSystem>(
             err += (e / sc).powi(2);
         }
         let err = (err / n as f64).sqrt();
-        if std::env::var_os("LGNC_TRACE").is_some() {
+        if trace {
             let mut worst = (0, 0.0);
             for i in 0..n {
                 let e = h / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i]);
@@ -361,7 +362,11 @@ pub fn integrate_while<S: OdeSystem>(
 }
 
 /// The earliest root of an event function that changes sign over the step,
-/// by bisection on the dense output.
+/// on the dense output: the first time past it within 1e-12 of the step.
+/// Regula falsi with the Illinois modification (the end that stays put has
+/// its value halved), which takes ~10 event evaluations per root where
+/// bisection took ~40; a bracket that does not halve falls back to
+/// bisection, so it never takes longer than bisection's 50 rounds.
 fn first_event<S: OdeSystem>(
     sys: &S,
     d: &Dense<'_>,
@@ -376,18 +381,47 @@ fn first_event<S: OdeSystem>(
             continue;
         }
         let (mut lo, mut hi) = (d.t0, d.t0 + d.h);
+        let (mut g_lo, mut g_hi) = (*a, *b);
         let neg_lo = *a < 0.0;
+        // Which end moved last: −1 low, +1 high, 0 none yet.
+        let mut last = 0i8;
         for _ in 0..50 {
-            let mid = 0.5 * (lo + hi);
-            d.at(mid, buf);
-            sys.events(buf, &mut g);
-            if (g[i] < 0.0) == neg_lo {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
             if hi - lo <= 1e-12 * d.h {
                 break;
+            }
+            let width = hi - lo;
+            let secant = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+            let t = if secant.is_finite() && secant > lo && secant < hi {
+                secant
+            } else {
+                0.5 * (lo + hi)
+            };
+            d.at(t, buf);
+            sys.events(buf, &mut g);
+            if (g[i] < 0.0) == neg_lo {
+                (lo, g_lo) = (t, g[i]);
+                if last == -1 {
+                    g_hi *= 0.5;
+                }
+                last = -1;
+            } else {
+                (hi, g_hi) = (t, g[i]);
+                if last == 1 {
+                    g_lo *= 0.5;
+                }
+                last = 1;
+            }
+            // A bracket that did not halve gets a bisection step as well.
+            if hi - lo > 0.5 * width && hi - lo > 1e-12 * d.h {
+                let mid = 0.5 * (lo + hi);
+                d.at(mid, buf);
+                sys.events(buf, &mut g);
+                if (g[i] < 0.0) == neg_lo {
+                    (lo, g_lo) = (mid, g[i]);
+                } else {
+                    (hi, g_hi) = (mid, g[i]);
+                }
+                last = 0;
             }
         }
         best = Some(best.map_or(hi, |b: f64| b.min(hi)));
@@ -469,6 +503,56 @@ mod tests {
         // Tolerance 1e-8: global error below 1e-5 of the amplitude (0.1).
         assert!(errs[2] < 1e-6, "{errs:?}");
         assert!(errs[0] > errs[1] && errs[1] > errs[2], "{errs:?}");
+    }
+
+    #[test]
+    fn events_are_located_to_the_bracket_tolerance() {
+        // With k1 = k2 = 1 the dense output is y = t − t0 exactly, so each
+        // event's root is known: g₀ = eᵗ − 1.5 (ln 1.5), g₁ = 0.9 − t³
+        // (0.9^⅓), and g₂ = t − 0.999 999 near the step's end. The root
+        // finder must return a time just past the earliest root, by at most
+        // 1e-12 of the step.
+        struct Curves(usize);
+        impl OdeSystem for Curves {
+            fn dim(&self) -> usize {
+                1
+            }
+            fn rhs(&mut self, _y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+                dy[0] = 1.0;
+                Ok(())
+            }
+            fn events(&self, y: &[f64], g: &mut Vec<f64>) {
+                g.clear();
+                let t = y[0];
+                for (i, v) in [t.exp() - 1.5, 0.9 - t.powi(3), t - 0.999_999]
+                    .into_iter()
+                    .enumerate()
+                {
+                    // Only the chosen event changes sign over the step.
+                    g.push(if i == self.0 { v } else { 1.0 });
+                }
+            }
+        }
+        let one = [1.0];
+        let d = Dense {
+            t0: 0.0,
+            h: 1.0,
+            y0: &[0.0],
+            k1: &one,
+            k2: &one,
+        };
+        for (k, root) in [(0, 1.5f64.ln()), (1, 0.9f64.cbrt()), (2, 0.999_999)] {
+            let sys = Curves(k);
+            let (mut g0, mut g1) = (Vec::new(), Vec::new());
+            sys.events(&[0.0], &mut g0);
+            sys.events(&[1.0], &mut g1);
+            let mut buf = [0.0];
+            let te = first_event(&sys, &d, &g0, &g1, &mut buf).expect("a crossing");
+            assert!(
+                te >= root && te - root <= 1e-12,
+                "event {k}: {te} against {root}"
+            );
+        }
     }
 
     #[test]
