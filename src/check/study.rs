@@ -713,11 +713,12 @@ impl Checker<'_> {
                             o.poll_batch = Some(v as usize)
                         }
                         _ => {
-                            let note = if name.name == "pattern_search" {
-                                "options: tol_x = positive, tol_fun = positive, max_iterations = whole number, poll_batch = whole number"
-                            } else {
-                                "options: tol_x = positive, tol_fun = positive, max_iterations = whole number"
-                            };
+                            let mut note = String::from(
+                                "options: tol_x = positive, tol_fun = positive, max_iterations = whole number",
+                            );
+                            if name.name == "pattern_search" {
+                                note.push_str(", poll_batch = whole number");
+                            }
                             let mut d = Diagnostic::error(
                                 "E0111",
                                 "unknown argument",

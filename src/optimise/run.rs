@@ -146,13 +146,14 @@ fn nm_options(o: &SearchOptions) -> super::NelderMeadOptions {
 /// `tol_x` doubles as the mesh tolerance: a mesh below it (in normalised
 /// coordinates) means every poll step is below it.
 fn gps_options(o: &SearchOptions) -> super::PatternOptions {
+    let d = super::PatternOptions::default();
     super::PatternOptions {
         mesh_tolerance: o.tol_x,
         tol_x: o.tol_x,
         tol_fun: o.tol_fun,
         max_iterations: o.max_iterations,
-        poll_batch: o.poll_batch.unwrap_or(2),
-        ..Default::default()
+        poll_batch: o.poll_batch.unwrap_or(d.poll_batch),
+        ..d
     }
 }
 

@@ -380,50 +380,54 @@ fn first_event<S: OdeSystem>(
         if (*a < 0.0) == (*b < 0.0) {
             continue;
         }
-        let (mut lo, mut hi) = (d.t0, d.t0 + d.h);
-        let (mut g_lo, mut g_hi) = (*a, *b);
+        // The bracket, each end with the event's value there.
+        let (mut lo, mut hi) = ((d.t0, *a), (d.t0 + d.h, *b));
         let neg_lo = *a < 0.0;
+        // The event at t, and whether t is on the low end's side.
+        let mut at = |t: f64| {
+            d.at(t, buf);
+            sys.events(buf, &mut g);
+            ((g[i] < 0.0) == neg_lo, (t, g[i]))
+        };
         // Which end moved last: −1 low, +1 high, 0 none yet.
         let mut last = 0i8;
         for _ in 0..50 {
-            if hi - lo <= 1e-12 * d.h {
+            let width = hi.0 - lo.0;
+            if width <= 1e-12 * d.h {
                 break;
             }
-            let width = hi - lo;
-            let secant = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
-            let t = if secant.is_finite() && secant > lo && secant < hi {
+            let secant = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+            let t = if secant.is_finite() && secant > lo.0 && secant < hi.0 {
                 secant
             } else {
-                0.5 * (lo + hi)
+                0.5 * (lo.0 + hi.0)
             };
-            d.at(t, buf);
-            sys.events(buf, &mut g);
-            if (g[i] < 0.0) == neg_lo {
-                (lo, g_lo) = (t, g[i]);
-                if last == -1 {
-                    g_hi *= 0.5;
+            match at(t) {
+                (true, p) => {
+                    lo = p;
+                    if last == -1 {
+                        hi.1 *= 0.5;
+                    }
+                    last = -1;
                 }
-                last = -1;
-            } else {
-                (hi, g_hi) = (t, g[i]);
-                if last == 1 {
-                    g_lo *= 0.5;
+                (false, p) => {
+                    hi = p;
+                    if last == 1 {
+                        lo.1 *= 0.5;
+                    }
+                    last = 1;
                 }
-                last = 1;
             }
             // A bracket that did not halve gets a bisection step as well.
-            if hi - lo > 0.5 * width && hi - lo > 1e-12 * d.h {
-                let mid = 0.5 * (lo + hi);
-                d.at(mid, buf);
-                sys.events(buf, &mut g);
-                if (g[i] < 0.0) == neg_lo {
-                    (lo, g_lo) = (mid, g[i]);
-                } else {
-                    (hi, g_hi) = (mid, g[i]);
+            if hi.0 - lo.0 > 0.5 * width && hi.0 - lo.0 > 1e-12 * d.h {
+                match at(0.5 * (lo.0 + hi.0)) {
+                    (true, p) => lo = p,
+                    (false, p) => hi = p,
                 }
                 last = 0;
             }
         }
+        let hi = hi.0;
         best = Some(best.map_or(hi, |b: f64| b.min(hi)));
     }
     best

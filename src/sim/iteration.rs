@@ -19,9 +19,8 @@ pub(crate) struct IterationMatrix {
     elim: Vec<(usize, usize)>,
     /// W[kept, eliminated] (kept × elim, row-major).
     w_ke: Vec<f64>,
-    /// The uncoupled states, with their rows of J over the coupled ones
-    /// (row-major, `coupled` long each).
-    downstream: Vec<usize>,
+    /// The rows of J of the uncoupled states (`coupled..n`) over the
+    /// coupled ones (row-major, `coupled` long each).
     j_down: Vec<f64>,
     /// hγ.
     hg: f64,
@@ -68,7 +67,6 @@ impl IterationMatrix {
             kept,
             elim,
             w_ke: Vec::new(),
-            downstream: (coupled..n).collect(),
             j_down: Vec::new(),
             hg: 0.0,
             reduced: Vec::new(),
@@ -103,7 +101,7 @@ impl IterationMatrix {
         // The uncoupled rows: x_i = b_i + hγ Σ J[i, j] x_j over the others.
         let c = self.coupled;
         self.j_down.clear();
-        for &i in &self.downstream {
+        for i in c..n {
             self.j_down.extend_from_slice(&jac[i * n..i * n + c]);
         }
         self.lu.is_some()
@@ -139,7 +137,7 @@ impl IterationMatrix {
         self.xk = xk;
         self.xe = xe;
         let c = self.coupled;
-        for (k, &i) in self.downstream.iter().enumerate() {
+        for (k, i) in (c..self.n).enumerate() {
             let s = dot(&self.j_down[k * c..(k + 1) * c], &x[..c]);
             x[i] += self.hg * s;
         }
