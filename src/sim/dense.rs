@@ -3,8 +3,6 @@
 //! times faster than a textbook loop at n ≈ 150. The mass matrix has its
 //! own structured solve ([`super::mass`]).
 
-use faer::MatRef;
-
 /// LU with partial pivoting of a row-major n × n matrix: factored by faer,
 /// then kept as row-major factors, so that a solve is two substitutions over
 /// contiguous rows (faer's general solve costs as much again at n ≈ 80).
@@ -19,25 +17,41 @@ pub(crate) struct Lu {
 impl Lu {
     /// `None` when the matrix is singular or not finite.
     pub(crate) fn new(a: &[f64], n: usize) -> Option<Lu> {
-        // Row-major data read as column-major is Aᵀ; factor A itself.
-        let at = MatRef::from_column_major_slice(a, n, n);
-        let f = at.transpose().partial_piv_lu();
-        let (l, u) = (f.L(), f.U());
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::lu::partial_pivoting::factor::{lu_in_place, lu_in_place_scratch};
+        // faer's in-place factor of A (column-major), without
+        // `PartialPivLu`'s split into separate L and U matrices.
+        let mut m = faer::Mat::from_fn(n, n, |i, j| a[i * n + j]);
+        let (mut fwd, mut bwd) = (vec![0usize; n], vec![0usize; n]);
+        let par = faer::Par::Seq;
+        let mut mem = MemBuffer::new(lu_in_place_scratch::<usize, f64>(
+            n,
+            n,
+            par,
+            Default::default(),
+        ));
+        lu_in_place(
+            m.as_mut(),
+            &mut fwd,
+            &mut bwd,
+            par,
+            MemStack::new(&mut mem),
+            Default::default(),
+        );
+        let mut lu = vec![0.0; n * n];
+        for j in 0..n {
+            for (i, v) in m.col_as_slice(j).iter().enumerate() {
+                lu[i * n + j] = *v;
+            }
+        }
         let ok = (0..n).all(|i| {
-            let d = u[(i, i)];
+            let d = lu[i * n + i];
             d != 0.0 && d.is_finite()
         });
         if !ok {
             return None;
         }
-        let mut lu = vec![0.0; n * n];
-        for i in 0..n {
-            for j in 0..n {
-                lu[i * n + j] = if j < i { l[(i, j)] } else { u[(i, j)] };
-            }
-        }
-        let perm = f.P().arrays().0.to_vec();
-        Some(Lu { n, lu, perm })
+        Some(Lu { n, lu, perm: fwd })
     }
 
     /// Overwrites `x` with A⁻¹ x.

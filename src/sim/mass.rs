@@ -85,6 +85,8 @@ pub(crate) struct MassFactor {
     /// Buffers of [`MassFactor::solve`].
     per_gear: Vec<([f64; 3], [f64; 3])>,
     w: Vec<f64>,
+    /// Buffer of [`MassFactor::factor`].
+    col: Vec<f64>,
 }
 
 impl MassFactor {
@@ -251,7 +253,8 @@ impl MassFactor {
             return self.factor_dense();
         }
         self.dense = None;
-        self.h.clear();
+        // Every entry on and below the diagonal is written below, and
+        // nothing reads above it: no need to clear the last factor.
         self.h.resize(r * r, 0.0);
         for (pi, p) in self.points.iter().enumerate() {
             for (qi, q) in self.points[..=pi].iter().enumerate() {
@@ -285,7 +288,8 @@ impl MassFactor {
         // non-zero row (a gear's columns start at its first point).
         self.hg.clear();
         self.hg.resize(r * ng, 0.0);
-        let mut col = vec![0.0; r];
+        let mut col = std::mem::take(&mut self.col);
+        col.resize(r, 0.0);
         for j in 0..ng {
             let Some(first) = (0..r).find(|&p| self.g[p * ng + j] != 0.0) else {
                 continue;
@@ -299,6 +303,7 @@ impl MassFactor {
                 self.hg[p * ng + j] = *c;
             }
         }
+        self.col = col;
         // S = B + Gᵀ (I + H)⁻¹ G = B + Yᵀ Y.
         self.s.clear();
         self.s.resize(ng * ng, 0.0);
@@ -624,15 +629,46 @@ fn cholesky(a: &mut [f64], n: usize) -> bool {
         }
         let inv = 1.0 / d.sqrt();
         row_j[j] = inv;
-        for i in j + 1..n {
-            let (top, bottom) = a.split_at_mut(i * n);
-            let lj = &top[j * n..j * n + j];
-            let row_i = &mut bottom[..n];
-            let s = row_i[j] - dot(&row_i[..j], lj);
-            row_i[j] = s * inv;
+        // Two rows at a time share the loads of row j.
+        let (top, below) = a.split_at_mut((j + 1) * n);
+        let lj = &top[j * n..j * n + j];
+        let mut rows = below.chunks_exact_mut(2 * n);
+        for pair in &mut rows {
+            let (r1, r2) = pair.split_at_mut(n);
+            let (d1, d2) = dot2(&r1[..j], &r2[..j], lj);
+            r1[j] = (r1[j] - d1) * inv;
+            r2[j] = (r2[j] - d2) * inv;
+        }
+        let last = rows.into_remainder();
+        if !last.is_empty() {
+            last[j] = (last[j] - dot(&last[..j], lj)) * inv;
         }
     }
     true
+}
+
+/// (a·c, b·c), each summed exactly as [`dot`] sums it.
+#[inline]
+fn dot2(a: &[f64], b: &[f64], c: &[f64]) -> (f64, f64) {
+    let n = c.len().min(a.len()).min(b.len());
+    let (a4, b4, c4) = (
+        a[..n].chunks_exact(4),
+        b[..n].chunks_exact(4),
+        c[..n].chunks_exact(4),
+    );
+    let tail = |x: &[f64]| -> f64 { x.iter().zip(c4.remainder()).map(|(x, y)| x * y).sum() };
+    let (ta, tb) = (tail(a4.remainder()), tail(b4.remainder()));
+    let (mut sa, mut sb) = ([0.0; 4], [0.0; 4]);
+    for ((x, y), z) in a4.zip(b4).zip(c4) {
+        for k in 0..4 {
+            sa[k] += x[k] * z[k];
+            sb[k] += y[k] * z[k];
+        }
+    }
+    (
+        (sa[0] + sa[1]) + (sa[2] + sa[3]) + ta,
+        (sb[0] + sb[1]) + (sb[2] + sb[3]) + tb,
+    )
 }
 
 /// Solves L Lᵀ x = b in place with the factor from [`cholesky`].

@@ -130,6 +130,10 @@ struct Scratch {
     f: Vec<f64>,
     ud: Vec<f64>,
     gear_sums: Vec<GearSums>,
+    /// Per gear: its attachment's modal motion at the evaluated state.
+    attach: Vec<Attachment>,
+    /// With a probe: the external force on each gear point, gear by gear.
+    ext_forces: Vec<[f64; 3]>,
 }
 
 /// What the right-hand side saw at one state (for output).
@@ -149,6 +153,20 @@ pub struct Probe {
     pub station_accel: Vec<[f64; 3]>,
     /// Per gear: stop force (N).
     pub stop_n: Vec<f64>,
+}
+
+impl Probe {
+    /// Empties every list, keeping the allocations for the next state.
+    fn clear(&mut self) {
+        self.strut_n.clear();
+        self.attach_n.clear();
+        self.tyre_fz_n.clear();
+        self.tyre_fx_n.clear();
+        self.tyre_each_fz_n.clear();
+        self.spin_rad_s.clear();
+        self.station_accel.clear();
+        self.stop_n.clear();
+    }
 }
 
 pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -326,14 +344,26 @@ impl Aircraft {
             rho: slot.rho0,
             ..Attachment::default()
         };
-        for (k, (t, r)) in slot.shape.iter().enumerate() {
-            let (e, ed) = (y[6 + k], y[self.nq + 6 + k]);
+        let modal = y[6..].iter().zip(&y[self.nq + 6..]);
+        for ((t, r), (&e, &ed)) in slot.shape.iter().zip(modal) {
             a.rho = add(a.rho, scale(*t, e));
             a.rot = add(a.rot, scale(*r, e));
             a.rho_dot = add(a.rho_dot, scale(*t, ed));
             a.rot_dot = add(a.rot_dot, scale(*r, ed));
         }
         a
+    }
+
+    /// The position part of [`Aircraft::attachment`] (ρ and θ), for the
+    /// events, which need no rates.
+    fn attachment_pose(&self, y: &[f64], gi: usize) -> ([f64; 3], [f64; 3]) {
+        let slot = &self.gears[gi];
+        let (mut rho, mut rot) = (slot.rho0, [0.0; 3]);
+        for ((t, r), e) in slot.shape.iter().zip(&y[6..]) {
+            rho = add(rho, scale(*t, *e));
+            rot = add(rot, scale(*r, *e));
+        }
+        (rho, rot)
     }
 
     /// [`Aircraft::point_body`] given the gear's [`Aircraft::attachment`].
@@ -447,11 +477,14 @@ impl Aircraft {
     pub fn tyre_gaps(&self, y: &[f64], out: &mut Vec<f64>) {
         let r = rotation([y[3], y[4], y[5]]);
         for (gi, g) in self.gears.iter().enumerate() {
-            let at = self.attachment(y, gi);
+            let (rho0, rot) = self.attachment_pose(y, gi);
+            let si = self.s_index(gi);
             for t in &g.gear.tyres {
-                let b = self.point_body_at(y, gi, t.point, &at);
-                let pk = self.point_from(y, &r, b.rho, b.rho_dot, b.acc);
-                out.push(pk.pos[2] - self.road_z_m - t.tyre.unloaded_radius_m);
+                let p = &g.gear.points[t.point];
+                let [d, ..] = p.kinematics(y[si], y[si + 1], y[self.nq + si], y[self.nq + si + 1]);
+                let rho = add(rho0, add(d, cross(rot, d)));
+                let pos = add([y[0], y[1], y[2]], mul(&r, rho));
+                out.push(pos[2] - self.road_z_m - t.tyre.unloaded_radius_m);
             }
         }
     }
@@ -534,13 +567,16 @@ impl Aircraft {
         let hn = (nose[0] * nose[0] + nose[1] * nose[1]).sqrt().max(1e-12);
         let fwd = [nose[0] / hn, nose[1] / hn, 0.0];
         if let Some(p) = probe.as_deref_mut() {
-            *p = Probe::default();
+            p.clear();
         }
         let ng = self.gears.len();
         let mut sums = std::mem::take(&mut sc.gear_sums);
         sums.clear();
         sums.resize(ng, GearSums::default());
-        let mut ext_forces: Vec<Vec<[f64; 3]>> = Vec::new();
+        let mut attach = std::mem::take(&mut sc.attach);
+        attach.clear();
+        let mut ext_forces = std::mem::take(&mut sc.ext_forces);
+        ext_forces.clear();
         for (gi, sum) in sums.iter_mut().enumerate() {
             let si = self.s_index(gi);
             let slot = &self.gears[gi];
@@ -574,9 +610,9 @@ impl Aircraft {
                 p.stop_n.push(sf.stop_n);
             }
             // Point masses: Kane's partial velocities.
-            let mut forces = Vec::new();
             let (mut gear_force, mut gear_moment) = ([0.0; 3], [0.0; 3]);
             let attachment = self.attachment(y, gi);
+            attach.push(attachment);
             for (pi, pt) in g.points.iter().enumerate() {
                 let BodyPoint {
                     rho,
@@ -615,7 +651,7 @@ impl Aircraft {
                     }
                 }
                 if probe.is_some() {
-                    forces.push(force);
+                    ext_forces.push(force);
                 }
                 // Kane: f += J_Pᵀ (F − m a_bias), M += m J_Pᵀ J_P, in body
                 // axes (R drops out of both). The columns: the rigid speeds,
@@ -645,9 +681,6 @@ impl Aircraft {
             // (tₖ + rₖ × d)·F = tₖ·F + rₖ·(d × F), summed over the gear's points.
             for (k, (t, rt)) in slot.shape.iter().enumerate() {
                 f[6 + k] += dot(*t, gear_force) + dot(*rt, gear_moment);
-            }
-            if probe.is_some() {
-                ext_forces.push(forces);
             }
         }
         let Some(mass) = &mut sc.mass else {
@@ -695,14 +728,15 @@ impl Aircraft {
         dy[self.quad_at + 2 * ng] = d_struct;
         if let Some(p) = probe {
             // Attachment forces: external forces on the gear minus its inertia.
+            let mut forces = ext_forces.iter();
             for (gi, g) in self.gears.iter().enumerate() {
                 let mut fa = [0.0; 3];
-                let at = self.attachment(y, gi);
                 let modal = self.modal_accel(&ud, gi);
                 for (pi, pt) in g.gear.points.iter().enumerate() {
-                    let b = self.point_body_at(y, gi, pi, &at);
+                    let b = self.point_body_at(y, gi, pi, &attach[gi]);
                     let a = self.point_accel(y, &ud, &r, self.s_index(gi), &b, &modal);
-                    fa = add(fa, add(ext_forces[gi][pi], scale(a, -pt.mass_kg)));
+                    let ext = forces.next().copied().unwrap_or_default();
+                    fa = add(fa, add(ext, scale(a, -pt.mass_kg)));
                 }
                 p.attach_n.push(fa);
             }
@@ -727,6 +761,8 @@ impl Aircraft {
         }
         sc.ud = ud;
         sc.gear_sums = sums;
+        sc.attach = attach;
+        sc.ext_forces = ext_forces;
         Ok(())
     }
 
