@@ -17,11 +17,17 @@ pub(crate) struct Lu {
 impl Lu {
     /// `None` when the matrix is singular or not finite.
     pub(crate) fn new(a: &[f64], n: usize) -> Option<Lu> {
+        let mut m = faer::Mat::from_fn(n, n, |i, j| a[i * n + j]);
+        Lu::factor(&mut m)
+    }
+
+    /// Factors the square matrix `m` in place (it is overwritten): faer's
+    /// in-place LU, without `PartialPivLu`'s split into separate L and U
+    /// matrices. `None` when singular or not finite.
+    pub(crate) fn factor(m: &mut faer::Mat<f64>) -> Option<Lu> {
         use faer::dyn_stack::{MemBuffer, MemStack};
         use faer::linalg::lu::partial_pivoting::factor::{lu_in_place, lu_in_place_scratch};
-        // faer's in-place factor of A (column-major), without
-        // `PartialPivLu`'s split into separate L and U matrices.
-        let mut m = faer::Mat::from_fn(n, n, |i, j| a[i * n + j]);
+        let n = m.nrows();
         let (mut fwd, mut bwd) = (vec![0usize; n], vec![0usize; n]);
         let par = faer::Par::Seq;
         let mut mem = MemBuffer::new(lu_in_place_scratch::<usize, f64>(

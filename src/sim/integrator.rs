@@ -226,11 +226,12 @@ pub fn integrate_while<S: OdeSystem>(
             info.rhs_evals += evals;
             info.jacobians += 1;
             jac_age = 0;
+            lu.set_jacobian(&jac);
             lu_h = None;
         }
         // W = I − h d J, refactored only when h or J changed.
         if lu_h != Some(h) {
-            lu_h = lu.factor(&jac, h * D).then_some(h);
+            lu_h = lu.factor(h * D).then_some(h);
             info.factorisations += 1;
         }
         if lu_h.is_none() {

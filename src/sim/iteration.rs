@@ -17,6 +17,12 @@ pub(crate) struct IterationMatrix {
     kept: Vec<usize>,
     /// The eliminated states: (state i, position in `kept` of its j).
     elim: Vec<(usize, usize)>,
+    /// J[kept, kept] by columns (column b contiguous), J[kept, eliminated]
+    /// by columns and by rows: the Jacobian's blocks, gathered once per
+    /// Jacobian so that each factorisation reads them in order.
+    j_kk: Vec<f64>,
+    j_ke_cols: Vec<f64>,
+    j_ke: Vec<f64>,
     /// W[kept, eliminated] (kept × elim, row-major).
     w_ke: Vec<f64>,
     /// The rows of J of the uncoupled states (`coupled..n`) over the
@@ -24,9 +30,9 @@ pub(crate) struct IterationMatrix {
     j_down: Vec<f64>,
     /// hγ.
     hg: f64,
-    /// The reduced matrix, then its factor; `None` until factored (or
-    /// when singular).
-    reduced: Vec<f64>,
+    /// The reduced matrix (column-major, overwritten by its factorisation),
+    /// then its factor; `None` until factored (or when singular).
+    reduced: faer::Mat<f64>,
     lu: Option<Lu>,
     /// The kept and eliminated states' right-hand sides (buffers).
     xk: Vec<f64>,
@@ -39,8 +45,8 @@ impl IterationMatrix {
     /// j is not itself declared), and the states from `coupled` on
     /// influence no state (their columns of J are zero), so they follow
     /// from the others. Nothing is factored yet: see
-    /// [`IterationMatrix::factor`]; the buffers are kept across
-    /// factorisations.
+    /// [`IterationMatrix::set_jacobian`] and [`IterationMatrix::factor`];
+    /// the buffers are kept across factorisations.
     pub(crate) fn new(n: usize, coupled: usize, integrators: &[(usize, usize)]) -> IterationMatrix {
         let coupled = coupled.min(n);
         let mut declared = vec![false; n];
@@ -61,49 +67,77 @@ impl IterationMatrix {
         let elim: Vec<(usize, usize)> = (0..n)
             .filter_map(|i| eliminated[i].map(|j| (i, pos[j])))
             .collect();
+        let nk = kept.len();
         IterationMatrix {
             n,
             coupled,
             kept,
             elim,
+            j_kk: Vec::new(),
+            j_ke_cols: Vec::new(),
+            j_ke: Vec::new(),
             w_ke: Vec::new(),
             j_down: Vec::new(),
             hg: 0.0,
-            reduced: Vec::new(),
+            reduced: faer::Mat::zeros(nk, nk),
             lu: None,
             xk: Vec::new(),
             xe: Vec::new(),
         }
     }
 
-    /// Factors W = I − hγJ for the row-major n × n Jacobian `jac`; `false`
-    /// when the reduced matrix is singular.
-    pub(crate) fn factor(&mut self, jac: &[f64], hg: f64) -> bool {
-        let (n, nk, ne) = (self.n, self.kept.len(), self.elim.len());
-        self.hg = hg;
-        self.w_ke.resize(nk * ne, 0.0);
-        self.reduced.resize(nk * nk, 0.0);
-        for (a, &i) in self.kept.iter().enumerate() {
-            let row = &jac[i * n..(i + 1) * n];
-            let r = &mut self.reduced[a * nk..(a + 1) * nk];
-            for (v, &j) in r.iter_mut().zip(&self.kept) {
-                *v = -hg * row[j];
-            }
-            r[a] += 1.0;
-            // Substituting x_e = b_e + hγ x_j adds hγ W[i, e] to column j.
-            let w_row = &mut self.w_ke[a * ne..(a + 1) * ne];
-            for (w, &(e, jp)) in w_row.iter_mut().zip(&self.elim) {
-                *w = -hg * row[e];
-                r[jp] += hg * *w;
-            }
+    /// Takes a new row-major n × n Jacobian `jac`; the next
+    /// [`IterationMatrix::factor`] uses it.
+    pub(crate) fn set_jacobian(&mut self, jac: &[f64]) {
+        let n = self.n;
+        self.j_kk.clear();
+        for &j in &self.kept {
+            self.j_kk.extend(self.kept.iter().map(|&i| jac[i * n + j]));
         }
-        self.lu = Lu::new(&self.reduced, nk);
+        self.j_ke_cols.clear();
+        for &(e, _) in &self.elim {
+            self.j_ke_cols
+                .extend(self.kept.iter().map(|&i| jac[i * n + e]));
+        }
+        self.j_ke.clear();
+        for &i in &self.kept {
+            self.j_ke
+                .extend(self.elim.iter().map(|&(e, _)| jac[i * n + e]));
+        }
         // The uncoupled rows: x_i = b_i + hγ Σ J[i, j] x_j over the others.
         let c = self.coupled;
         self.j_down.clear();
         for i in c..n {
             self.j_down.extend_from_slice(&jac[i * n..i * n + c]);
         }
+        self.lu = None;
+    }
+
+    /// Factors W = I − hγJ for the last [`IterationMatrix::set_jacobian`];
+    /// `false` when the reduced matrix is singular.
+    pub(crate) fn factor(&mut self, hg: f64) -> bool {
+        let nk = self.kept.len();
+        self.hg = hg;
+        if self.j_kk.len() != nk * nk {
+            return false; // no Jacobian yet
+        }
+        for b in 0..nk {
+            let col = self.reduced.col_as_slice_mut(b);
+            for (v, j) in col.iter_mut().zip(&self.j_kk[b * nk..(b + 1) * nk]) {
+                *v = -hg * j;
+            }
+            col[b] += 1.0;
+        }
+        // Substituting x_e = b_e + hγ x_j adds hγ W[i, e] to column j.
+        for (ei, &(_, jp)) in self.elim.iter().enumerate() {
+            let col = self.reduced.col_as_slice_mut(jp);
+            for (v, j) in col.iter_mut().zip(&self.j_ke_cols[ei * nk..(ei + 1) * nk]) {
+                *v += hg * (-hg * j);
+            }
+        }
+        self.w_ke.clear();
+        self.w_ke.extend(self.j_ke.iter().map(|j| -hg * j));
+        self.lu = Lu::factor(&mut self.reduced);
         self.lu.is_some()
     }
 
@@ -175,7 +209,8 @@ mod tests {
         Lu::new(&w, n).expect("regular").solve(&mut full);
         let mut reduced = b.clone();
         let mut w = IterationMatrix::new(n, n - 1, &[(0, 2), (1, 3)]);
-        assert!(w.factor(&jac, hg), "regular");
+        w.set_jacobian(&jac);
+        assert!(w.factor(hg), "regular");
         w.solve(&mut reduced);
         for (a, r) in full.iter().zip(&reduced) {
             assert!(
