@@ -260,12 +260,10 @@ impl MassFactor {
             for (qi, q) in self.points[..=pi].iter().enumerate() {
                 let blk = self.h_block(p, q);
                 for (i, row) in blk.iter().enumerate() {
-                    for (j, v) in row.iter().enumerate() {
-                        let (a, b) = (3 * pi + i, 3 * qi + j);
-                        if b <= a {
-                            self.h[a * r + b] = *v;
-                        }
-                    }
+                    // The diagonal block's upper part is left unwritten.
+                    let cols = if qi == pi { i + 1 } else { 3 };
+                    let at = (3 * pi + i) * r + 3 * qi;
+                    self.h[at..at + cols].copy_from_slice(&row[..cols]);
                 }
             }
         }
@@ -426,9 +424,8 @@ impl MassFactor {
             s.0 = add3(s.0, scale3(lam, p.t * p.sqrt_m));
             s.1 = add3(s.1, scale3(cross3(p.d, lam), p.sqrt_m));
         }
-        for (gi, (a, b)) in sums.iter().enumerate() {
-            for (k, v) in modal.iter_mut().enumerate() {
-                let (t, rr) = (self.shapes.t[gi][k], self.shapes.r[gi][k]);
+        for ((a, b), (ts, rs)) in sums.iter().zip(self.shapes.t.iter().zip(&self.shapes.r)) {
+            for (v, (t, rr)) in modal.iter_mut().zip(ts.iter().zip(rs)) {
                 *v -= t[0] * a[0] + t[1] * a[1] + t[2] * a[2];
                 *v -= rr[0] * b[0] + rr[1] * b[1] + rr[2] * b[2];
             }

@@ -556,10 +556,9 @@ impl Aircraft {
             f[3 + i] = lm[i] - gyro[i];
         }
         let mut d_struct = 0.0;
-        for (k, (wn, z)) in self.modes.iter().enumerate() {
-            let i = 6 + k;
-            let (q, qd) = (y[i], y[nq + i]);
-            f[i] = -2.0 * z * wn * qd - wn * wn * q;
+        let modal = y[6..].iter().zip(&y[nq + 6..]);
+        for ((fi, (wn, z)), (q, qd)) in f[6..].iter_mut().zip(&self.modes).zip(modal) {
+            *fi = -2.0 * z * wn * qd - wn * wn * q;
             d_struct += 2.0 * z * wn * qd * qd;
         }
         // Forward direction on the road: the horizontal projection of the nose direction.
@@ -679,8 +678,8 @@ impl Aircraft {
                 }
             }
             // (tₖ + rₖ × d)·F = tₖ·F + rₖ·(d × F), summed over the gear's points.
-            for (k, (t, rt)) in slot.shape.iter().enumerate() {
-                f[6 + k] += dot(*t, gear_force) + dot(*rt, gear_moment);
+            for (fk, (t, rt)) in f[6..].iter_mut().zip(&slot.shape) {
+                *fk += dot(*t, gear_force) + dot(*rt, gear_moment);
             }
         }
         let Some(mass) = &mut sc.mass else {
@@ -746,10 +745,11 @@ impl Aircraft {
                 let mut rho = st.rho0;
                 let mut rd = [0.0; 3];
                 let mut rdd = [0.0; 3];
-                for (k, t) in st.shape.iter().enumerate() {
-                    rho = add(rho, scale(*t, y[6 + k]));
-                    rd = add(rd, scale(*t, y[nq + 6 + k]));
-                    rdd = add(rdd, scale(*t, ud[6 + k]));
+                let modal = y[6..].iter().zip(&y[nq + 6..]).zip(&ud[6..]);
+                for (t, ((q, qd), qdd)) in st.shape.iter().zip(modal) {
+                    rho = add(rho, scale(*t, *q));
+                    rd = add(rd, scale(*t, *qd));
+                    rdd = add(rdd, scale(*t, *qdd));
                 }
                 let ab = add(
                     add(cross(wd, rho), cross(w, cross(w, rho))),
@@ -829,9 +829,9 @@ impl Aircraft {
     /// A gear's attachment acceleration from the modes: Σ tₖ η̈ₖ and Σ rₖ η̈ₖ.
     fn modal_accel(&self, ud: &[f64], gi: usize) -> ([f64; 3], [f64; 3]) {
         let mut out = ([0.0; 3], [0.0; 3]);
-        for (k, (t, rt)) in self.gears[gi].shape.iter().enumerate() {
-            out.0 = add(out.0, scale(*t, ud[6 + k]));
-            out.1 = add(out.1, scale(*rt, ud[6 + k]));
+        for ((t, rt), a) in self.gears[gi].shape.iter().zip(&ud[6..]) {
+            out.0 = add(out.0, scale(*t, *a));
+            out.1 = add(out.1, scale(*rt, *a));
         }
         out
     }
