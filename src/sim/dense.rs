@@ -96,6 +96,30 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
+/// (a·c, b·c), each summed exactly as [`dot`] sums it.
+#[inline]
+pub(crate) fn dot2(a: &[f64], b: &[f64], c: &[f64]) -> (f64, f64) {
+    let n = c.len().min(a.len()).min(b.len());
+    let (a4, b4, c4) = (
+        a[..n].chunks_exact(4),
+        b[..n].chunks_exact(4),
+        c[..n].chunks_exact(4),
+    );
+    let tail = |x: &[f64]| -> f64 { x.iter().zip(c4.remainder()).map(|(x, y)| x * y).sum() };
+    let (ta, tb) = (tail(a4.remainder()), tail(b4.remainder()));
+    let (mut sa, mut sb) = ([0.0; 4], [0.0; 4]);
+    for ((x, y), z) in a4.zip(b4).zip(c4) {
+        for k in 0..4 {
+            sa[k] += x[k] * z[k];
+            sb[k] += y[k] * z[k];
+        }
+    }
+    (
+        (sa[0] + sa[1]) + (sa[2] + sa[3]) + ta,
+        (sb[0] + sb[1]) + (sb[2] + sb[3]) + tb,
+    )
+}
+
 /// A small deterministic pseudo-random stream in [−0.5, 0.5), for tests.
 #[cfg(test)]
 pub(crate) fn lcg(state: &mut u64) -> f64 {

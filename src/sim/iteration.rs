@@ -7,7 +7,7 @@
 //! LU. On the A220 stick model that is 84 of 150 states, a sixth of the
 //! factorisation's work.
 
-use super::dense::{dot, Lu};
+use super::dense::{dot, dot2, Lu};
 
 /// W = I − hγJ, ready to solve W x = b.
 pub(crate) struct IterationMatrix {
@@ -155,12 +155,21 @@ impl IterationMatrix {
         xe.extend(self.elim.iter().map(|&(e, _)| x[e]));
         let mut xk = std::mem::take(&mut self.xk);
         xk.clear();
-        xk.extend(
-            self.kept
-                .iter()
-                .enumerate()
-                .map(|(a, &i)| x[i] - dot(&self.w_ke[a * ne..(a + 1) * ne], &xe)),
-        );
+        if ne == 0 {
+            xk.extend(self.kept.iter().map(|&i| x[i]));
+        } else {
+            // Two rows at a time share the loads of x_e.
+            let mut kept = self.kept.chunks_exact(2);
+            for (i, w) in (&mut kept).zip(self.w_ke.chunks_exact(2 * ne)) {
+                let (d1, d2) = dot2(&w[..ne], &w[ne..], &xe);
+                xk.push(x[i[0]] - d1);
+                xk.push(x[i[1]] - d2);
+            }
+            if let [i] = kept.remainder() {
+                let a = self.kept.len() - 1;
+                xk.push(x[*i] - dot(&self.w_ke[a * ne..(a + 1) * ne], &xe));
+            }
+        }
         lu.solve(&mut xk);
         for &(e, jp) in &self.elim {
             x[e] += self.hg * xk[jp];

@@ -25,7 +25,7 @@
 //! Cholesky of the full matrix. In the
 //! scaled rows Ũ = U Φ⁻ᵀ, where D = Φ Φᵀ, H is a Gram matrix of rows.
 
-use super::dense::dot;
+use super::dense::{dot, dot2};
 
 /// The modal part of a point's partial velocities: at gear g, mode k moves
 /// a point at gear-frame offset d by tₖ + rₖ × d, so its rows are
@@ -642,30 +642,6 @@ fn cholesky(a: &mut [f64], n: usize) -> bool {
         }
     }
     true
-}
-
-/// (a·c, b·c), each summed exactly as [`dot`] sums it.
-#[inline]
-fn dot2(a: &[f64], b: &[f64], c: &[f64]) -> (f64, f64) {
-    let n = c.len().min(a.len()).min(b.len());
-    let (a4, b4, c4) = (
-        a[..n].chunks_exact(4),
-        b[..n].chunks_exact(4),
-        c[..n].chunks_exact(4),
-    );
-    let tail = |x: &[f64]| -> f64 { x.iter().zip(c4.remainder()).map(|(x, y)| x * y).sum() };
-    let (ta, tb) = (tail(a4.remainder()), tail(b4.remainder()));
-    let (mut sa, mut sb) = ([0.0; 4], [0.0; 4]);
-    for ((x, y), z) in a4.zip(b4).zip(c4) {
-        for k in 0..4 {
-            sa[k] += x[k] * z[k];
-            sb[k] += y[k] * z[k];
-        }
-    }
-    (
-        (sa[0] + sa[1]) + (sa[2] + sa[3]) + ta,
-        (sb[0] + sb[1]) + (sb[2] + sb[3]) + tb,
-    )
 }
 
 /// Solves L Lᵀ x = b in place with the factor from [`cholesky`].
