@@ -4,6 +4,8 @@
 //! node: u, v, w (along x′, y′, z′) and θx, θy, θz. `ei_z` (E·I about z′)
 //! resists deflection v, `ei_y` (E·I about y′) deflection w.
 
+use nalgebra::{Matrix3, SMatrix};
+
 use super::geom::M3;
 
 /// Section stiffnesses of one element.
@@ -32,16 +34,16 @@ pub enum Part {
 
 pub const PARTS: [Part; 4] = [Part::Axial, Part::Torsion, Part::BendY, Part::BendZ];
 
-pub type Mat12 = [[f64; 12]; 12];
+pub type Mat12 = SMatrix<f64, 12, 12>;
 
 /// One part of the local stiffness matrix of an element of length `l`.
 pub fn local_part(s: &Section, l: f64, part: Part) -> Mat12 {
-    let mut k = [[0.0; 12]; 12];
+    let mut k = Mat12::zeros();
     let mut put2 = |a: usize, b: usize, v: f64| {
-        k[a][a] += v;
-        k[b][b] += v;
-        k[a][b] -= v;
-        k[b][a] -= v;
+        k[(a, a)] += v;
+        k[(b, b)] += v;
+        k[(a, b)] -= v;
+        k[(b, a)] -= v;
     };
     match part {
         Part::Axial => put2(0, 6, s.ea / l),
@@ -64,7 +66,7 @@ pub fn local_part(s: &Section, l: f64, part: Part) -> Mat12 {
             let sign = [1.0, sg, 1.0, sg];
             for i in 0..4 {
                 for j in 0..4 {
-                    k[idx[i]][idx[j]] += c * base[i][j] * sign[i] * sign[j];
+                    k[(idx[i], idx[j])] += c * base[i][j] * sign[i] * sign[j];
                 }
             }
         }
@@ -74,39 +76,20 @@ pub fn local_part(s: &Section, l: f64, part: Part) -> Mat12 {
 
 /// The full local stiffness matrix.
 pub fn local_stiffness(s: &Section, l: f64) -> Mat12 {
-    let mut k = [[0.0; 12]; 12];
-    for p in PARTS {
-        let kp = local_part(s, l, p);
-        for i in 0..12 {
-            for j in 0..12 {
-                k[i][j] += kp[i][j];
-            }
-        }
-    }
-    k
+    PARTS
+        .iter()
+        .fold(Mat12::zeros(), |k, &p| k + local_part(s, l, p))
 }
 
 /// `Tᵀ K T` with `T = diag(R, R, R, R)`, `R` the rows of the local axes in
 /// global coordinates: the element matrix in global axes.
 pub fn to_global(k: &Mat12, frame: &M3) -> Mat12 {
-    // KT = K · T
-    let mut kt = [[0.0; 12]; 12];
-    for i in 0..12 {
-        for bj in 0..4 {
-            for j in 0..3 {
-                kt[i][3 * bj + j] = (0..3).map(|m| k[i][3 * bj + m] * frame[m][j]).sum();
-            }
-        }
+    let r = Matrix3::from_fn(|i, j| frame[i][j]);
+    let mut t = Mat12::zeros();
+    for b in 0..4 {
+        t.fixed_view_mut::<3, 3>(3 * b, 3 * b).copy_from(&r);
     }
-    let mut out = [[0.0; 12]; 12];
-    for bi in 0..4 {
-        for i in 0..3 {
-            for j in 0..12 {
-                out[3 * bi + i][j] = (0..3).map(|m| frame[m][i] * kt[3 * bi + m][j]).sum();
-            }
-        }
-    }
-    out
+    t.transpose() * (k * t)
 }
 
 #[cfg(test)]
@@ -124,20 +107,18 @@ mod tests {
         let l = 2.0;
         let k = local_stiffness(&s, l);
         // Rotation about z′ by a small angle: v = x θ, θz = θ.
-        let mut u = [0.0; 12];
+        let mut u = nalgebra::SVector::<f64, 12>::zeros();
         u[5] = 1.0;
         u[11] = 1.0;
         u[7] = l;
         // Rotation about y′: w = −x θ, θy = θ.
-        let mut w = [0.0; 12];
+        let mut w = nalgebra::SVector::<f64, 12>::zeros();
         w[4] = 1.0;
         w[10] = 1.0;
         w[8] = -l;
         for v in [u, w] {
-            for row in &k {
-                let f: f64 = row.iter().zip(&v).map(|(a, b)| a * b).sum();
-                assert!(f.abs() < 1e-12, "{f}");
-            }
+            let f = k * v;
+            assert!(f.amax() < 1e-12, "{f}");
         }
     }
 }

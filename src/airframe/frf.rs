@@ -24,8 +24,12 @@ pub fn rigid_acceleration(b: &ModalBasis, forces: &[(V3, V3)], at: V3) -> V3 {
         f = geom::add(f, *force);
         moment = geom::add(moment, geom::cross(geom::sub(*p, b.cg_m), *force));
     }
-    let alpha = geom::inverse(&b.inertia)
-        .map(|inv| geom::mat_vec(&inv, moment))
+    // I α = M through the inertia's Cholesky factor (it is positive
+    // definite for any real airframe; a degenerate one gets no rotation).
+    let inertia = nalgebra::Matrix3::from_fn(|i, j| b.inertia[i][j]);
+    let alpha = inertia
+        .cholesky()
+        .map(|c| c.solve(&nalgebra::Vector3::from(moment)).into())
         .unwrap_or([0.0; 3]);
     geom::add(
         geom::scale(f, 1.0 / b.mass_kg),

@@ -4,6 +4,8 @@
 //! landing gear at the attachments, passengers (Section 3.3.2) and fuel in
 //! wing and centre tanks filled to the configuration's total (Eq. 3.8–3.14).
 
+use nalgebra::Matrix3;
+
 use super::build::{self, Axis, Mesh, Role, ELASTIC_AXIS_CHORD};
 use super::error::AirframeError;
 use super::geom::{self, M3, V3};
@@ -122,7 +124,12 @@ fn mirror_inertia(j: &M3) -> M3 {
 
 /// `Fᵀ J F`: a tensor given in the local axes (rows of F) in global axes.
 fn to_global(j: &M3, f: &M3) -> M3 {
-    geom::mat_mul(&geom::transpose(f), &geom::mat_mul(j, f))
+    let (j, f) = (
+        Matrix3::from_fn(|a, b| j[a][b]),
+        Matrix3::from_fn(|a, b| f[a][b]),
+    );
+    let g = f.transpose() * (j * f);
+    std::array::from_fn(|a| std::array::from_fn(|b| g[(a, b)]))
 }
 
 fn need(beam: &str, what: &str) -> AirframeError {

@@ -5,6 +5,8 @@
 //! are `u = u_m + θ_m × r`, `θ = θ_m` of its master, so K and M are
 //! assembled directly on the independent DOFs.
 
+use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
+
 use super::beam::{self, Mat12, Part, Section};
 use super::geom::{self, M3, V3};
 
@@ -64,7 +66,7 @@ pub struct Dofs {
     pub count: usize,
 }
 
-type Mat6 = [[f64; 6]; 6];
+type Mat6 = Matrix6<f64>;
 
 impl Structure {
     /// Adds a node and returns its index.
@@ -118,16 +120,10 @@ impl Structure {
     fn node_transform(&self, d: &Dofs, node: usize) -> (Option<usize>, Mat6) {
         let m = d.master[node];
         let r = geom::sub(self.nodes[node], self.nodes[m]);
-        let mut t = [[0.0; 6]; 6];
-        for (i, row) in t.iter_mut().enumerate() {
-            row[i] = 1.0;
-        }
-        let s = geom::skew(r);
-        for i in 0..3 {
-            for j in 0..3 {
-                t[i][3 + j] = -s[i][j];
-            }
-        }
+        // u = u_m − [r]× θ_m, θ = θ_m.
+        let mut t = Mat6::identity();
+        t.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&-Vector3::from(r).cross_matrix());
         (d.first[m], t)
     }
 
@@ -153,10 +149,10 @@ impl Structure {
             let (Some(a0), ta) = self.node_transform(d, pm.node) else {
                 continue;
             };
-            let tm = congruence6(&mm, &ta);
+            let tm = ta.transpose() * (mm * ta);
             for i in 0..6 {
                 for j in 0..6 {
-                    m[(a0 + i) * n + a0 + j] += tm[i][j];
+                    m[(a0 + i) * n + a0 + j] += tm[(i, j)];
                 }
             }
         }
@@ -169,12 +165,8 @@ impl Structure {
         (0..self.nodes.len())
             .map(|i| {
                 let (a0, t) = self.node_transform(d, i);
-                let mut u = [0.0; 6];
-                let Some(a0) = a0 else { return u };
-                for (r, ur) in u.iter_mut().enumerate() {
-                    *ur = (0..6).map(|c| t[r][c] * q[a0 + c]).sum();
-                }
-                u
+                let Some(a0) = a0 else { return [0.0; 6] };
+                (t * Vector6::from_column_slice(&q[a0..a0 + 6])).into()
             })
             .collect()
     }
@@ -239,7 +231,7 @@ fn quad(k: &Mat12, u: &[f64; 12]) -> f64 {
     let mut s = 0.0;
     for i in 0..12 {
         for j in 0..12 {
-            s += u[i] * k[i][j] * u[j];
+            s += u[i] * k[(i, j)] * u[j];
         }
     }
     s
@@ -248,59 +240,33 @@ fn quad(k: &Mat12, u: &[f64; 12]) -> f64 {
 /// The 6×6 mass matrix at a node of a mass whose centre is at `at`.
 fn mass6(pm: &NodeMass, node: V3) -> Mat6 {
     let r = geom::sub(pm.at, node);
-    let s = geom::skew(r);
+    let s = Vector3::from(r).cross_matrix() * pm.mass;
     let p = geom::point_inertia(pm.mass, r);
-    let mut mm = [[0.0; 6]; 6];
-    for i in 0..3 {
-        mm[i][i] = pm.mass;
-        for j in 0..3 {
-            // u_p = u − [r]× θ
-            mm[i][3 + j] = -pm.mass * s[i][j];
-            mm[3 + i][j] = pm.mass * s[i][j];
-            mm[3 + i][3 + j] = pm.inertia[i][j] + p[i][j];
-        }
-    }
+    let mut mm = Mat6::zeros();
+    // u_p = u − [r]× θ
+    mm.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * pm.mass));
+    mm.fixed_view_mut::<3, 3>(0, 3).copy_from(&-s);
+    mm.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
+    mm.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&Matrix3::from_fn(|i, j| pm.inertia[i][j] + p[i][j]));
     mm
-}
-
-fn congruence6(m: &Mat6, t: &Mat6) -> Mat6 {
-    let mut mt = [[0.0; 6]; 6];
-    for i in 0..6 {
-        for j in 0..6 {
-            mt[i][j] = (0..6).map(|k| m[i][k] * t[k][j]).sum();
-        }
-    }
-    let mut out = [[0.0; 6]; 6];
-    for i in 0..6 {
-        for j in 0..6 {
-            out[i][j] = (0..6).map(|k| t[k][i] * mt[k][j]).sum();
-        }
-    }
-    out
 }
 
 /// Adds `Aᵀ K A` of an element to the global matrix, `A = diag(T_a, T_b)`.
 fn scatter12(g: &mut [f64], n: usize, kg: &Mat12, ends: [(Option<usize>, &Mat6); 2]) {
-    // KA = K · A
-    let mut ka = [[0.0; 12]; 12];
-    for i in 0..12 {
-        for (b, (_, t)) in ends.iter().enumerate() {
-            for j in 0..6 {
-                ka[i][6 * b + j] = (0..6).map(|k| kg[i][6 * b + k] * t[k][j]).sum();
-            }
-        }
+    let mut a = SMatrix::<f64, 12, 12>::zeros();
+    for (b, (_, t)) in ends.iter().enumerate() {
+        a.fixed_view_mut::<6, 6>(6 * b, 6 * b).copy_from(t);
     }
-    for (a, (ra, ta)) in ends.iter().enumerate() {
+    let k = a.transpose() * (kg * a);
+    for (ea, (ra, _)) in ends.iter().enumerate() {
         let Some(ra) = ra else { continue };
-        for i in 0..6 {
-            let mut row = [0.0; 12];
-            for (j, x) in row.iter_mut().enumerate() {
-                *x = (0..6).map(|k| ta[k][i] * ka[6 * a + k][j]).sum();
-            }
-            for (b, (rb, _)) in ends.iter().enumerate() {
-                let Some(rb) = rb else { continue };
+        for (eb, (rb, _)) in ends.iter().enumerate() {
+            let Some(rb) = rb else { continue };
+            for i in 0..6 {
                 for j in 0..6 {
-                    g[(ra + i) * n + rb + j] += row[6 * b + j];
+                    g[(ra + i) * n + rb + j] += k[(6 * ea + i, 6 * eb + j)];
                 }
             }
         }
