@@ -30,9 +30,9 @@ pub(crate) struct IterationMatrix {
     j_down: Vec<f64>,
     /// hγ.
     hg: f64,
-    /// The reduced matrix (column-major, overwritten by its factorisation),
-    /// then its factor; `None` until factored (or when singular).
+    /// The reduced matrix, column-major; its factorisation overwrites it.
     reduced: faer::Mat<f64>,
+    /// The reduced matrix's factor; `None` until factored (or when singular).
     lu: Option<Lu>,
     /// The kept and eliminated states' right-hand sides (buffers).
     xk: Vec<f64>,
