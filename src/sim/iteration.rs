@@ -19,7 +19,9 @@ pub(crate) struct IterationMatrix {
     elim: Vec<(usize, usize)>,
     /// J[kept, kept] by columns (column b contiguous), J[kept, eliminated]
     /// by columns and by rows: the Jacobian's blocks, gathered once per
-    /// Jacobian so that each factorisation reads them in order.
+    /// Jacobian so that each factorisation reads them in order. (Deriving
+    /// the rows from the columns at each factorisation costs 2 % of the
+    /// A220 landing.)
     j_kk: Vec<f64>,
     j_ke_cols: Vec<f64>,
     j_ke: Vec<f64>,

@@ -211,6 +211,27 @@ pub(crate) fn mul_t(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// `v` turned by the small modal rotation `rot`: (I + [θ×]) v.
+fn turned(rot: [f64; 3], v: [f64; 3]) -> [f64; 3] {
+    add(v, cross(rot, v))
+}
+
+/// `start` plus Σₖ (tₖ qₖ, rₖ qₖ) over the modes' attachment shapes, summed
+/// mode by mode: an attachment's position and rotation (q = η), their rates
+/// (η̇) or accelerations (η̈).
+fn modal_sum(
+    shape: &[([f64; 3], [f64; 3])],
+    q: &[f64],
+    start: [[f64; 3]; 2],
+) -> ([f64; 3], [f64; 3]) {
+    let [mut a, mut b] = start;
+    for ((t, r), &e) in shape.iter().zip(q) {
+        a = add(a, scale(*t, e));
+        b = add(b, scale(*r, e));
+    }
+    (a, b)
+}
+
 /// Body-frame kinematics of a gear point (see [`Aircraft::point_body`]).
 struct BodyPoint {
     /// Position relative to the airframe CG, and its rate relative to the body.
@@ -339,31 +360,21 @@ impl Aircraft {
 
     /// The attachment's modal motion (shared by every point of the gear).
     fn attachment(&self, y: &[f64], gi: usize) -> Attachment {
-        let slot = &self.gears[gi];
-        let mut a = Attachment {
-            rho: slot.rho0,
-            ..Attachment::default()
-        };
-        let modal = y[6..].iter().zip(&y[self.nq + 6..]);
-        for ((t, r), (&e, &ed)) in slot.shape.iter().zip(modal) {
-            a.rho = add(a.rho, scale(*t, e));
-            a.rot = add(a.rot, scale(*r, e));
-            a.rho_dot = add(a.rho_dot, scale(*t, ed));
-            a.rot_dot = add(a.rot_dot, scale(*r, ed));
+        let (rho, rot) = self.attachment_pose(y, gi);
+        let (rho_dot, rot_dot) = modal_sum(&self.gears[gi].shape, &y[self.nq + 6..], [[0.0; 3]; 2]);
+        Attachment {
+            rho,
+            rot,
+            rho_dot,
+            rot_dot,
         }
-        a
     }
 
     /// The position part of [`Aircraft::attachment`] (ρ and θ), for the
     /// events, which need no rates.
     fn attachment_pose(&self, y: &[f64], gi: usize) -> ([f64; 3], [f64; 3]) {
         let slot = &self.gears[gi];
-        let (mut rho, mut rot) = (slot.rho0, [0.0; 3]);
-        for ((t, r), e) in slot.shape.iter().zip(&y[6..]) {
-            rho = add(rho, scale(*t, *e));
-            rot = add(rot, scale(*r, *e));
-        }
-        (rho, rot)
+        modal_sum(&slot.shape, &y[6..], [slot.rho0, [0.0; 3]])
     }
 
     /// [`Aircraft::point_body`] given the gear's [`Aircraft::attachment`].
@@ -377,7 +388,7 @@ impl Aircraft {
         let (s, beta) = (y[si], y[si + 1]);
         let (sd, bd) = (y[self.nq + si], y[self.nq + si + 1]);
         let [d, ds, db, acc] = p.kinematics(s, beta, sd, bd);
-        let turned = |v: [f64; 3]| add(v, cross(at.rot, v));
+        let turned = |v: [f64; 3]| turned(at.rot, v);
         let d_dot = add(scale(ds, sd), scale(db, bd));
         BodyPoint {
             rho: add(at.rho, turned(d)),
@@ -482,7 +493,7 @@ impl Aircraft {
             for t in &g.gear.tyres {
                 let p = &g.gear.points[t.point];
                 let [d, ..] = p.kinematics(y[si], y[si + 1], y[self.nq + si], y[self.nq + si + 1]);
-                let rho = add(rho0, add(d, cross(rot, d)));
+                let rho = add(rho0, turned(rot, d));
                 let pos = add([y[0], y[1], y[2]], mul(&r, rho));
                 out.push(pos[2] - self.road_z_m - t.tyre.unloaded_radius_m);
             }
@@ -828,12 +839,7 @@ impl Aircraft {
 
     /// A gear's attachment acceleration from the modes: Σ tₖ η̈ₖ and Σ rₖ η̈ₖ.
     fn modal_accel(&self, ud: &[f64], gi: usize) -> ([f64; 3], [f64; 3]) {
-        let mut out = ([0.0; 3], [0.0; 3]);
-        for ((t, rt), a) in self.gears[gi].shape.iter().zip(&ud[6..]) {
-            out.0 = add(out.0, scale(*t, *a));
-            out.1 = add(out.1, scale(*rt, *a));
-        }
-        out
+        modal_sum(&self.gears[gi].shape, &ud[6..], [[0.0; 3]; 2])
     }
 }
 
