@@ -134,6 +134,21 @@ mod tests {
     use super::*;
 
     #[test]
+    fn dot2_sums_each_product_exactly_as_dot() {
+        // The factorisations rely on this for results that do not depend on
+        // which rows were paired.
+        let mut st = 11u64;
+        for n in 0..13 {
+            let v: Vec<Vec<f64>> = (0..3)
+                .map(|_| (0..n).map(|_| 1e3 * lcg(&mut st)).collect())
+                .collect();
+            let (x, y) = dot2(&v[0], &v[1], &v[2]);
+            assert_eq!(x.to_bits(), dot(&v[0], &v[2]).to_bits(), "n = {n}");
+            assert_eq!(y.to_bits(), dot(&v[1], &v[2]).to_bits(), "n = {n}");
+        }
+    }
+
+    #[test]
     fn lu_solves_a_system_that_needs_pivoting() {
         // Row-major, zero leading pivot.
         let a = [0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 2.0, 0.0, 3.0];
