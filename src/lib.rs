@@ -22,6 +22,7 @@ pub mod bode;
 pub mod check;
 pub mod cli;
 pub mod diag;
+pub mod elaborate;
 pub mod export;
 pub mod fmt;
 pub mod gear;
@@ -84,6 +85,9 @@ pub fn compile(roots: &[RootSource], opts: LoadOptions) -> Compilation {
     let mut sink = Sink::new();
     let (loaded, root_ids) = resolve::load(&mut sources, roots, opts, &mut sink);
     let model = check::check(&mut sources, &loaded, &root_ids, &mut sink);
+    if !sink.has_errors() {
+        elaborate::elaborate(&model, &mut sink);
+    }
     if !sink.has_errors() {
         certify_targets(&model, &mut sink);
     }
@@ -227,6 +231,9 @@ pub fn compile_expr(
         Err(diags) => sink.extend(diags),
     }
     let model = check::check(&mut sources, &loaded, &root_ids, &mut sink);
+    if !sink.has_errors() {
+        elaborate::elaborate(&model, &mut sink);
+    }
     if !sink.has_errors() {
         certify_targets(&model, &mut sink);
     }

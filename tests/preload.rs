@@ -292,21 +292,30 @@ fn a_preloaded_landing_closes_its_budget_and_strokes_less() {
 
 #[test]
 fn static_stroke_is_refused_where_it_cannot_be_met() {
+    // A gas spring or a strut without static stiffness: refused at check
+    // time, located at the strut, whatever the design point.
+    let refused = lgnc::compile_paths(&["tests/preload/refused.lgn".into()]);
+    let e0714: Vec<&lgnc::diag::Diagnostic> = refused
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "E0714")
+        .collect();
+    assert_eq!(e0714.len(), 2, "{:?}", refused.diagnostics);
+    assert!(e0714[0]
+        .primary
+        .message
+        .contains("gear `nlg` has a gas spring"));
+    assert!(e0714[1]
+        .primary
+        .message
+        .contains("gear `mlg` has no static stiffness"));
+    // A spring too stiff for the static stroke depends on the design point:
+    // refused when the point is simulated.
     let c = compile();
     let err = |study: &str| match prepared(&c, study, &SimOptions::default()) {
         Err(SimError::Preload(e)) => e,
         other => panic!("{study}: {:?}", other.map(|_| ())),
     };
-    assert_eq!(
-        err("gas_spring"),
-        PreloadError::GasSpring { gear: "nlg".into() }
-    );
-    assert_eq!(
-        err("no_spring"),
-        PreloadError::NoStaticStiffness {
-            gear: "mlg.right".into()
-        }
-    );
     let PreloadError::SpringTooStiff {
         gear,
         strut_load_n,
@@ -328,19 +337,22 @@ fn static_stroke_is_refused_where_it_cannot_be_met() {
 
 #[test]
 fn the_cli_names_the_gear_and_the_fix() {
-    for (study, words) in [
-        ("gas_spring", &["`nlg`", "gas spring", "F0"][..]),
-        ("no_spring", &["`mlg.right`", "no static stiffness"][..]),
-        (
-            "too_stiff",
-            &["`mlg.right`", "too stiff", "at most", "softer spring"][..],
-        ),
+    let (code, _, err) = common::lgnc(&["check", "tests/preload/refused.lgn"]);
+    assert_eq!(code, 1, "{err}");
+    for w in [
+        "E0714",
+        "`nlg`",
+        "gas spring",
+        "F0",
+        "`mlg`",
+        "no static stiffness",
     ] {
-        let (code, _, err) = common::lgnc(&["sim", FILE, "--study", study]);
-        assert_eq!(code, 1, "{study}: {err}");
-        for w in words {
-            assert!(err.contains(w), "{study}: `{w}` not in {err}");
-        }
+        assert!(err.contains(w), "`{w}` not in {err}");
+    }
+    let (code, _, err) = common::lgnc(&["sim", FILE, "--study", "too_stiff"]);
+    assert_eq!(code, 1, "too_stiff: {err}");
+    for w in ["`mlg.right`", "too stiff", "at most", "softer spring"] {
+        assert!(err.contains(w), "too_stiff: `{w}` not in {err}");
     }
     let (code, out, err) = common::lgnc(&[
         "sim",

@@ -639,8 +639,15 @@ impl Checker<'_> {
         let roll = opt(self, &mut f, "roll", Dim::ONE);
         let yaw = opt(self, &mut f, "yaw", Dim::ONE);
         let config = match f.take(self, "config") {
-            Some(x) => self.string_value(&x.value, "`config`").map(Some),
+            Some(x) => self
+                .string_value(&x.value, "`config`")
+                .map(|c| Some((c, x.value.span))),
             None => Some(None),
+        };
+        let (config, config_span) = match config {
+            Some(Some((c, span))) => (Some(Some(c)), Some(span)),
+            Some(None) => (Some(None), None),
+            None => (None, None),
         };
         f.finish(self);
         Some(LandingDef {
@@ -652,6 +659,7 @@ impl Checker<'_> {
             roll_rad: roll?,
             yaw_rad: yaw?,
             config: config?,
+            config_span,
         })
     }
 }

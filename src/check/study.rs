@@ -10,6 +10,47 @@ use crate::model::*;
 use crate::units::Dim;
 
 impl Checker<'_> {
+    /// An optional integrator field that must lie in the open range
+    /// (0, `max`) (or be positive without `max`): the integrator cannot run
+    /// with a zero tolerance or duration, nor with a tolerance of 1 or more.
+    fn open_range(
+        &mut self,
+        f: &mut Fields<'_>,
+        key: &'static str,
+        dim: Dim,
+        module: ModuleId,
+        max: Option<f64>,
+    ) -> Option<Option<f64>> {
+        let Some(x) = f.take(self, key) else {
+            return Some(None);
+        };
+        let v = self.quantity_value(&x.value, dim, &format!("`{key}`"), module)?;
+        if v > 0.0 && max.is_none_or(|m| v < m) {
+            return Some(Some(v));
+        }
+        let range = match max {
+            Some(m) => format!("greater than 0 and less than {m}"),
+            None => "greater than 0".to_string(),
+        };
+        let hint = match key {
+            "tolerance" => "the integrator's relative and absolute tolerance; 1e-3 is the thesis's (Table 3.17)",
+            _ => "the simulated time after touchdown; 0.7 s is the thesis's",
+        };
+        self.report(
+            Diagnostic::error(
+                "E0203",
+                "value out of range",
+                x.value.span,
+                format!("`{key}` is {v} {}", crate::units::si_unit(dim))
+                    .trim_end()
+                    .to_string(),
+            )
+            .with_note(format!("`{key}` must be {range}"))
+            .with_hint(hint),
+        );
+        None
+    }
+
     /// Checks a study item.
     pub fn study(&mut self, b: &ast::BlockItem, module: ModuleId) -> Option<StudyDef> {
         let mut f = Fields::new(&b.body, format!("study `{}`", b.name.name), b.name.span);
@@ -117,8 +158,8 @@ impl Checker<'_> {
                 None => Some(None),
             };
         let cutoff = opt(self, &mut f, "cutoff", Dim::RATE);
-        let tolerance = opt(self, &mut f, "tolerance", Dim::ONE);
-        let duration = opt(self, &mut f, "duration", Dim::TIME);
+        let tolerance = self.open_range(&mut f, "tolerance", Dim::ONE, module, Some(1.0));
+        let duration = self.open_range(&mut f, "duration", Dim::TIME, module, None);
         let preload = match f.take(self, "static_stroke") {
             Some(x) => self
                 .static_stroke(&x.value, aircraft.as_ref(), module)

@@ -149,6 +149,51 @@ codes! {
          network algebra as `lgnc admittance`, and compares it with the target at 200 \
          frequencies on the jw axis. A relative mismatch above 1e-8 is reported instead of a \
          wrong network (exit code 3).";
+    "E0700", "target has a zero denominator",
+        "The denominator of a target admittance or impedance is the zero polynomial: its \
+         terms cancel (`1 / (s - s)`), so the target has no value at any frequency. Check the \
+         signs and coefficients of the denominator.";
+    "E0701", "admittance is not finite",
+        "Every element value of the network is a finite number, but its admittance overflows \
+         f64 (about 1.8e308): a lever scales the admittance of the network behind it by the \
+         square of its ratio, and series and parallel chains multiply coefficients. lgnc \
+         checks this at check time, so that no later command prints `inf`. Scale the values \
+         to those of a real strut.";
+    "E0702", "singular netlist",
+        "The nodal equations of a netlist have no unique solution: part of the network floats, \
+         with no element path that fixes its velocity relative to the terminals (or a lever \
+         loop over-constrains it). Connect every node to the terminals through an element.";
+    "E0710", "unknown mass configuration",
+        "A landing case's `config` names the airframe's mass configuration (its `config` \
+         blocks: OEM, MLM, MTOM, ...). A study lands its aircraft in that case, so the name \
+         must be one the aircraft's stick-model airframe defines. A modal-form airframe has \
+         one mass and ignores `config`.";
+    "E0711", "gear cannot be simulated",
+        "A study simulates every gear of its aircraft, and the simulator places the axle from \
+         the gear's `lengths` block (body, piston, axle). A gear without it can be analysed \
+         but not landed: add the block, or leave the gear out of the aircraft.";
+    "E0712", "gear cannot be simulated",
+        "A gear in a study needs at least one tyre, positive masses of body, piston and \
+         axle, a positive body length and a positive wheel inertia.";
+    "E0713", "strut cannot be simulated",
+        "The strut of a gear in a study is built as the simulator builds it, at the study's \
+         start point (each design variable's `start`, else the middle of its range). A linear \
+         network becomes a state space (its admittance may grow at most like an inerter's); a \
+         network with nonlinear elements (orifice, gas spring) becomes a force law, which \
+         exists only when those elements are in parallel with each other and with the linear \
+         part. `oleo(...) -- spring(...)` has neither form.";
+    "E0714", "strut cannot be preloaded",
+        "A study's `static_stroke` preloads the struts of its gears so that each rests at \
+         that stroke on the ground. A strut with a gas spring is preloaded by its F0 already; \
+         a strut with no static stiffness (no spring carries a steady load) cannot be held at \
+         a static stroke by any preload. Set F0 instead, add a spring, or leave the gear out \
+         with `static_stroke = ... at gear = ...`. Whether a given spring reaches the static \
+         stroke depends on the design point and is reported when the point is simulated.";
+    "E0715", "flexibility not available",
+        "A modal-form airframe (a `modal` block) gives its rigid-body properties and modes \
+         directly; its modes carry no component labels, so `flexibility = wings` or \
+         `wings+fuselage` cannot select some of them. Use `rigid` or `full`, or a stick-model \
+         airframe.";
     "W0001", "unused design variable",
         "A `vary` statement declares a design variable that no override, constraint or \
          objective of the study uses, so varying it changes nothing. Remove it, or use it, \
@@ -160,6 +205,11 @@ codes! {
         "Two `use ...::*` imports bring different items with the same name. The first \
          import wins; the warning points at both. Import the one you mean by name \
          (`use std::tyres::{nlg as nlg_tyre};`) or drop one glob.";
+    "W0700", "element value may leave its range",
+        "An element value computed from design variables (`spring(k1 - k2)`) is passive at \
+         some points of the study's `vary` box and active (negative) or not finite at others. \
+         The study still runs; such design points are infeasible, with that reason. Bound the \
+         variables so that the value stays passive everywhere in the box.";
 }
 
 /// The code's entry, if it exists.

@@ -114,6 +114,8 @@ pub struct LandingDef {
     pub yaw_rad: f64,
     /// Mass configuration of the airframe (`OEM`, `MLM`, `MTOM`, ...).
     pub config: Option<String>,
+    /// Where `config` is written.
+    pub config_span: Option<Span>,
 }
 
 /// A design variable of a study.

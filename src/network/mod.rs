@@ -185,3 +185,54 @@ fn rational_of(e: &Expr, env: &Values<'_>) -> Result<Rational, NetError> {
         _ => return Err(NetError::NotFinite { span: e.span }),
     })
 }
+
+/// An element whose value is negative (or not finite) once its parameters
+/// have values: the network is active there, and no stage simulates it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActiveElement {
+    /// "spring", "damper", "inerter", "orifice", "gas spring" or "lever".
+    pub element: &'static str,
+    pub value: f64,
+}
+
+impl std::fmt::Display for ActiveElement {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "a {} value is {} here", self.element, self.value)
+    }
+}
+
+/// The first element of `net` (parameters bound to `values`) whose value is
+/// negative or not finite (a lever ratio or gas-spring stroke also when
+/// zero), if any. Parameters without a value are skipped.
+pub fn active_element(model: &Model, net: &Net, values: &[f64]) -> Option<ActiveElement> {
+    let env = Values(values);
+    let check = |element: &'static str, e: &Expr, positive: bool| {
+        let v = e.eval(&env)?;
+        let bad = !v.is_finite() || v < 0.0 || (positive && v == 0.0);
+        bad.then_some(ActiveElement { element, value: v })
+    };
+    match &net.kind {
+        NetKind::Spring(k) => check("spring", k, false),
+        NetKind::Damper(c) => check("damper", c, false),
+        NetKind::Inerter(b) => check("inerter", b, false),
+        NetKind::Orifice(c) => check("orifice", c, false),
+        NetKind::GasSpring { f0, gamma, stroke } => check("gas spring", f0, false)
+            .or_else(|| check("gas spring", gamma, false))
+            .or_else(|| check("gas spring", stroke, true)),
+        NetKind::Lever { ratio, inner } => {
+            check("lever", ratio, true).or_else(|| active_element(model, inner, values))
+        }
+        NetKind::Series(parts) | NetKind::Parallel(parts) => {
+            parts.iter().find_map(|p| active_element(model, p, values))
+        }
+        NetKind::Instance { network, args } => {
+            let def = model.network(*network)?;
+            let vals: Option<Vec<f64>> = args.iter().map(|a| a.eval(&env)).collect();
+            active_element(model, &def.body, &vals?)
+        }
+        NetKind::Netlist(nl) => nl.edges.iter().find_map(|e| match &e.kind {
+            EdgeKind::Element(n, _, _) => active_element(model, n, values),
+            EdgeKind::Lever { ratio, .. } => check("lever", ratio, true),
+        }),
+    }
+}

@@ -29,6 +29,16 @@ struct StudySim<'m> {
 impl Simulate for StudySim<'_> {
     fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, Failure> {
         let sd = bind_design(self.study, x);
+        // A strut whose values turn active at this point (W0700 at check
+        // time) is not simulated: the point is infeasible, with that reason.
+        for ov in &sd.aircraft.overrides {
+            if let Some(a) = crate::network::active_element(self.model, &ov.strut, &[]) {
+                return Err(Failure::from(format!(
+                    "the strut of gear `{}` is not passive at this point: {a}",
+                    self.model.item(ov.gear).name
+                )));
+            }
+        }
         let o = SimOptions {
             stop_at_bottoming: true,
             ..SimOptions::default()
