@@ -1981,3 +1981,157 @@ fn bug_unterminated_block_comment() {
         }
     }
 }
+
+// ------------------------------------- check accepts ⇒ admittance and lower run
+
+/// Rewrites the `k`-th number literal of `text` (counting from `seed`) into a
+/// value that may leave the passive, finite range: negated, zero, NaN, an
+/// overflow, or a huge factor. The result may not check; that is the point.
+fn hostile(text: &str, seed: u64, count: usize) -> String {
+    let bytes = text.as_bytes();
+    let mut starts = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        let prev_word = i > 0
+            && (bytes[i - 1].is_ascii_alphanumeric()
+                || bytes[i - 1] == b'_'
+                || bytes[i - 1] == b'^'
+                || bytes[i - 1] == b'.');
+        if bytes[i].is_ascii_digit() && !prev_word {
+            let mut j = i;
+            while j < bytes.len()
+                && (bytes[j].is_ascii_alphanumeric() || bytes[j] == b'.' || bytes[j] == b'_')
+            {
+                j += 1;
+            }
+            starts.push((i, j));
+            i = j;
+        } else {
+            i += 1;
+        }
+    }
+    if starts.is_empty() {
+        return text.to_string();
+    }
+    let mut chosen: Vec<(usize, usize, u64)> = (0..count as u64)
+        .map(|n| {
+            let r = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(n.wrapping_mul(1442695040888963407));
+            let (a, b) = starts[(r >> 16) as usize % starts.len()];
+            (a, b, r >> 40)
+        })
+        .collect();
+    chosen.sort();
+    chosen.dedup_by_key(|c| c.0);
+    let mut out = String::new();
+    let mut at = 0;
+    for (a, b, r) in chosen {
+        let n = &text[a..b];
+        out.push_str(&text[at..a]);
+        out.push_str(&match r % 6 {
+            0 => format!("(-{n})"),
+            1 => format!("(0 * {n})"),
+            2 => format!("(sqrt(-1) * {n})"),
+            3 => format!("(1e300 * 1e300 * {n})"),
+            4 => format!("(1e250 * {n})"),
+            _ => format!("({n} - 2 * {n})"),
+        });
+        at = b;
+    }
+    out.push_str(&text[at..]);
+    out
+}
+
+/// Every network and target of a file that checks clean is passive (no
+/// element value negative or non-finite), has a finite admittance and a
+/// simulation form (the work of `lgnc admittance` and
+/// `lgnc lower`).
+fn accepted_files_run(text: &str) -> Result<(), TestCaseError> {
+    let start = std::time::Instant::now();
+    let c = lgnc::compile_text("<hostile>", text.to_string(), None);
+    if c.has_errors() {
+        return Ok(());
+    }
+    for (id, item) in c.model.root_items() {
+        let q = match &item.def {
+            lgnc::model::ItemDef::Network(n) if n.params.iter().all(|p| p.default.is_some()) => {
+                let values: Vec<f64> = n.params.iter().filter_map(|p| p.default).collect();
+                if let Some(a) = lgnc::network::active_element(&c.model, &n.body, &values) {
+                    return Err(fail(
+                        "check accepted an active element",
+                        text,
+                        &format!("{}: {a}", item.name),
+                    ));
+                }
+                if n.body.is_nonlinear(&c.model) {
+                    continue;
+                }
+                lgnc::network::network_admittance(&c.model, id, &[])
+            }
+            lgnc::model::ItemDef::Target(t) if t.params.iter().all(|p| p.default.is_some()) => {
+                lgnc::network::target_rational(t, &[])
+            }
+            _ => continue,
+        };
+        let q = q.map_err(|e| {
+            fail(
+                "check accepted, admittance refused",
+                text,
+                &format!("{}: {e:?}", item.name),
+            )
+        })?;
+        if !(q.num.is_finite() && q.den.is_finite()) {
+            return Err(fail(
+                "check accepted, admittance not finite",
+                text,
+                &item.name,
+            ));
+        }
+        if matches!(item.def, lgnc::model::ItemDef::Network(_)) {
+            lgnc::lower::state_space(&q.cancel()).map_err(|e| {
+                fail(
+                    "check accepted, lower refused",
+                    text,
+                    &format!("{}: {e:?}", item.name),
+                )
+            })?;
+        }
+    }
+    if start.elapsed() > std::time::Duration::from_secs(5) {
+        return Err(fail("check, admittance and lower took over 5 s", text, ""));
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn check_accepts_then_admittance_and_lower_run(
+        r in programs(SAFE),
+        seed in any::<u64>(),
+        count in 1usize..4,
+    ) {
+        accepted_files_run(&hostile(&r.text, seed, count))?;
+    }
+}
+
+#[test]
+fn hostile_values_are_refused_at_check() {
+    // Each of these once passed `check` and failed later, or gave `inf`.
+    for text in [
+        "network D(c: damping) = damper(c);\nnetwork E = D(-3 N*s/m);\n",
+        "network F(c: damping = -3 N*s/m) = damper(c);\n",
+        "network G = inerter(sqrt(-2) * 1 kg);\n",
+        "network H = lever(1e200, damper(1e200 N*s/m));\n",
+        "target T = admittance 1 / (s - s);\n",
+    ] {
+        let c = lgnc::compile_text("<t>", text.to_string(), None);
+        assert!(c.has_errors(), "accepted: {text}");
+        assert!(
+            c.diagnostics.iter().all(|d| !d.primary.span.is_detached()),
+            "{text}"
+        );
+    }
+}

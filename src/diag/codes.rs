@@ -210,6 +210,10 @@ codes! {
          some points of the study's `vary` box and active (negative) or not finite at others. \
          The study still runs; such design points are infeasible, with that reason. Bound the \
          variables so that the value stays passive everywhere in the box.";
+    "W0701", "strut transmits no force",
+        "A zero element is allowed: it is an absent branch. In series it opens the chain, and \
+         when that disconnects the whole strut, the gear strokes to its stops without any \
+         strut force. Put the zero element in parallel, or give it a value.";
 }
 
 /// The code's entry, if it exists.

@@ -11,7 +11,8 @@
 //!   error at the place it is written (E0203, E0202), with the element as a
 //!   secondary label; a design variable used directly as an element value
 //!   whose bound makes it negative is an error at the variable; a value that
-//!   can turn negative only for some combinations is a warning (W0700);
+//!   can turn negative only for some combinations is a warning (W0700), as
+//!   is a strut that a zero element in series disconnects (W0701);
 //! - the admittance of every network whose parameters all have values
 //!   (finite, E0701; a singular netlist, E0702) and the rational function of
 //!   every target (a zero denominator, E0700);
@@ -568,6 +569,7 @@ impl<'m> Elaborator<'m> {
                     self.push(d.code, d.primary.span, d);
                 }
                 Ok(built) => {
+                    self.disconnected(net, strut_span, g);
                     let preloaded = sd.preload.as_ref().is_some_and(|p| p.applies_to(*gid));
                     if let (true, Some(first)) = (preloaded, built.first()) {
                         self.preloadable(&first.strut, strut_span, g, item);
@@ -575,6 +577,29 @@ impl<'m> Elaborator<'m> {
                 }
             }
         }
+    }
+
+    /// A linear strut whose admittance is identically zero: a zero element
+    /// in series opens it (a zero element is allowed: an absent branch).
+    fn disconnected(&mut self, net: &Net, span: Span, g: &Item) {
+        if net.is_nonlinear(self.model) {
+            return;
+        }
+        let Ok(q) = crate::network::admittance(self.model, net, &[]) else {
+            return;
+        };
+        if !q.is_zero() {
+            return;
+        }
+        let d = Diagnostic::warning(
+            "W0701",
+            "strut transmits no force",
+            span,
+            format!("the admittance of the strut of gear `{}` is zero", g.name),
+        )
+        .with_note("an element of value zero in series opens the whole strut, so the gear strokes freely to its stops")
+        .with_hint("a zero element is an absent branch: put it in parallel, or give it a value");
+        self.push("W0701", span, d);
     }
 
     /// A strut that a study's `static_stroke` preloads must be preloadable
