@@ -8,7 +8,7 @@
 mod common;
 
 use lgnc::gear::{PreloadError, Strut};
-use lgnc::model::ItemDef;
+use lgnc::model::{GearRole, ItemDef};
 use lgnc::sim::system::Probe;
 use lgnc::sim::{prepare, run, Prepared, SimError, SimOptions, SimResult};
 
@@ -134,11 +134,16 @@ fn lever_rule_main_load(p: &Prepared) -> f64 {
     let x_nose = a
         .gears
         .iter()
-        .find(|g| !g.gear.main)
+        .find(|g| g.gear.role == GearRole::Nose)
         .expect("nose")
         .gear
         .attach_m[0];
-    let main = &a.gears.iter().find(|g| g.gear.main).expect("main").gear;
+    let main = &a
+        .gears
+        .iter()
+        .find(|g| g.gear.role == GearRole::Main)
+        .expect("main")
+        .gear;
     let x_main = main.attach_m[0];
     let mains = m * G * (x_cg - x_nose) / (x_main - x_nose);
     let unsprung: f64 = main

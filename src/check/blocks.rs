@@ -317,6 +317,10 @@ impl Checker<'_> {
             Some(x) => self.bool_value(&x.value, "`mirror`"),
             None => Some(false),
         };
+        let role = match f.take(self, "role") {
+            Some(x) => self.gear_role(&x.value).map(Some),
+            None => Some(None),
+        };
         let stroke = f.require(self, "stroke", "0.5 m").and_then(|x| {
             self.bounded(
                 &x.value,
@@ -380,6 +384,7 @@ impl Checker<'_> {
         Some(GearDef {
             attach_m: attach?,
             mirror: mirror?,
+            role: role?,
             stroke_m: stroke?,
             attachment_stiffness: stiff?,
             masses: GearMasses {
@@ -545,7 +550,8 @@ impl Checker<'_> {
                 let w = self.word(&x.value, "`airframe`")?;
                 self.item_ref(w, ItemKindName::Airframe, module)
             });
-        let gears = f.require(self, "gears", "[nlg, mlg]").and_then(|x| {
+        let gears_field = f.require(self, "gears", "[nlg, mlg]");
+        let gears = gears_field.and_then(|x| {
             self.no_clauses(&x.value)?;
             let ast::ExprKind::List(items) = &x.value.expr.kind else {
                 self.report(Diagnostic::error(
@@ -572,11 +578,81 @@ impl Checker<'_> {
             None => Some(None),
         };
         f.finish(self);
+        let gears = gears?;
+        let roles = self.gear_roles(&gears, gears_field.map_or(b.name.span, |x| x.value.span));
         Some(AircraftDef {
             airframe: airframe?,
-            gears: gears?,
+            gears,
+            roles: roles?,
             road: road?,
         })
+    }
+
+    /// `role = main | nose | tail;` (E0730 for any other value).
+    fn gear_role(&mut self, v: &ast::Value) -> Option<GearRole> {
+        self.no_clauses(v)?;
+        let word = match &v.expr.kind {
+            ast::ExprKind::Path(segs) if segs.len() == 1 => Some(segs[0].name.as_str()),
+            _ => None,
+        };
+        if let Some(role) = word.and_then(GearRole::by_name) {
+            return Some(role);
+        }
+        let names = GearRole::ALL.map(|(_, n)| n);
+        let mut d = Diagnostic::error("E0730", "unknown gear role", v.span, "not a gear role")
+            .with_note(format!("roles: {}", names.join(", ")));
+        let quoted = match &v.expr.kind {
+            ast::ExprKind::Str(s) => GearRole::by_name(s).map(|r| r.name()),
+            _ => None,
+        };
+        let close = word.and_then(|w| crate::diag::did_you_mean(w, names));
+        d = match (quoted, close) {
+            (Some(r), _) => d.with_hint(format!("write the role without quotes: `role = {r};`")),
+            (None, Some(r)) => d.with_hint(format!("did you mean `{r}`?")),
+            (None, None) => d.with_hint("write `role = main;`, `role = nose;` or `role = tail;`"),
+        };
+        self.report(d);
+        None
+    }
+
+    /// The role of each gear of an aircraft (stated, or by the default rule
+    /// among these gears); E0731 at `at` when none is `main`. `None` when a
+    /// gear has errors of its own (already reported).
+    fn gear_roles(&mut self, gears: &[ItemId], at: Span) -> Option<Vec<GearRole>> {
+        let mut roles = Vec::with_capacity(gears.len());
+        for &g in gears {
+            let ItemDef::Gear(gd) = &self.model.item(g).def else {
+                return None;
+            };
+            roles.push(GearRole::resolve(
+                gd.role,
+                gd.mirror,
+                gd.attach_m[1],
+                gears.len(),
+            ));
+        }
+        if !roles.is_empty() && !roles.contains(&GearRole::Main) {
+            let names: Vec<String> = gears
+                .iter()
+                .zip(&roles)
+                .map(|(g, r)| format!("`{}` is {r}", self.model.item(*g).name))
+                .collect();
+            self.report(
+                Diagnostic::error(
+                    "E0731",
+                    "aircraft has no main gear",
+                    at,
+                    "no gear here is a main gear",
+                )
+                .with_note(names.join(", "))
+                .with_note("a landing's peak force, stroke efficiency and cost sum the main gears")
+                .with_hint(
+                    "state `role = main;` in the block of the gear that carries the landing",
+                ),
+            );
+            return None;
+        }
+        Some(roles)
     }
 
     /// Checks a landing case.

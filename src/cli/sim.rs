@@ -206,6 +206,11 @@ fn print_preloads(preloads: &[crate::gear::GearPreload]) {
     }
 }
 
+/// A stroke efficiency to four places, or `—` for a gear that did not stroke.
+fn efficiency(eta: Option<f64>) -> String {
+    eta.map_or_else(|| "—".to_string(), |e| format!("{e:.4}"))
+}
+
 fn print_text(r: &sim::SimResult, case: &str) {
     println!(
         "landing case {case}: {} s simulated, {} steps ({} rejected)",
@@ -214,22 +219,26 @@ fn print_text(r: &sim::SimResult, case: &str) {
         r.info.rejected
     );
     println!(
-        "{:<12} {:>14} {:>14} {:>11} {:>10} {:>10}",
-        "gear", "peak force N", "peak strut N", "max stroke", "η_s", "angle deg"
+        "{:<12} {:<5} {:>14} {:>14} {:>11} {:>10} {:>10}",
+        "gear", "role", "peak force N", "peak strut N", "max stroke", "η_s", "angle deg"
     );
     for g in &r.gears {
         println!(
-            "{:<12} {:>14.0} {:>14.0} {:>9.4} m {:>10.4} {:>10.3}",
+            "{:<12} {:<5} {:>14.0} {:>14.0} {:>9.4} m {:>10} {:>10.3}",
             g.name,
+            g.role,
             g.peak_force_n,
             g.peak_strut_force_n,
             g.max_stroke_m,
-            g.stroke_efficiency,
+            efficiency(g.stroke_efficiency),
             g.max_angle_deg
         );
     }
     println!("peak force (main gears summed): {:.0} N", r.peak_force_n);
-    println!("stroke efficiency (main gears): {:.4}", r.stroke_efficiency);
+    println!(
+        "stroke efficiency (main gears): {}",
+        efficiency(r.stroke_efficiency)
+    );
     let e = &r.energy;
     println!("energy budget, J:");
     println!(

@@ -149,6 +149,20 @@ codes! {
          network algebra as `lgnc admittance`, and compares it with the target at 200 \
          frequencies on the jw axis. A relative mismatch above 1e-8 is reported instead of a \
          wrong network (exit code 3).";
+    "E0730", "unknown gear role",
+        "A gear's `role` is one of `main`, `nose` or `tail`, written as a bare word. The role \
+         decides what a landing aggregates: the peak force (summed), the stroke efficiency \
+         (averaged) and the cost of Eq. 3.36 count the `main` gears only; `nose` and `tail` \
+         gears are reported per gear. Without `role`, a mirrored or off-centre-line gear is \
+         `main`, so is the only gear of an aircraft or rig, and a centre-line gear among \
+         others is `nose`.\n\n    gear nlg {\n        attach = (3.5 m, 0 m, 0.3 m);\n        \
+         role = nose;\n        ...\n    }";
+    "E0731", "aircraft has no main gear",
+        "None of the aircraft's gears has the role `main`, so a landing would have no main \
+         gears to sum: no peak force, no stroke efficiency, no cost. By default a mirrored or \
+         off-centre-line gear is `main`, as is the only gear of an aircraft; two or more \
+         gears all on the centre line (a bicycle layout, a tail-wheel pair) default to \
+         `nose`. State `role = main;` in the block of the gear that carries the landing.";
     "W0001", "unused design variable",
         "A `vary` statement declares a design variable that no override, constraint or \
          objective of the study uses, so varying it changes nothing. Remove it, or use it, \

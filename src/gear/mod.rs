@@ -22,7 +22,7 @@ pub use preload::{preload, GearPreload, PreloadError};
 pub use statics::{ground_reactions, StaticsError};
 pub use strut::{Strut, StrutError};
 
-use crate::model::{GearDef, Model};
+use crate::model::{GearDef, GearRole, Model};
 
 /// One point mass of a gear, in gear coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,8 +75,8 @@ pub struct GearTyre {
 pub struct Gear {
     /// `nlg`, `mlg.right`, `mlg.left`.
     pub name: String,
-    /// Whether it is a main gear (off the centre line or mirrored).
-    pub main: bool,
+    /// Its role in the aircraft: the main gears make the summed metrics and the cost.
+    pub role: GearRole,
     pub attach_m: [f64; 3],
     pub attachment_stiffness: f64,
     pub points: Vec<GearPoint>,
@@ -100,11 +100,13 @@ pub enum GearError {
     BadMass(String),
 }
 
-/// The simulated gears of one definition: one, or right and left if mirrored.
+/// The simulated gears of one definition, each with the definition's role
+/// in its aircraft: one, or right and left if mirrored.
 pub fn gears(
     model: &Model,
     name: &str,
     def: &GearDef,
+    role: GearRole,
     strut_net: &crate::model::Net,
 ) -> Result<Vec<Gear>, GearError> {
     let lengths = def
@@ -159,7 +161,7 @@ pub fn gears(
         }
         Ok(Gear {
             name: label,
-            main: def.mirror || def.attach_m[1] != 0.0,
+            role,
             attach_m: [def.attach_m[0], sign * def.attach_m[1], def.attach_m[2]],
             attachment_stiffness: def.attachment_stiffness,
             points,

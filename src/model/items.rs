@@ -1,6 +1,6 @@
 //! Checked tyres, roads, gears, aircraft, landing cases and studies.
 
-use super::{Expr, ItemId, Net};
+use super::{Expr, GearRole, ItemId, Net};
 use crate::adams;
 use crate::source::Span;
 use crate::units::Dim;
@@ -64,6 +64,9 @@ pub struct GearDef {
     pub attach_m: [f64; 3],
     /// Whether the gear stands for a mirrored left/right pair (y and −y).
     pub mirror: bool,
+    /// The role its block states (`role = nose;`); `None`: the default rule
+    /// of [`GearRole::resolve`], applied per aircraft in [`AircraftDef::roles`].
+    pub role: Option<GearRole>,
     pub stroke_m: f64,
     /// Torsional stiffness of the fore-aft attachment (N·m/rad).
     pub attachment_stiffness: f64,
@@ -91,6 +94,9 @@ pub struct GearOverride {
 pub struct AircraftDef {
     pub airframe: ItemId,
     pub gears: Vec<ItemId>,
+    /// The role of each gear of `gears` (same order and length): stated, or
+    /// by the default rule of [`GearRole::resolve`] among these gears.
+    pub roles: Vec<GearRole>,
     pub road: Option<ItemId>,
 }
 

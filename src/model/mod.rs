@@ -9,11 +9,13 @@ mod airframe;
 mod expr;
 mod items;
 mod net;
+mod role;
 
 pub use airframe::*;
 pub use expr::*;
 pub use items::*;
 pub use net::*;
+pub use role::*;
 
 use std::collections::BTreeMap;
 

@@ -18,6 +18,7 @@ use super::integrator::{integrate_while, IntegratorInfo};
 use super::setup::Prepared;
 use super::system::{Probe, G};
 use super::SimError;
+use crate::model::GearRole;
 
 /// The energy budget (J).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -40,17 +41,35 @@ pub struct EnergyBudget {
     pub relative_residual: f64,
 }
 
+/// A gear strokes when its largest stroke exceeds this (m). A gear that
+/// stays off the ground still moves: the nose gear of a tail-down landing
+/// hangs on its extension stop at about −0.1 mm. 1 mm is ten times that and
+/// 0.2 % of the A220's 0.5 m stroke, far below the tenths of a metre of a
+/// gear that takes the landing.
+pub const STROKE_THRESHOLD_M: f64 = 1e-3;
+
 /// Metrics of one gear.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GearMetrics {
     pub name: String,
+    /// Its role in the aircraft: only `main` gears make [`SimResult`]'s sums and the cost.
+    pub role: GearRole,
+    /// `role == main`, kept for the JSON key `main` of earlier versions.
     pub main: bool,
-    /// Peak vertical force of the gear on the airframe (N).
+    /// Whether the strut stroked: its largest stroke exceeds [`STROKE_THRESHOLD_M`].
+    pub stroked: bool,
+    /// The largest upward (aircraft +z) force of the gear on the airframe at
+    /// its attachment, inertial forces of the gear's masses included (N); 0
+    /// when it never pushes up (a gear hanging in the air only pulls down).
     pub peak_force_n: f64,
+    /// The largest strut force (N, compression positive), b∞ s̈ included;
+    /// negative when the strut only held the hanging gear on its extension stop.
     pub peak_strut_force_n: f64,
+    /// The largest stroke (m, compression positive); 0 when the gear did not stroke.
     pub max_stroke_m: f64,
-    /// Eq. 3.35 over the compression to the maximum stroke.
-    pub stroke_efficiency: f64,
+    /// Eq. 3.35 over the compression to the maximum stroke; `None` (JSON
+    /// `null`) when the gear did not stroke.
+    pub stroke_efficiency: Option<f64>,
     pub max_angle_deg: f64,
     pub peak_torque_n_m: f64,
     pub strut_work_j: f64,
@@ -84,18 +103,19 @@ pub struct SimResult {
     pub energy: EnergyBudget,
     pub info: IntegratorInfo,
     pub warnings: Vec<String>,
-    /// Sum of the main gears' peak forces (N).
+    /// Sum of the main gears' peak forces (N), each at least 0.
     pub peak_force_n: f64,
-    /// Largest stroke of any gear (m).
+    /// Largest stroke of any gear (m); 0 when no gear stroked.
     pub max_stroke_m: f64,
-    /// Mean stroke efficiency of the main gears.
-    pub stroke_efficiency: f64,
+    /// Mean stroke efficiency of the main gears that stroked; `None` when none did.
+    pub stroke_efficiency: Option<f64>,
     /// Comfort metrics per station (same order as `stations`) and their mean.
     pub comfort: Option<(
         Vec<crate::metrics::StationMetrics>,
         crate::metrics::StationMetrics,
     )>,
-    /// Eq. 3.36 from the summed peak force, the mean DRI and the stroke efficiency.
+    /// Eq. 3.36 from the summed peak force, the mean DRI and the stroke
+    /// efficiency; `None` without comfort metrics or a main gear that stroked.
     pub cost: Option<f64>,
 }
 
@@ -184,45 +204,11 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
         }));
     }
     let energy = budget(p, &sys, &y_end, peak_strain);
-    let mut gears = Vec::new();
-    for (gi, gs) in series.iter().enumerate() {
-        let g = &sys.gears[gi].gear;
-        let peak_force = gs
-            .attach_force_z_n
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        let peak_strut = gs
-            .strut_force_n
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        let (imax, max_stroke) =
-            gs.stroke_m
-                .iter()
-                .copied()
-                .enumerate()
-                .fold(
-                    (0, f64::NEG_INFINITY),
-                    |b, (i, v)| if v > b.1 { (i, v) } else { b },
-                );
-        let eff = crate::metrics::stroke_efficiency(&gs.stroke_m, &gs.strut_force_n);
-        let max_angle = gs.angle_deg.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let topped_out = max_stroke > 0.01 && gs.stroke_m[imax..].iter().any(|s| *s < 0.0);
-        gears.push(GearMetrics {
-            name: g.name.clone(),
-            main: g.main,
-            peak_force_n: peak_force,
-            peak_strut_force_n: peak_strut,
-            max_stroke_m: max_stroke,
-            stroke_efficiency: eff,
-            max_angle_deg: max_angle,
-            peak_torque_n_m: g.attachment_stiffness * max_angle.to_radians(),
-            strut_work_j: y_end[sys.quad_at + gi],
-            topped_out,
-            bottomed: max_stroke >= g.strut.stroke_m,
-        });
-    }
+    let gears: Vec<GearMetrics> = series
+        .iter()
+        .enumerate()
+        .map(|(gi, gs)| gear_metrics(&sys.gears[gi].gear, gs, y_end[sys.quad_at + gi]))
+        .collect();
     let mut warnings = p.warnings.clone();
     for g in &gears {
         if g.bottomed {
@@ -240,21 +226,12 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
             ));
         }
     }
-    let mains: Vec<&GearMetrics> = gears.iter().filter(|g| g.main).collect();
-    let peak_force_n = mains.iter().map(|g| g.peak_force_n).sum();
-    let stroke_efficiency = if mains.is_empty() {
-        f64::NAN
-    } else {
-        mains.iter().map(|g| g.stroke_efficiency).sum::<f64>() / mains.len() as f64
-    };
-    let max_stroke_m = gears
-        .iter()
-        .map(|g| g.max_stroke_m)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let (peak_force_n, stroke_efficiency) = main_gear_totals(&gears);
+    let max_stroke_m = gears.iter().map(|g| g.max_stroke_m).fold(0.0, f64::max);
     let comfort = comfort(p.sample_hz, &stations, &mut warnings);
-    let cost = comfort
-        .as_ref()
-        .map(|(_, mean)| crate::metrics::cost_eq_3_36(peak_force_n, mean.dri, stroke_efficiency));
+    let cost = comfort.as_ref().and_then(|(_, mean)| {
+        stroke_efficiency.map(|eta| crate::metrics::cost_eq_3_36(peak_force_n, mean.dri, eta))
+    });
     Ok(SimResult {
         comfort,
         cost,
@@ -270,6 +247,48 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
         max_stroke_m,
         stroke_efficiency,
     })
+}
+
+/// One gear's metrics from its sampled series; `strut_work_j` is its strut's ∫F ṡ dt.
+fn gear_metrics(g: &crate::gear::Gear, gs: &GearSeries, strut_work_j: f64) -> GearMetrics {
+    let peak = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (imax, max_stroke) =
+        gs.stroke_m
+            .iter()
+            .copied()
+            .enumerate()
+            .fold(
+                (0, f64::NEG_INFINITY),
+                |b, (i, v)| if v > b.1 { (i, v) } else { b },
+            );
+    let stroked = max_stroke > STROKE_THRESHOLD_M;
+    let max_angle = gs.angle_deg.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    GearMetrics {
+        name: g.name.clone(),
+        role: g.role,
+        main: g.role == GearRole::Main,
+        stroked,
+        peak_force_n: peak(&gs.attach_force_z_n).max(0.0),
+        peak_strut_force_n: peak(&gs.strut_force_n),
+        max_stroke_m: if stroked { max_stroke } else { 0.0 },
+        stroke_efficiency: stroked
+            .then(|| crate::metrics::stroke_efficiency(&gs.stroke_m, &gs.strut_force_n)),
+        max_angle_deg: max_angle,
+        peak_torque_n_m: g.attachment_stiffness * max_angle.to_radians(),
+        strut_work_j,
+        topped_out: max_stroke > 0.01 && gs.stroke_m[imax..].iter().any(|s| *s < 0.0),
+        bottomed: max_stroke >= g.strut.stroke_m,
+    }
+}
+
+/// The main gears' summed peak force (N) and the mean stroke efficiency of
+/// those that stroked (`None` when none did).
+fn main_gear_totals(gears: &[GearMetrics]) -> (f64, Option<f64>) {
+    let mains = || gears.iter().filter(|g| g.role == GearRole::Main);
+    let peak_force_n = mains().map(|g| g.peak_force_n).sum();
+    let etas: Vec<f64> = mains().filter_map(|g| g.stroke_efficiency).collect();
+    let eta = (!etas.is_empty()).then(|| etas.iter().sum::<f64>() / etas.len() as f64);
+    (peak_force_n, eta)
 }
 
 /// The comfort metrics of every station, or `None` (with a warning) when

@@ -144,14 +144,14 @@ pub fn prepare_def(
     let mut slots = Vec::new();
     // Per slot: whether the study's `static_stroke` applies to its gear.
     let mut preloaded = Vec::new();
-    for gid in &ac.gears {
+    for (gid, role) in ac.gears.iter().zip(&ac.roles) {
         let gi = model.item(*gid);
         let ItemDef::Gear(gd) = &gi.def else {
             return Err(setup(format!("`{}` is not a gear", gi.name)));
         };
         let net = overrides.get(gid).copied().unwrap_or(&gd.strut);
         for mut gear in
-            crate::gear::gears(model, &gi.name, gd, net).map_err(|e| setup(e.to_string()))?
+            crate::gear::gears(model, &gi.name, gd, *role, net).map_err(|e| setup(e.to_string()))?
         {
             gear.attachment_stiffness *= o.attachment_factor.unwrap_or(1.0);
             let pt = basis.point(&gear.name);
