@@ -306,14 +306,15 @@ fn static_stroke_is_refused_where_it_cannot_be_met() {
         .filter(|d| d.code == "E0714")
         .collect();
     assert_eq!(e0714.len(), 2, "{:?}", refused.diagnostics);
-    assert!(e0714[0]
-        .primary
-        .message
-        .contains("gear `nlg` has a gas spring"));
-    assert!(e0714[1]
-        .primary
-        .message
-        .contains("gear `mlg` has no static stiffness"));
+    for words in [
+        "gear `nlg` has a gas spring",
+        "gear `mlg` has no static stiffness",
+    ] {
+        assert!(
+            e0714.iter().any(|d| d.primary.message.contains(words)),
+            "{words}: {e0714:?}"
+        );
+    }
     // A spring too stiff for the static stroke depends on the design point:
     // refused when the point is simulated.
     let c = compile();

@@ -31,8 +31,8 @@ use std::collections::HashSet;
 
 use crate::diag::{Diagnostic, Sink};
 use crate::model::{
-    AirframeDef, DesignVar, EdgeKind, Expr, ExprKind, Item, ItemDef, ItemId, Model, Net, NetKind,
-    NetworkDef, ParamDef, StudyDef, TargetDef, Var,
+    AirframeDef, DesignVar, EdgeKind, Expr, ExprKind, GearRole, Item, ItemDef, ItemId, Model, Net,
+    NetKind, NetworkDef, ParamDef, StudyDef, TargetDef, Var,
 };
 use crate::network::NetError;
 use crate::source::Span;
@@ -501,7 +501,7 @@ impl<'m> Elaborator<'m> {
     }
 
     /// The aircraft's gears and airframe.
-    fn aircraft(&self, sd: &StudyDef) -> Option<(Vec<ItemId>, &'m AirframeDef)> {
+    fn aircraft(&self, sd: &StudyDef) -> Option<(Vec<(ItemId, GearRole)>, &'m AirframeDef)> {
         let model: &'m Model = self.model;
         let ItemDef::Aircraft(ac) = &model.item(sd.aircraft.aircraft).def else {
             return None;
@@ -509,7 +509,12 @@ impl<'m> Elaborator<'m> {
         let ItemDef::Airframe(af) = &model.item(ac.airframe).def else {
             return None;
         };
-        Some((ac.gears.clone(), af))
+        let roles = ac
+            .roles
+            .iter()
+            .copied()
+            .chain(std::iter::repeat(GearRole::Main));
+        Some((ac.gears.iter().copied().zip(roles).collect(), af))
     }
 
     /// The landing case's mass configuration exists in a stick-model airframe.
@@ -550,10 +555,10 @@ impl<'m> Elaborator<'m> {
 
     /// Every gear as the simulator builds it, with the struts at the study's
     /// start point.
-    fn gears(&mut self, item: &Item, sd: &StudyDef, gears: &[ItemId]) {
+    fn gears(&mut self, item: &Item, sd: &StudyDef, gears: &[(ItemId, GearRole)]) {
         let start = start_point(sd);
         let bound = crate::optimise::bind_design(sd, &start);
-        for gid in gears {
+        for (gid, role) in gears {
             let g = self.model.item(*gid);
             let ItemDef::Gear(gd) = &g.def else {
                 continue;
@@ -563,7 +568,7 @@ impl<'m> Elaborator<'m> {
                 Some(o) => (&o.strut, o.span),
                 None => (&gd.strut, gd.strut_span),
             };
-            match crate::gear::gears(self.model, &g.name, gd, net) {
+            match crate::gear::gears(self.model, &g.name, gd, *role, net) {
                 Err(e) => {
                     let d = gear_diagnostic(&e, g, strut_span, item);
                     self.push(d.code, d.primary.span, d);
