@@ -19,8 +19,6 @@ pub enum SynthError {
     Numerical { step: String },
     /// A built element value or lever ratio is not positive and finite.
     NonPositive { method: &'static str },
-    /// The built network's text was refused by the front end (a bug).
-    Rejected { message: String },
     /// The re-derived admittance differs from the target.
     Mismatch { error: f64, tolerance: f64 },
 }
@@ -32,7 +30,6 @@ impl SynthError {
             self,
             SynthError::Numerical { .. }
                 | SynthError::NonPositive { .. }
-                | SynthError::Rejected { .. }
                 | SynthError::Mismatch { .. }
         )
     }
@@ -80,13 +77,6 @@ impl SynthError {
             )
             .with_note(format!("{method} produced an element value that is not positive and finite"))
             .with_hint("try another --method"),
-            SynthError::Rejected { message } => Diagnostic::error(
-                "E0603",
-                "synthesis failed numerically",
-                span,
-                "this target",
-            )
-            .with_note(format!("the synthesised network was not accepted: {message}")),
             SynthError::Mismatch { error, tolerance } => Diagnostic::error(
                 "E0604",
                 "synthesised network does not match the target",

@@ -4,6 +4,10 @@
 
 use serde::Serialize;
 
+use crate::model::{Edge as ModelEdge, EdgeKind, Expr, Net, NetKind, Netlist, NodeId};
+use crate::source::Span;
+use crate::units::Dim;
+
 /// A synthesised mechanical network (values in SI).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Tree {
@@ -227,6 +231,82 @@ impl Tree {
         }
     }
 
+    /// The network in the model's own network type, with SI numbers and no
+    /// spans, for the network algebra: the series/parallel tree as it is, or,
+    /// when it holds a section, the whole network as one netlist between
+    /// `a` and `b` (the structure [`Tree::to_lgn`] writes, so that the
+    /// algebra sees exactly what a user of the written file gets).
+    pub fn to_net(&self) -> Net {
+        if !self.has_section() {
+            return self.sp_net();
+        }
+        let mut nodes: Vec<(String, Span)> = Vec::new();
+        let mut node = |name: &str| -> NodeId {
+            match nodes.iter().position(|(n, _)| n == name) {
+                Some(i) => NodeId(i as u32),
+                None => {
+                    nodes.push((name.to_string(), Span::DETACHED));
+                    NodeId(nodes.len() as u32 - 1)
+                }
+            }
+        };
+        let terminals = [node("a"), node("b")];
+        let mut edges = Vec::new();
+        for e in self.graph().edges {
+            let kind = match e {
+                Edge::Element {
+                    kind,
+                    value,
+                    from,
+                    to,
+                } => {
+                    let leaf = match kind {
+                        "spring" => Tree::Spring(value),
+                        "damper" => Tree::Damper(value),
+                        _ => Tree::Inerter(value),
+                    };
+                    let (a, b) = (node(&from), node(&to));
+                    EdgeKind::Element(Box::new(leaf.sp_net()), a, b)
+                }
+                Edge::Lever {
+                    ratio,
+                    primary,
+                    secondary,
+                    ..
+                } => EdgeKind::Lever {
+                    ratio: si(ratio, Dim::ONE),
+                    primary: [node(&primary[0]), node(&primary[1])],
+                    secondary: [node(&secondary[0]), node(&secondary[1])],
+                },
+            };
+            edges.push(ModelEdge {
+                kind,
+                span: Span::DETACHED,
+            });
+        }
+        detached(NetKind::Netlist(Netlist {
+            nodes,
+            terminals,
+            edges,
+        }))
+    }
+
+    /// A tree without sections as series/parallel network nodes.
+    fn sp_net(&self) -> Net {
+        match self {
+            Tree::Spring(k) => detached(NetKind::Spring(si(*k, Dim::STIFFNESS))),
+            Tree::Damper(c) => detached(NetKind::Damper(si(*c, Dim::DAMPING))),
+            Tree::Inerter(b) => detached(NetKind::Inerter(si(*b, Dim::MASS))),
+            Tree::Series(parts) => {
+                detached(NetKind::Series(parts.iter().map(Tree::sp_net).collect()))
+            }
+            Tree::Parallel(parts) => {
+                detached(NetKind::Parallel(parts.iter().map(Tree::sp_net).collect()))
+            }
+            Tree::Section(_) => self.to_net(),
+        }
+    }
+
     /// A `.lgn` network definition named `name`, with doc lines `doc`.
     pub fn to_lgn(&self, name: &str, doc: &[String]) -> String {
         let mut out = String::new();
@@ -337,4 +417,15 @@ impl Flat {
             }
         }
     }
+}
+
+fn detached(kind: NetKind) -> Net {
+    Net {
+        kind,
+        span: Span::DETACHED,
+    }
+}
+
+fn si(v: f64, dim: Dim) -> Expr {
+    Expr::number(v, Some(dim), Span::DETACHED)
 }

@@ -1,6 +1,7 @@
 //! Tree → verified error: the admittance of a synthesised network
-//! re-derived with the network algebra ([`crate::network`]) from its
-//! compiled `.lgn` text, compared with the target on the jω axis.
+//! re-derived with the network algebra ([`crate::network`]) from the tree
+//! itself (no `.lgn` text round trip), compared with the target on the jω
+//! axis.
 
 use crate::algebra::{roots, Rational, C64};
 
@@ -170,24 +171,14 @@ fn rederive(t: &Tree, omegas: &[f64]) -> Result<(Vec<C64>, Option<Rational>), Sy
     }
 }
 
-/// Compiles a tree's `.lgn` text and forms its admittance with [`crate::network`].
+/// The admittance of a tree, formed by the network algebra
+/// ([`crate::network`]) from [`Tree::to_net`].
 fn analyse(t: &Tree) -> Result<Rational, SynthError> {
-    let text = t.to_lgn("Check", &[]);
-    let comp = crate::compile_text("<synthesised>", text, None);
-    if comp.has_errors() {
-        let msg = comp
-            .diagnostics
-            .first()
-            .map(|d| format!("{}: {}", d.code, d.title))
-            .unwrap_or_default();
-        return Err(SynthError::Rejected { message: msg });
-    }
-    let id = comp.model.find("Check").ok_or(SynthError::Rejected {
-        message: "network missing".into(),
-    })?;
     // Not cancelled: common factors (hidden modes of Bott–Duffin sections)
     // evaluate exactly, while cancelling them by root matching costs digits.
-    crate::network::network_admittance(&comp.model, id, &[]).map_err(|e| SynthError::Rejected {
-        message: format!("{e:?}"),
+    crate::network::admittance(&crate::model::Model::default(), &t.to_net(), &[]).map_err(|e| {
+        SynthError::Numerical {
+            step: format!("the built network's admittance could not be formed: {e:?}"),
+        }
     })
 }
