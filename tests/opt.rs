@@ -282,3 +282,28 @@ fn the_full_thesis_study_reproduces_its_report() {
     let syn1 = cost(&study("syn1")).expect("Syn1 feasible");
     assert!(syn1 < op, "Syn1 {syn1} vs OP {op}");
 }
+
+#[test]
+fn the_typed_metrics_are_the_json_metrics() {
+    // The optimiser reads `Metric::of(&Metrics)`; reports print the JSON.
+    // Both come from one landing and must agree on every metric.
+    use lgnc::model::{ItemDef, Metric};
+    let c = lgnc::compile_paths(&["tests/sim/rigid.lgn".into()]);
+    assert!(!c.has_errors());
+    let id = c
+        .model
+        .root_items()
+        .find(|(_, it)| matches!(it.def, ItemDef::Study(_)))
+        .map(|(id, _)| id)
+        .expect("a study");
+    let o = lgnc::sim::SimOptions::default();
+    let p = lgnc::sim::prepare(&c.model, id, &o).expect("prepares");
+    let r = lgnc::sim::run(&p).expect("lands");
+    let typed = lgnc::sim::output::Metrics::of(&r);
+    let json = lgnc::sim::output::metrics_json(&r, &p.case_name);
+    for (m, name, _) in Metric::ALL {
+        let from_json = json[name].as_f64();
+        assert_eq!(m.of(&typed), from_json, "{name}");
+    }
+    assert!(typed.cost.is_some_and(f64::is_finite) && typed.dri.is_some());
+}

@@ -38,7 +38,7 @@ pub use evaluator::{Evaluator, Record};
 pub use grid::{full_factorial, grid_axis};
 pub use multistart::{latin_hypercube, multi_start};
 pub use nelder_mead::{nelder_mead, NelderMeadOptions};
-pub use objective::{Failure, JsonMetrics, Simulate, StudyObjective};
+pub use objective::{Failure, Landing, Simulate, StudyObjective};
 pub use pattern::{pattern_search, PatternOptions};
 pub use plot::{marching_squares, sweep_svg};
 pub use report::{

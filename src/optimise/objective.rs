@@ -9,13 +9,22 @@ use std::sync::Mutex;
 use serde_json::{Map, Value};
 
 use crate::model::Metric;
+use crate::sim::output::Metrics;
 
 use super::{MetricValues, Objective, Outcome, StudyProblem};
 
-/// Simulates one design point: the metrics object of `lgnc sim`'s JSON, or
-/// why the point has no result (integrator failure, bottoming, ...).
+/// One simulated design point: the typed metrics the objective and
+/// constraints read, and `lgnc sim`'s JSON metrics object for reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Landing {
+    pub metrics: Metrics,
+    pub json: Map<String, Value>,
+}
+
+/// Simulates one design point: its [`Landing`], or why the point has no
+/// result (integrator failure, bottoming, ...).
 pub trait Simulate: Sync {
-    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, Failure>;
+    fn simulate(&self, x: &[f64]) -> Result<Landing, Failure>;
 }
 
 /// Why a design point has no metrics, and how far it fell short where that
@@ -35,18 +44,15 @@ impl From<String> for Failure {
     }
 }
 
-impl<F: Fn(&[f64]) -> Result<Map<String, Value>, String> + Sync> Simulate for F {
-    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, Failure> {
+impl<F: Fn(&[f64]) -> Result<Landing, String> + Sync> Simulate for F {
+    fn simulate(&self, x: &[f64]) -> Result<Landing, Failure> {
         self(x).map_err(Failure::from)
     }
 }
 
-/// Metric values read from a metrics object by their names in `lgnc sim`'s JSON.
-pub struct JsonMetrics<'a>(pub &'a Map<String, Value>);
-
-impl MetricValues for JsonMetrics<'_> {
+impl MetricValues for Metrics {
     fn metric(&self, m: Metric) -> Option<f64> {
-        self.0.get(m.name()).and_then(Value::as_f64)
+        m.of(self)
     }
 }
 
@@ -101,16 +107,15 @@ impl Objective for StudyObjective<'_> {
         let result = self.sim.simulate(x);
         self.simulations.fetch_add(1, Ordering::Relaxed);
         (self.on_done)();
-        let metrics = match result {
-            Ok(m) => m,
+        let landing = match result {
+            Ok(l) => l,
             Err(Failure { reason, shortfall }) => return Outcome::Infeasible { reason, shortfall },
         };
-        let values = JsonMetrics(&metrics);
-        let cost = self.problem.cost(x, &values);
-        let constraints = self.problem.constraints(x, Some(&values));
+        let cost = self.problem.cost(x, &landing.metrics);
+        let constraints = self.problem.constraints(x, Some(&landing.metrics));
         {
             let mut map = self.metrics.lock().unwrap_or_else(|e| e.into_inner());
-            map.insert(Self::key(x), metrics);
+            map.insert(Self::key(x), landing.json);
         }
         match cost {
             Some(c) if c.is_finite() && constraints.iter().all(|g| g.is_finite()) => {

@@ -2,12 +2,12 @@
 //! once per study, then one touchdown per point with the design values bound
 //! into the strut overrides.
 
-use serde_json::{Map, Value};
+use serde_json::Value;
 
-use super::{bind_design, Failure, Simulate};
+use super::{bind_design, Failure, Landing, Simulate};
 use crate::airframe::ModalBasis;
 use crate::model::{Flexibility, ItemDef, ItemId, Model, StudyDef};
-use crate::sim::output::metrics_json;
+use crate::sim::output::{metrics_json, Metrics};
 use crate::sim::{prepare_def, study_basis, SimError, SimOptions};
 
 /// Modal bases already computed in this run, by aircraft and settings: the
@@ -27,7 +27,7 @@ struct StudySim<'m> {
 }
 
 impl Simulate for StudySim<'_> {
-    fn simulate(&self, x: &[f64]) -> Result<Map<String, Value>, Failure> {
+    fn simulate(&self, x: &[f64]) -> Result<Landing, Failure> {
         let sd = bind_design(self.study, x);
         // A strut whose values turn active at this point (W0700 at check
         // time) is not simulated: the point is infeasible, with that reason.
@@ -67,7 +67,10 @@ impl Simulate for StudySim<'_> {
             )));
         }
         match metrics_json(&r, &p.case_name) {
-            Value::Object(m) => Ok(m),
+            Value::Object(json) => Ok(Landing {
+                metrics: Metrics::of(&r),
+                json,
+            }),
             _ => Err(Failure::from("the simulator gave no metrics".to_string())),
         }
     }

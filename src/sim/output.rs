@@ -250,3 +250,60 @@ pub fn write_all(dir: &Path, files: &[(String, String)]) -> std::io::Result<()> 
     }
     Ok(())
 }
+
+/// The landing metrics a study's objective and constraints read, typed (SI;
+/// `None` where the landing has no finite value: no stations, no gear that
+/// stroked). The same numbers as [`metrics_json`]'s top-level keys.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Metrics {
+    pub peak_force_n: f64,
+    pub max_stroke_m: f64,
+    pub stroke_efficiency: Option<f64>,
+    pub peak_strain_energy_j: f64,
+    pub dri: Option<f64>,
+    pub peak_seat_accel_g: Option<f64>,
+    pub peak_lumbar_accel_g: Option<f64>,
+    pub bl_psd_g2_per_hz: Option<f64>,
+    pub avg_jerk_g_per_s: Option<f64>,
+    pub cost: Option<f64>,
+}
+
+impl Metrics {
+    /// The metrics of one landing.
+    pub fn of(r: &SimResult) -> Metrics {
+        let mean = r.comfort.as_ref().map(|c| &c.1);
+        Metrics {
+            peak_force_n: r.peak_force_n,
+            max_stroke_m: r.max_stroke_m,
+            stroke_efficiency: r.stroke_efficiency,
+            peak_strain_energy_j: r.energy.peak_strain_energy_j,
+            dri: mean.map(|m| m.dri),
+            peak_seat_accel_g: mean.map(|m| m.peak_seat_accel_g),
+            peak_lumbar_accel_g: mean.map(|m| m.peak_lumbar_accel_g),
+            bl_psd_g2_per_hz: mean.map(|m| m.bl_psd_g2_per_hz),
+            avg_jerk_g_per_s: mean.map(|m| m.avg_jerk_g_per_s),
+            cost: r.cost,
+        }
+    }
+}
+
+impl crate::model::Metric {
+    /// This metric's value in a landing's metrics; `None` when it has none
+    /// or it is not finite (as the JSON's `null`).
+    pub fn of(self, m: &Metrics) -> Option<f64> {
+        use crate::model::Metric as M;
+        let v = match self {
+            M::PeakForce => Some(m.peak_force_n),
+            M::MaxStroke => Some(m.max_stroke_m),
+            M::StrokeEfficiency => m.stroke_efficiency,
+            M::PeakStrainEnergy => Some(m.peak_strain_energy_j),
+            M::Dri => m.dri,
+            M::PeakSeatAccelG => m.peak_seat_accel_g,
+            M::PeakLumbarAccelG => m.peak_lumbar_accel_g,
+            M::BlPsd => m.bl_psd_g2_per_hz,
+            M::AvgJerk => m.avg_jerk_g_per_s,
+            M::Cost => m.cost,
+        };
+        v.filter(|x| x.is_finite())
+    }
+}
