@@ -10,6 +10,9 @@
 mod netlist;
 mod symbolic;
 
+pub mod graph;
+
+pub use graph::{Edge as GraphEdge, Graph};
 pub use symbolic::{symbolic_admittance, MPoly, SPoly, SymbolicAdmittance};
 
 use crate::algebra::{Poly, Rational};

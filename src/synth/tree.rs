@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use crate::model::{Edge as ModelEdge, EdgeKind, Expr, Net, NetKind, Netlist, NodeId};
+pub use crate::network::graph::{Edge, Graph};
 use crate::source::Span;
 use crate::units::Dim;
 
@@ -64,31 +65,6 @@ impl Counts {
 pub struct ElementValue {
     pub kind: &'static str,
     pub value: f64,
-}
-
-/// An edge of the flat graph.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(untagged)]
-pub enum Edge {
-    Element {
-        kind: &'static str,
-        value: f64,
-        from: String,
-        to: String,
-    },
-    Lever {
-        kind: &'static str,
-        ratio: f64,
-        primary: [String; 2],
-        secondary: [String; 2],
-    },
-}
-
-/// The network as a netlist between terminals `a` and `b`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Graph {
-    pub terminals: [String; 2],
-    pub edges: Vec<Edge>,
 }
 
 impl Tree {
@@ -253,26 +229,18 @@ impl Tree {
         let terminals = [node("a"), node("b")];
         let mut edges = Vec::new();
         for e in self.graph().edges {
+            let mut element = |leaf: Tree, from: String, to: String| {
+                let (a, b) = (node(&from), node(&to));
+                EdgeKind::Element(Box::new(leaf.sp_net()), a, b)
+            };
             let kind = match e {
-                Edge::Element {
-                    kind,
-                    value,
-                    from,
-                    to,
-                } => {
-                    let leaf = match kind {
-                        "spring" => Tree::Spring(value),
-                        "damper" => Tree::Damper(value),
-                        _ => Tree::Inerter(value),
-                    };
-                    let (a, b) = (node(&from), node(&to));
-                    EdgeKind::Element(Box::new(leaf.sp_net()), a, b)
-                }
+                Edge::Spring { value, from, to } => element(Tree::Spring(value), from, to),
+                Edge::Damper { value, from, to } => element(Tree::Damper(value), from, to),
+                Edge::Inerter { value, from, to } => element(Tree::Inerter(value), from, to),
                 Edge::Lever {
                     ratio,
                     primary,
                     secondary,
-                    ..
                 } => EdgeKind::Lever {
                     ratio: si(ratio, Dim::ONE),
                     primary: [node(&primary[0]), node(&primary[1])],
@@ -320,24 +288,19 @@ impl Tree {
         out.push_str(&format!("network {name} between a, b {{\n"));
         for e in self.graph().edges {
             match e {
-                Edge::Element {
-                    kind,
-                    value,
-                    from,
-                    to,
-                } => {
-                    let t = match kind {
-                        "spring" => Tree::Spring(value),
-                        "damper" => Tree::Damper(value),
-                        _ => Tree::Inerter(value),
-                    };
-                    out.push_str(&format!("    {} from {from} to {to};\n", t.expr(true)));
+                Edge::Spring { value, from, to } => {
+                    out.push_str(&element_line(Tree::Spring(value), &from, &to))
+                }
+                Edge::Damper { value, from, to } => {
+                    out.push_str(&element_line(Tree::Damper(value), &from, &to))
+                }
+                Edge::Inerter { value, from, to } => {
+                    out.push_str(&element_line(Tree::Inerter(value), &from, &to))
                 }
                 Edge::Lever {
                     ratio,
                     primary,
                     secondary,
-                    ..
                 } => out.push_str(&format!(
                     "    lever({}) from ({}, {}) to ({}, {});\n",
                     num(ratio),
@@ -398,23 +361,18 @@ impl Flat {
                 }
                 for (ratio, [p1, p2, q1, q2]) in &s.levers {
                     self.edges.push(Edge::Lever {
-                        kind: "lever",
                         ratio: *ratio,
                         primary: [names[*p1].clone(), names[*p2].clone()],
                         secondary: [names[*q1].clone(), names[*q2].clone()],
                     });
                 }
             }
-            leaf => {
-                if let Some((kind, value)) = leaf.leaf() {
-                    self.edges.push(Edge::Element {
-                        kind,
-                        value,
-                        from,
-                        to,
-                    });
-                }
-            }
+            leaf => match *leaf {
+                Tree::Spring(value) => self.edges.push(Edge::Spring { value, from, to }),
+                Tree::Damper(value) => self.edges.push(Edge::Damper { value, from, to }),
+                Tree::Inerter(value) => self.edges.push(Edge::Inerter { value, from, to }),
+                _ => {}
+            },
         }
     }
 }
@@ -428,4 +386,9 @@ fn detached(kind: NetKind) -> Net {
 
 fn si(v: f64, dim: Dim) -> Expr {
     Expr::number(v, Some(dim), Span::DETACHED)
+}
+
+/// A netlist line of the `.lgn` text: one element between two nodes.
+fn element_line(t: Tree, from: &str, to: &str) -> String {
+    format!("    {} from {from} to {to};\n", t.expr(true))
 }
