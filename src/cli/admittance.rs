@@ -6,8 +6,10 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::{CompileArgs, OutputFormat, Reporter, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_OK};
 use crate::algebra::{Poly, Rational, C64};
+use crate::driver::errors::{self, Failure};
+use crate::driver::{self, Want};
 use crate::model::{ItemDef, ParamDef};
 use crate::{compile_expr, compile_paths, network, pr, ExprMode, EXPR_ITEM};
 
@@ -54,134 +56,67 @@ pub struct AdmittanceReport {
 
 /// Runs `lgnc admittance`.
 pub fn run(args: AdmittanceArgs) -> u8 {
-    let reporter = Reporter::new(&args.compile);
-    let (compilation, name, sets) = match (&args.expr, &args.file, &args.name) {
-        (Some(expr), file, None) => (
+    let mut face = Face::new(&args.compile, args.format == OutputFormat::Json);
+    let code = execute(&args, &mut face);
+    face.finish(code)
+}
+
+/// Compiles the file (or the expression) and names the item to analyse,
+/// with the `--set` text that applies to its parameters.
+fn load(args: &AdmittanceArgs) -> Result<(crate::Compilation, String, Vec<String>), Failure> {
+    match (&args.expr, &args.file, &args.name) {
+        (Some(expr), file, None) => Ok((
             compile_expr(expr, file.clone(), ExprMode::Auto, &args.sets),
             EXPR_ITEM.to_string(),
             Vec::new(),
-        ),
+        )),
         (None, Some(file), Some(name)) => {
-            if !file.is_file() {
-                eprintln!("error: cannot read `{}`: no such file", file.display());
-                return EXIT_USAGE;
-            }
-            (
+            errors::require_file(file)?;
+            Ok((
                 compile_paths(std::slice::from_ref(file)),
                 name.clone(),
                 args.sets.clone(),
-            )
+            ))
         }
-        _ => {
-            eprintln!("error: give FILE NAME, or --expr EXPR (see `lgnc admittance --help`)");
-            return EXIT_USAGE;
-        }
+        _ => Err(errors::usage(
+            "give FILE NAME, or --expr EXPR (see `lgnc admittance --help`)",
+        )),
+    }
+}
+
+fn execute(args: &AdmittanceArgs, face: &mut Face) -> u8 {
+    let (mut c, name, sets) = match load(args) {
+        Ok(x) => x,
+        Err(f) => return face.fail_unlocated(f),
     };
     // A target that is not positive-real is what this command reports on, not an input error.
-    let blocking = super::output::errors_except_pr(&compilation);
-    if !blocking.is_empty() {
-        reporter.emit(&blocking, &compilation.sources);
+    let shown = super::output::except_pr(&c);
+    face.report(&shown, &c.sources);
+    if super::output::has_errors(&shown) {
         return EXIT_INPUT;
     }
-    let model = &compilation.model;
-    let Some(id) = model.find(&name) else {
-        eprintln!("error: no network or target named `{name}` in the file");
-        return EXIT_INPUT;
+    let model = &c.model;
+    let b = match driver::bind_item(model, &mut c.sources, &name, Want::NET_OR_TARGET, &sets) {
+        Ok(b) => b,
+        Err(f) => return face.fail(f, &c.sources),
     };
-    let params: &[ParamDef] = match &model.item(id).def {
-        ItemDef::Network(n) => &n.params,
-        ItemDef::Target(t) => &t.params,
-        other => {
-            eprintln!(
-                "error: `{name}` is a {}, not a network or target",
-                other.kind().keyword()
-            );
-            return EXIT_INPUT;
-        }
-    };
-    let values = match bind_sets(params, &sets) {
-        Ok(v) => v,
-        Err(msg) => {
-            eprintln!("error: {msg}");
-            return EXIT_INPUT;
-        }
-    };
-    let q = match &model.item(id).def {
-        ItemDef::Network(_) => network::network_admittance(model, id, &values),
-        ItemDef::Target(t) => network::target_rational(t, &values),
-        _ => return EXIT_INPUT,
-    };
-    let q = match q {
+    let q = match b.admittance(model) {
         Ok(q) => q.cancel().monic(),
-        Err(network::NetError::Unbound { name: p }) => {
-            eprintln!(
-                "error: parameter `{p}` of `{name}` has no value; give it with --set {p}=VALUE"
-            );
-            return EXIT_INPUT;
-        }
-        Err(network::NetError::Nonlinear { .. }) => {
-            eprintln!("error: `{name}` contains a nonlinear element (orifice or gas spring): its force law is nonlinear, so it has no admittance");
-            return EXIT_INPUT;
-        }
-        Err(e) => {
-            eprintln!("error: the admittance of `{name}` could not be formed: {e:?}");
-            return super::EXIT_NUMERIC;
-        }
+        Err(f) => return face.fail(f, &c.sources),
     };
-    let bound = network::bind(params, &values).unwrap_or_default();
-    let mut report = build_report(&name, params, &bound, &q);
-    if matches!(model.item(id).def, ItemDef::Network(_)) && !params.is_empty() {
-        report.symbolic = network::symbolic_admittance(model, id).map(|s| s.text());
+    let bound = network::bind(b.params, &b.values).unwrap_or_default();
+    let mut report = build_report(&name, b.params, &bound, &q);
+    if matches!(model.item(b.id).def, ItemDef::Network(_)) && !b.params.is_empty() {
+        report.symbolic = network::symbolic_admittance(model, b.id).map(|s| s.text());
     }
     match args.format {
         OutputFormat::Json => match serde_json::to_string_pretty(&report) {
-            Ok(s) => println!("{s}"),
-            Err(e) => {
-                eprintln!("error: {e}");
-                return EXIT_USAGE;
-            }
+            Ok(s) => outln!("{s}"),
+            Err(e) => return face.fail_unlocated(errors::usage(e.to_string())),
         },
-        OutputFormat::Text => print!("{}", render_text(&report, &q)),
+        OutputFormat::Text => out!("{}", render_text(&report, &q)),
     }
     EXIT_OK
-}
-
-/// Matches `--set` assignments to parameters (values in SI, dimensions checked).
-pub(crate) fn bind_sets(params: &[ParamDef], sets: &[String]) -> Result<Vec<Option<f64>>, String> {
-    let mut sources = crate::source::SourceMap::new();
-    let assignments = super::parse_sets(&mut sources, sets).map_err(|d| {
-        d.first()
-            .map(|x| format!("--set: {}", x.primary.message))
-            .unwrap_or_else(|| "invalid --set".to_string())
-    })?;
-    let mut values = vec![None; params.len()];
-    for a in assignments {
-        let Some(i) = params.iter().position(|p| p.name == a.name.name) else {
-            let names: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
-            return Err(format!(
-                "--set {}: no such parameter (parameters: {})",
-                a.name.name,
-                names.join(", ")
-            ));
-        };
-        let (v, dim) = super::sets::constant_value(&a.value)
-            .map_err(|m| format!("--set {}: {m}", a.name.name))?;
-        if let Some(d) = dim {
-            if d != params[i].dim {
-                return Err(format!(
-                    "--set {}: expected {}, found {}",
-                    a.name.name,
-                    crate::units::describe(params[i].dim),
-                    crate::units::describe(d)
-                ));
-            }
-        }
-        if !v.is_finite() {
-            return Err(format!("--set {}: the value is not finite", a.name.name));
-        }
-        values[i] = Some(v);
-    }
-    Ok(values)
 }
 
 fn build_report(name: &str, params: &[ParamDef], bound: &[f64], q: &Rational) -> AdmittanceReport {

@@ -5,11 +5,13 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{CompileArgs, OutputFormat, Reporter, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
 use crate::algebra::Rational;
 use crate::bode::{self, Bode};
+use crate::compile_paths;
+use crate::driver::errors::{self, Failure};
+use crate::driver::{self, Want};
 use crate::model::{ItemDef, ItemId, Model, ParamDef};
-use crate::{compile_paths, network};
 
 /// Arguments of `lgnc bode`.
 #[derive(Debug, clap::Args)]
@@ -51,18 +53,19 @@ pub struct BodeArgs {
 
 /// Runs `lgnc bode`.
 pub fn run(args: BodeArgs) -> u8 {
-    match execute(&args) {
+    let mut face = Face::new(&args.compile, args.format == OutputFormat::Json);
+    let code = match execute(&args, &mut face) {
         Ok(()) => EXIT_OK,
         Err(code) => code,
-    }
+    };
+    face.finish(code)
 }
 
 fn fail(code: u8, msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    code
+    super::output::fail(code, msg)
 }
 
-fn execute(args: &BodeArgs) -> Result<(), u8> {
+fn execute(args: &BodeArgs, face: &mut Face) -> Result<(), u8> {
     if !args.file.is_file() {
         return Err(fail(
             EXIT_USAGE,
@@ -86,52 +89,58 @@ fn execute(args: &BodeArgs) -> Result<(), u8> {
             Some(t) => parse_frequency(t).map_err(|m| fail(EXIT_USAGE, format!("--{what}: {m}"))),
         }
     };
-    let reporter = Reporter::new(&args.compile);
-    let compilation = compile_paths(std::slice::from_ref(&args.file));
-    let blocking: Vec<_> = compilation
-        .diagnostics
-        .iter()
-        .filter(|d| d.is_error() && d.code != "E0300")
-        .cloned()
-        .collect();
-    if !blocking.is_empty() {
-        reporter.emit(&blocking, &compilation.sources);
+    let mut c = compile_paths(std::slice::from_ref(&args.file));
+    let shown = super::output::except_pr(&c);
+    face.report(&shown, &c.sources);
+    if super::output::has_errors(&shown) {
         return Err(EXIT_INPUT);
     }
-    let model = &compilation.model;
+    let model = &c.model;
     let sets = split_sets(&args.sets);
     let mut found = Vec::new();
     for name in &args.names {
-        found.push(lookup(model, name)?);
+        let id = driver::find_item(model, name, Want::NET_OR_TARGET)
+            .map_err(|f| face.fail(f, &c.sources))?;
+        found.push(params_of(model, id));
     }
     let has = |params: &[ParamDef], set: &str| params.iter().any(|p| p.name == set_name(set));
     if let Some(set) = sets
         .iter()
-        .find(|set| !found.iter().any(|(_, params)| has(params, set)))
+        .find(|set| !found.iter().any(|params| has(params, set)))
     {
         let mut names: Vec<&str> = found
             .iter()
-            .flat_map(|(_, params)| params.iter().map(|p| p.name.as_str()))
+            .flat_map(|params| params.iter().map(|p| p.name.as_str()))
             .collect();
         names.sort_unstable();
         names.dedup();
-        return Err(fail(
-            EXIT_INPUT,
+        let mut d = errors::unlocated(
+            "E0753",
+            &format!("no parameter named `{}`", set_name(set)),
             format!(
-                "--set {}: none of the named items has such a parameter (parameters: {})",
-                set_name(set),
-                if names.is_empty() {
-                    "none".to_string()
-                } else {
-                    names.join(", ")
-                }
+                "--set {}: none of the named items has such a parameter",
+                set_name(set)
             ),
+        )
+        .with_note(format!(
+            "parameters: {}",
+            if names.is_empty() {
+                "none".to_string()
+            } else {
+                names.join(", ")
+            }
         ));
+        if let Some(s) = crate::diag::did_you_mean(set_name(set), names.iter().copied()) {
+            d = d.with_hint(format!("did you mean `{s}`?"));
+        }
+        return Err(face.fail_unlocated(Failure::usage(d)));
     }
     let mut items: Vec<(String, Rational)> = Vec::new();
-    for (name, (id, params)) in args.names.iter().zip(&found) {
+    for (name, params) in args.names.iter().zip(&found) {
         let mine: Vec<String> = sets.iter().filter(|s| has(params, s)).cloned().collect();
-        items.push((name.clone(), rational(model, name, *id, params, &mine)?));
+        let q = driver::bind_item(model, &mut c.sources, name, Want::NET_OR_TARGET, &mine)
+            .and_then(|b| b.admittance(model));
+        items.push((name.clone(), q.map_err(|f| face.fail(f, &c.sources))?));
     }
     let (from, to) = if args.auto {
         bode::auto_range(items.iter().map(|(_, q)| q))
@@ -178,14 +187,14 @@ fn execute(args: &BodeArgs) -> Result<(), u8> {
         OutputFormat::Json => {
             let s =
                 serde_json::to_string_pretty(&diagram.report()).map_err(|e| fail(EXIT_USAGE, e))?;
-            println!("{s}");
+            outln!("{s}");
         }
         OutputFormat::Text => {
             if args.output.is_none() {
-                print!("{}", summary(&diagram));
+                out!("{}", summary(&diagram));
             } else {
                 for p in [&args.output, &args.csv].into_iter().flatten() {
-                    println!("wrote {}", p.display());
+                    outln!("wrote {}", p.display());
                 }
             }
         }
@@ -202,85 +211,12 @@ fn write(path: &Path, text: &str) -> Result<(), u8> {
     })
 }
 
-/// The item called `name` and its parameters, if it is a network or target.
-fn lookup<'m>(model: &'m Model, name: &str) -> Result<(ItemId, &'m [ParamDef]), u8> {
-    let Some(id) = model.find(name) else {
-        return Err(fail(
-            EXIT_INPUT,
-            format!("no network or target named `{name}` in the file"),
-        ));
-    };
-    let params: &[ParamDef] = match &model.item(id).def {
+/// The parameters of a network or target.
+fn params_of(model: &Model, id: ItemId) -> &[ParamDef] {
+    match &model.item(id).def {
         ItemDef::Network(n) => &n.params,
         ItemDef::Target(t) => &t.params,
-        other => {
-            return Err(fail(
-                EXIT_INPUT,
-                format!(
-                    "`{name}` is a {}, not a network or target",
-                    other.kind().keyword()
-                ),
-            ))
-        }
-    };
-    Ok((id, params))
-}
-
-/// The rational function of one network or target with the `--set`
-/// assignments that name its parameters.
-fn rational(
-    model: &Model,
-    name: &str,
-    id: ItemId,
-    params: &[ParamDef],
-    mine: &[String],
-) -> Result<Rational, u8> {
-    let values = super::admittance::bind_sets(params, mine)
-        .map_err(|m| fail(EXIT_INPUT, format!("{m} (for `{name}`)")))?;
-    let q = match &model.item(id).def {
-        ItemDef::Network(_) => network::network_admittance(model, id, &values),
-        ItemDef::Target(t) => network::target_rational(t, &values),
-        _ => return Err(EXIT_INPUT),
-    };
-    match q {
-        Ok(q) => Ok(q),
-        Err(network::NetError::Unbound { name: p }) => {
-            let missing: Vec<&str> = params
-                .iter()
-                .enumerate()
-                .filter(|(i, p)| values[*i].is_none() && p.default.is_none())
-                .map(|(_, p)| p.name.as_str())
-                .collect();
-            let missing = if missing.is_empty() {
-                vec![p.as_str()]
-            } else {
-                missing
-            };
-            let example: Vec<String> = missing.iter().map(|m| format!("{m}=VALUE")).collect();
-            Err(fail(
-                EXIT_INPUT,
-                format!(
-                    "`{name}` needs a value for {}; give it with --set {}",
-                    missing
-                        .iter()
-                        .map(|m| format!("`{m}`"))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    example.join(",")
-                ),
-            ))
-        }
-        Err(network::NetError::Nonlinear { .. }) => Err(fail(
-            EXIT_INPUT,
-            format!(
-                "`{name}` contains a nonlinear element (orifice or gas spring): its force law is \
-                 nonlinear, so it has no admittance and no Bode diagram"
-            ),
-        )),
-        Err(e) => Err(fail(
-            EXIT_NUMERIC,
-            format!("the admittance of `{name}` could not be formed: {e:?}"),
-        )),
+        _ => &[],
     }
 }
 

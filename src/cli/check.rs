@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use super::{CompileArgs, Reporter, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, EXIT_INPUT, EXIT_OK};
+use crate::driver::errors::{self, Failure};
 use crate::{compile_expr, compile_paths, ExprMode};
 
 /// Arguments of `lgnc check`.
@@ -24,49 +25,56 @@ pub struct CheckArgs {
 
 /// Runs `lgnc check`.
 pub fn run(args: CheckArgs) -> u8 {
-    let reporter = Reporter::new(&args.compile);
-    let compilation = match &args.expr {
-        Some(expr) => {
-            if args.files.len() > 1 {
-                eprintln!("error: --expr takes at most one FILE for context");
-                return EXIT_USAGE;
-            }
-            compile_expr(
-                expr,
-                args.files.first().cloned(),
-                ExprMode::Auto,
-                &args.sets,
-            )
-        }
-        None => {
-            if args.files.is_empty() {
-                eprintln!(
-                    "error: nothing to check; give FILE… or --expr EXPR (see `lgnc check --help`)"
-                );
-                return EXIT_USAGE;
-            }
-            if !args.sets.is_empty() {
-                eprintln!("error: --set gives values to names of --expr; it needs --expr");
-                return EXIT_USAGE;
-            }
-            if let Some(missing) = args.files.iter().find(|f| !f.is_file()) {
-                eprintln!("error: cannot read `{}`: no such file", missing.display());
-                return EXIT_USAGE;
-            }
-            compile_paths(&args.files)
+    let mut face = Face::new(&args.compile, false);
+    let compilation = match compile(&args) {
+        Ok(c) => c,
+        Err(f) => {
+            let code = face.fail_unlocated(f);
+            return face.finish(code);
         }
     };
-    reporter.emit(&compilation.diagnostics, &compilation.sources);
+    face.report(&compilation.diagnostics, &compilation.sources);
     if compilation.has_errors() {
-        EXIT_INPUT
-    } else {
-        if reporter.format == super::MessageFormat::Human {
-            let n = compilation.model.modules.len();
-            eprintln!(
-                "ok: {n} module{} checked, no errors",
-                if n == 1 { "" } else { "s" }
-            );
-        }
-        EXIT_OK
+        return face.finish(EXIT_INPUT);
     }
+    if face.format == super::MessageFormat::Human {
+        let n = compilation.model.modules.len();
+        eprintln!(
+            "ok: {n} module{} checked, no errors",
+            if n == 1 { "" } else { "s" }
+        );
+    }
+    face.finish(EXIT_OK)
+}
+
+/// Compiles the files, or the expression in the scope of at most one file.
+fn compile(args: &CheckArgs) -> Result<crate::Compilation, Failure> {
+    if let Some(expr) = &args.expr {
+        if args.files.len() > 1 {
+            return Err(errors::usage("--expr takes at most one FILE for context"));
+        }
+        if let Some(f) = args.files.first() {
+            errors::require_file(f)?;
+        }
+        return Ok(compile_expr(
+            expr,
+            args.files.first().cloned(),
+            ExprMode::Auto,
+            &args.sets,
+        ));
+    }
+    if args.files.is_empty() {
+        return Err(errors::usage(
+            "nothing to check; give FILE… or --expr EXPR (see `lgnc check --help`)",
+        ));
+    }
+    if !args.sets.is_empty() {
+        return Err(errors::usage(
+            "--set gives values to names of --expr; it needs --expr",
+        ));
+    }
+    for f in &args.files {
+        errors::require_file(f)?;
+    }
+    Ok(compile_paths(&args.files))
 }

@@ -4,7 +4,10 @@
 
 use std::path::PathBuf;
 
-use super::{CompileArgs, Reporter, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, EXIT_INPUT, EXIT_OK};
+use crate::diag::Diagnostic;
+use crate::driver::errors::{self, Failure};
+use crate::driver::{self, Want};
 use crate::export::{self, spice};
 use crate::model::ItemDef;
 use crate::network::NetError;
@@ -45,87 +48,72 @@ pub struct ExportArgs {
 
 /// Runs `lgnc export`.
 pub fn run(args: ExportArgs) -> u8 {
-    let reporter = Reporter::new(&args.compile);
-    if !args.file.is_file() {
-        eprintln!("error: cannot read `{}`: no such file", args.file.display());
-        return EXIT_USAGE;
+    let mut face = Face::new(&args.compile, args.to == ExportFormat::Json);
+    let code = execute(&args, &mut face);
+    face.finish(code)
+}
+
+fn execute(args: &ExportArgs, face: &mut Face) -> u8 {
+    if let Err(f) = errors::require_file(&args.file) {
+        return face.fail_unlocated(f);
     }
-    let compilation = crate::compile_paths(std::slice::from_ref(&args.file));
+    let mut c = crate::compile_paths(std::slice::from_ref(&args.file));
     // E0300 concerns targets, which are not exported.
-    let blocking = super::output::errors_except_pr(&compilation);
-    if !blocking.is_empty() {
-        reporter.emit(&blocking, &compilation.sources);
+    let shown = super::output::except_pr(&c);
+    face.report(&shown, &c.sources);
+    if super::output::has_errors(&shown) {
         return EXIT_INPUT;
     }
-    let model = &compilation.model;
-    let name = &args.name;
-    let Some(id) = model.find(name) else {
-        eprintln!("error: no network named `{name}` in the file");
-        return EXIT_INPUT;
-    };
-    let params = match &model.item(id).def {
-        ItemDef::Network(n) => &n.params,
-        ItemDef::Target(_) => {
-            eprintln!("error: `{name}` is a target, not a network; synthesise a network from it first (`lgnc synth`)");
-            return EXIT_INPUT;
-        }
-        other => {
-            eprintln!(
-                "error: `{name}` is a {}, not a network",
-                other.kind().noun()
-            );
-            return EXIT_INPUT;
-        }
-    };
-    let values = match super::admittance::bind_sets(params, &args.sets) {
-        Ok(v) => v,
-        Err(msg) => {
-            eprintln!("error: {msg}");
-            return EXIT_INPUT;
+    let model = &c.model;
+    let b = match driver::bind_item(model, &mut c.sources, &args.name, Want::NETWORK, &args.sets) {
+        Ok(b) => b,
+        Err(f) => {
+            let f = match model.find(&args.name).map(|id| &model.item(id).def) {
+                Some(ItemDef::Target(_)) => Failure {
+                    diagnostic: f.diagnostic.with_hint(
+                        "a target has no elements to export; synthesise a network from it first (`lgnc synth`)",
+                    ),
+                    ..f
+                },
+                _ => f,
+            };
+            return face.fail(f, &c.sources);
         }
     };
     let result = match args.to {
-        ExportFormat::Spice => export::flatten(model, id, &values).and_then(|graph| {
-            let mut opts = spice::options(model, id, &values)?;
+        ExportFormat::Spice => export::flatten(model, b.id, &b.values).and_then(|graph| {
+            let mut opts = spice::options(model, b.id, &b.values)?;
             opts.source = Some(args.file.display().to_string());
             if args.no_scale {
                 opts.scale_exponent = 0;
             }
             Ok(spice::render(&graph, &opts))
         }),
-        ExportFormat::Json => export::flatten(model, id, &values).map(|g| g.to_json() + "\n"),
+        ExportFormat::Json => export::flatten(model, b.id, &b.values).map(|g| g.to_json() + "\n"),
     };
     let text = match result {
         Ok(t) => t,
-        Err(NetError::Nonlinear { .. }) => {
-            eprintln!("error: `{name}` contains a nonlinear element (orifice or gas spring); only springs, dampers, inerters and levers have a linear electrical analogue");
-            return EXIT_INPUT;
-        }
-        Err(NetError::Unbound { name: p }) => {
-            eprintln!(
-                "error: parameter `{p}` of `{name}` has no value; give it with --set {p}=VALUE"
+        Err(NetError::Nonlinear { span }) => {
+            let d = Diagnostic::error(
+                "E0756",
+                format!("`{}` has no linear electrical analogue", args.name),
+                span,
+                "a nonlinear element (orifice or gas spring)",
+            )
+            .with_note(
+                "only springs, dampers, inerters and levers have a linear electrical analogue",
             );
-            return EXIT_INPUT;
+            return face.fail(Failure::input(d), &c.sources);
         }
-        Err(NetError::NotFinite { .. }) => {
-            eprintln!(
-                "error: an element value of `{name}` is not finite at these parameter values"
-            );
-            return EXIT_INPUT;
-        }
-        Err(e) => {
-            eprintln!("error: `{name}` could not be exported: {e:?}");
-            return EXIT_INPUT;
-        }
+        Err(e) => return face.fail(driver::analysis::net_failure(model, &b, &e), &c.sources),
     };
     match &args.output {
         Some(path) => {
             if let Err(e) = crate::fmt::write_atomically(path, &text) {
-                eprintln!("error: cannot write `{}`: {e}", path.display());
-                return EXIT_USAGE;
+                return face.fail_unlocated(errors::unwritable(path, e));
             }
         }
-        None => print!("{text}"),
+        None => out!("{text}"),
     }
     EXIT_OK
 }

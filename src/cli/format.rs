@@ -1,8 +1,11 @@
-//! `lgnc fmt [--check] FILE…`.
+//! `lgnc fmt [--check] FILE…`: each file → its canonical text, written in
+//! place, or with `--check` the list of files that would change (exit 1).
 
 use std::path::PathBuf;
 
-use super::{EXIT_INPUT, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, EXIT_INPUT, EXIT_OK};
+use crate::driver::errors;
+use crate::source::SourceMap;
 
 /// Arguments of `lgnc fmt`.
 #[derive(Debug, clap::Args)]
@@ -12,49 +15,54 @@ pub struct FmtArgs {
     /// Do not write; list the files that would change and exit 1 if any.
     #[arg(long)]
     pub check: bool,
+    #[command(flatten)]
+    pub compile: CompileArgs,
 }
 
 /// Runs `lgnc fmt`.
 pub fn run(args: FmtArgs) -> u8 {
+    let mut face = Face::new(&args.compile, false);
+    let code = execute(&args, &mut face);
+    face.finish(code)
+}
+
+fn execute(args: &FmtArgs, face: &mut Face) -> u8 {
     if args.files.is_empty() {
-        eprintln!("error: no files given (see `lgnc fmt --help`)");
-        return EXIT_USAGE;
+        return face.fail_unlocated(errors::usage("no files given (see `lgnc fmt --help`)"));
     }
     let mut changed = Vec::new();
     let mut failed = false;
+    let mut sources = SourceMap::new();
     for path in &args.files {
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
-            Err(e) => {
-                eprintln!("error: cannot read `{}`: {e}", path.display());
-                return EXIT_USAGE;
-            }
+            Err(e) => return face.fail_unlocated(errors::unreadable(path, e)),
         };
         let name = crate::resolve::display_name(path);
-        match crate::fmt::format_source(&name, &text) {
-            Ok(formatted) => {
-                if formatted != text {
-                    changed.push(path.clone());
-                    if !args.check {
-                        if let Err(e) = crate::fmt::write_atomically(path, &formatted) {
-                            eprintln!("error: cannot write `{}`: {e}", path.display());
-                            return EXIT_USAGE;
-                        }
+        match crate::fmt::format_in(&mut sources, &name, &text) {
+            Ok(formatted) if formatted != text => {
+                changed.push(path.clone());
+                if !args.check {
+                    if let Err(e) = crate::fmt::write_atomically(path, &formatted) {
+                        return face.fail_unlocated(errors::unwritable(path, e));
                     }
                 }
             }
-            Err(rendered) => {
-                eprint!("{rendered}");
+            Ok(_) => {}
+            Err(diags) => {
+                face.report(&diags, &sources);
                 failed = true;
             }
         }
     }
     if args.check {
         for c in &changed {
-            println!("{}", c.display());
+            outln!("{}", c.display());
         }
         if !changed.is_empty() {
-            eprintln!("{} file(s) would be reformatted", changed.len());
+            if face.format == super::MessageFormat::Human {
+                eprintln!("{} file(s) would be reformatted", changed.len());
+            }
             return EXIT_INPUT;
         }
     }

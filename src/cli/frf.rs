@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use super::modes::{fail, load, run_analysis, target, AirframeArgs};
-use super::{OutputFormat, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
+use super::{Face, OutputFormat, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
 use crate::airframe::frf;
 
 /// Arguments of `lgnc frf`.
@@ -39,13 +39,15 @@ pub struct FrfArgs {
 
 /// Runs `lgnc frf`.
 pub fn run(args: FrfArgs) -> u8 {
-    match execute(&args) {
+    let mut face = Face::new(&args.common.compile, args.format == OutputFormat::Json);
+    let code = match execute(&args, &mut face) {
         Ok(()) => EXIT_OK,
         Err(code) => code,
-    }
+    };
+    face.finish(code)
 }
 
-fn execute(args: &FrfArgs) -> Result<(), u8> {
+fn execute(args: &FrfArgs, face: &mut Face) -> Result<(), u8> {
     if !(args.force.is_finite() && args.force != 0.0) {
         return Err(fail(
             EXIT_USAGE,
@@ -57,7 +59,7 @@ fn execute(args: &FrfArgs) -> Result<(), u8> {
     }
     let to = super::bode::parse_frequency(&args.to)
         .map_err(|m| fail(EXIT_USAGE, format!("--to: {m}")))?;
-    let compilation = load(&args.common)?;
+    let compilation = load(&args.common, face)?;
     let t = target(&compilation.model, &args.common)?;
     let loaded: Vec<_> = match &args.gear {
         Some(g) => t
@@ -181,16 +183,21 @@ fn execute(args: &FrfArgs) -> Result<(), u8> {
                 "frequency_hz": grid,
                 "stations": st,
             });
-            println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+            outln!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
         }
         OutputFormat::Text => {
-            println!("{title}");
-            println!(
+            outln!("{title}");
+            outln!(
                 "{:>10}  {:>7}  {:>12}  {:>12}  {:>12}  {:>9}",
-                "station", "x (m)", "rigid m/s²", "Eq. 4.1", "peak m/s²", "at (Hz)"
+                "station",
+                "x (m)",
+                "rigid m/s²",
+                "Eq. 4.1",
+                "peak m/s²",
+                "at (Hz)"
             );
             for i in 0..ns {
-                println!(
+                outln!(
                     "{:>10}  {:>7.2}  {:>12.3}  {:>12.3}  {:>12.3}  {:>9.2}",
                     r.stations[i],
                     t.airframe.stations[i].at_m[0],

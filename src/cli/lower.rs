@@ -4,10 +4,13 @@
 
 use std::path::PathBuf;
 
-use super::{OutputFormat, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_OK};
+use crate::compile_paths;
+use crate::diag::Diagnostic;
+use crate::driver::errors::{self, Failure};
+use crate::driver::{self, Want};
 use crate::lower::{force_law, state_space, LowerError};
 use crate::model::ItemDef;
-use crate::{compile_paths, network};
 
 /// Arguments of `lgnc lower`.
 #[derive(Debug, clap::Args)]
@@ -22,126 +25,91 @@ pub struct LowerArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     pub format: OutputFormat,
+    #[command(flatten)]
+    pub compile: CompileArgs,
 }
 
 /// Runs `lgnc lower`.
 pub fn run(args: LowerArgs) -> u8 {
-    if !args.file.is_file() {
-        eprintln!("error: cannot read `{}`: no such file", args.file.display());
-        return EXIT_USAGE;
+    let mut face = Face::new(&args.compile, args.format == OutputFormat::Json);
+    let code = execute(&args, &mut face);
+    face.finish(code)
+}
+
+fn execute(args: &LowerArgs, face: &mut Face) -> u8 {
+    if let Err(f) = errors::require_file(&args.file) {
+        return face.fail_unlocated(f);
     }
-    let c = compile_paths(std::slice::from_ref(&args.file));
+    let mut c = compile_paths(std::slice::from_ref(&args.file));
+    face.report(&c.diagnostics, &c.sources);
     if c.has_errors() {
-        eprint!(
-            "{}",
-            crate::diag::render_human(&c.diagnostics, &c.sources, crate::diag::RenderStyle::Plain)
-        );
         return EXIT_INPUT;
     }
-    let Some(id) = c.model.find(&args.name) else {
-        eprintln!("error: no network or target named `{}`", args.name);
-        return EXIT_INPUT;
-    };
-    let params = match &c.model.item(id).def {
-        ItemDef::Network(n) => &n.params,
-        ItemDef::Target(t) => &t.params,
-        _ => {
-            eprintln!("error: `{}` is not a network or target", args.name);
-            return EXIT_INPUT;
-        }
-    };
-    let values = match super::admittance::bind_sets(params, &args.sets) {
-        Ok(v) => v,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
-    let bound = match network::bind(params, &values) {
+    let model = &c.model;
+    let b = match driver::bind_item(
+        model,
+        &mut c.sources,
+        &args.name,
+        Want::NET_OR_TARGET,
+        &args.sets,
+    ) {
         Ok(b) => b,
-        Err(network::NetError::Unbound { name }) => {
-            eprintln!("error: parameter `{name}` has no value; give it with --set {name}=VALUE");
-            return EXIT_INPUT;
-        }
-        Err(e) => {
-            eprintln!("error: {e:?}");
-            return EXIT_INPUT;
-        }
+        Err(f) => return face.fail(f, &c.sources),
+    };
+    let bound = match b.all_values(model) {
+        Ok(v) => v,
+        Err(f) => return face.fail(f, &c.sources),
     };
     // Nonlinear networks lower to a force law.
-    if let ItemDef::Network(n) = &c.model.item(id).def {
-        if n.body.is_nonlinear(&c.model) {
-            return match force_law(&c.model, &n.body, &bound) {
-                Some(law) => {
-                    match args.format {
-                        OutputFormat::Json => println!(
-                            "{}",
-                            serde_json::json!({"name": args.name, "kind": "force_law", "terms": law.terms})
-                        ),
-                        OutputFormat::Text => {
-                            println!("force law of `{}` (x: stroke, v: stroke velocity, compression positive):", args.name);
-                            for t in &law.terms {
-                                println!("  {}", term_text(t));
-                            }
-                        }
-                    }
-                    EXIT_OK
-                }
-                None => {
-                    eprintln!("error: `{}` joins nonlinear elements in series; only parallel combinations have a force law", args.name);
-                    EXIT_INPUT
-                }
+    if let ItemDef::Network(n) = &model.item(b.id).def {
+        if n.body.is_nonlinear(model) {
+            let Some(law) = force_law(model, &n.body, &bound) else {
+                let d = Diagnostic::error(
+                    "E0758",
+                    format!("`{}` cannot be lowered", args.name),
+                    model.item(b.id).name_span,
+                    "it joins nonlinear elements in series",
+                )
+                .with_note("only parallel combinations of nonlinear elements have a force law");
+                return face.fail(Failure::input(d), &c.sources);
             };
+            print_force_law(args, &law);
+            return EXIT_OK;
         }
     }
-    let q = match &c.model.item(id).def {
-        ItemDef::Network(_) => network::network_admittance(&c.model, id, &values),
-        ItemDef::Target(t) => network::target_rational(t, &values),
-        _ => return EXIT_INPUT,
-    };
-    let q = match q {
+    let q = match b.admittance(model) {
         Ok(q) => q.cancel(),
-        Err(e) => {
-            eprintln!("error: the admittance could not be formed: {e:?}");
-            return EXIT_NUMERIC;
-        }
+        Err(f) => return face.fail(f, &c.sources),
     };
     let ss = match state_space(&q) {
         Ok(ss) => ss,
-        Err(LowerError::TooImproper { difference }) => {
-            eprintln!("error: deg N − deg D = {difference}: more than an inerter at high frequency cannot be simulated");
-            return EXIT_INPUT;
-        }
-        Err(LowerError::NotFinite) => {
-            eprintln!("error: the admittance has non-finite poles or coefficients");
-            return EXIT_NUMERIC;
-        }
+        Err(e) => return face.fail(lower_failure(model, &b, &e), &c.sources),
     };
     match args.format {
-        OutputFormat::Json => println!(
+        OutputFormat::Json => outln!(
             "{}",
             serde_json::json!({"name": args.name, "kind": "state_space", "binf": ss.binf, "d0": ss.d0, "a": ss.a, "b": ss.b, "c": ss.c})
         ),
         OutputFormat::Text => {
-            println!(
+            outln!(
                 "state space of `{}`: F = b∞ v̇ + d0 v + C x,  ẋ = A x + B v  (SI)",
                 args.name
             );
-            println!("b∞ = {:.9e} kg", ss.binf);
-            println!("d0 = {:.9e} N·s/m", ss.d0);
-            println!("states: {}", ss.order());
+            outln!("b∞ = {:.9e} kg", ss.binf);
+            outln!("d0 = {:.9e} N·s/m", ss.d0);
+            outln!("states: {}", ss.order());
             for (i, row) in ss.a.iter().enumerate() {
                 let r: Vec<String> = row.iter().map(|x| format!("{x:>17.9e}")).collect();
-                println!("A[{i}] = [{}]", r.join(" "));
+                outln!("A[{i}] = [{}]", r.join(" "));
             }
-            println!(
+            outln!(
                 "B = [{}]",
                 ss.b.iter()
                     .map(|x| format!("{x:.9e}"))
                     .collect::<Vec<_>>()
                     .join(", ")
             );
-            println!(
+            outln!(
                 "C = [{}]",
                 ss.c.iter()
                     .map(|x| format!("{x:.9e}"))
@@ -151,6 +119,47 @@ pub fn run(args: LowerArgs) -> u8 {
         }
     }
     EXIT_OK
+}
+
+/// A lowering fact as a diagnostic at the item (E0758).
+fn lower_failure(model: &crate::model::Model, b: &driver::Bound<'_>, e: &LowerError) -> Failure {
+    let span = model.item(b.id).name_span;
+    let title = format!("`{}` cannot be lowered", b.name);
+    match e {
+        LowerError::TooImproper { difference } => Failure::input(
+            Diagnostic::error(
+                "E0758",
+                title,
+                span,
+                format!("deg N − deg D = {difference}"),
+            )
+            .with_note("more than an inerter at high frequency cannot be simulated"),
+        ),
+        LowerError::NotFinite => Failure::numeric(Diagnostic::error(
+            "E0758",
+            title,
+            span,
+            "the admittance has non-finite poles or coefficients",
+        )),
+    }
+}
+
+fn print_force_law(args: &LowerArgs, law: &crate::lower::ForceLaw) {
+    match args.format {
+        OutputFormat::Json => outln!(
+            "{}",
+            serde_json::json!({"name": args.name, "kind": "force_law", "terms": law.terms})
+        ),
+        OutputFormat::Text => {
+            outln!(
+                "force law of `{}` (x: stroke, v: stroke velocity, compression positive):",
+                args.name
+            );
+            for t in &law.terms {
+                outln!("  {}", term_text(t));
+            }
+        }
+    }
 }
 
 fn term_text(t: &crate::lower::ForceTerm) -> String {

@@ -1,9 +1,10 @@
-//! `lgnc merge SHARD.jsonl…`: combines the JSON lines of `--shard K/N` runs
-//! into the document a single run prints.
+//! `lgnc merge SHARD.jsonl…`: the JSON lines of `--shard K/N` runs → the
+//! document a single run prints (on stdout, or in `-o FILE`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use super::{EXIT_INPUT, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, EXIT_OK};
+use crate::driver::errors::{self, Failure};
 use crate::fmt::write_atomically;
 use crate::optimise::{merge_lines, ShardLine};
 
@@ -16,63 +17,64 @@ pub struct MergeArgs {
     /// Write the merged JSON here instead of stdout.
     #[arg(short = 'o', long = "output", value_name = "FILE.json")]
     pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub compile: CompileArgs,
 }
 
 /// Runs `lgnc merge`.
 pub fn run(args: MergeArgs) -> u8 {
+    let mut face = Face::new(&args.compile, true);
+    let code = match execute(&args) {
+        Ok(()) => EXIT_OK,
+        Err(f) => face.fail_unlocated(f),
+    };
+    face.finish(code)
+}
+
+fn execute(args: &MergeArgs) -> Result<(), Failure> {
     let mut lines = Vec::new();
     for f in &args.files {
-        let text = match std::fs::read_to_string(f) {
-            Ok(t) => t,
-            Err(e) => {
-                eprintln!("error: cannot read `{}`: {e}", f.display());
-                return EXIT_USAGE;
-            }
-        };
-        for (n, line) in text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty())
-        {
-            match serde_json::from_str::<ShardLine>(line) {
-                Ok(l) => lines.push(l),
-                Err(e) => {
-                    eprintln!(
-                        "error: {}:{}: not a shard line of `lgnc opt/sweep --shard`: {e}",
-                        f.display(),
-                        n + 1
-                    );
-                    return EXIT_INPUT;
-                }
-            }
-        }
+        lines.extend(read_shard(f)?);
     }
-    let (opt, sweep) = match merge_lines(lines) {
-        Ok(r) => r,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
+    let invalid =
+        |m: String| Failure::input(errors::unlocated("E0765", "cannot merge the shards", m));
+    let (opt, sweep) = merge_lines(lines).map_err(invalid)?;
     let text = if opt.is_empty() {
         super::study_table::sweep_json(&sweep)
     } else if sweep.is_empty() {
         super::study_table::opt_json(&opt)
     } else {
-        eprintln!("error: the shards mix sweeps and optimisations; merge them separately");
-        return EXIT_INPUT;
+        return Err(invalid(
+            "the shards mix sweeps and optimisations; merge them separately".to_string(),
+        ));
     };
     match &args.output {
-        Some(p) => match write_atomically(p, &text) {
-            Ok(()) => EXIT_OK,
-            Err(e) => {
-                eprintln!("error: cannot write `{}`: {e}", p.display());
-                EXIT_USAGE
-            }
-        },
+        Some(p) => write_atomically(p, &text).map_err(|e| errors::unwritable(p, e)),
         None => {
-            print!("{text}");
-            EXIT_OK
+            out!("{text}");
+            Ok(())
         }
     }
+}
+
+/// The shard lines of one file (E0500 unreadable, E0765 not a shard line).
+fn read_shard(f: &Path) -> Result<Vec<ShardLine>, Failure> {
+    let text = std::fs::read_to_string(f).map_err(|e| errors::unreadable(f, e))?;
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(n, line)| {
+            serde_json::from_str::<ShardLine>(line).map_err(|e| {
+                Failure::input(errors::unlocated(
+                    "E0765",
+                    "cannot merge the shards",
+                    format!(
+                        "{}:{}: not a shard line of `lgnc opt/sweep --shard`: {e}",
+                        f.display(),
+                        n + 1
+                    ),
+                ))
+            })
+        })
+        .collect()
 }

@@ -1,7 +1,24 @@
 //! The command line: clap definitions and one module per subcommand.
 //!
+//! Each subcommand is a face: clap arguments → the driver → output → exit
+//! code. Diagnostics go through [`output::Face`] (terminal text or one JSON
+//! document); results are written with [`out!`]/[`outln!`].
+//!
 //! Exit codes: 0 success, 1 the input has errors, 2 usage or I/O error,
 //! 3 numerical failure.
+
+/// Writes result text (see [`output::write_out`]), like `print!`.
+macro_rules! out {
+    ($($t:tt)*) => { $crate::cli::output::write_out(format_args!($($t)*)) };
+}
+
+/// Writes a line of result text, like `println!`.
+macro_rules! outln {
+    () => { $crate::cli::output::write_out(format_args!("\n")) };
+    ($($t:tt)*) => {
+        $crate::cli::output::write_out(format_args!("{}\n", format_args!($($t)*)))
+    };
+}
 
 mod admittance;
 mod bode;
@@ -14,9 +31,8 @@ mod lower;
 mod lsp;
 mod merge;
 mod modes;
-mod output;
+pub mod output;
 mod report;
-pub mod sets;
 mod sim;
 mod study;
 mod study_table;
@@ -24,17 +40,8 @@ mod synth;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-pub use output::Reporter;
-pub use sets::{parse_sets, Assignment};
-
-/// Exit code: success.
-pub const EXIT_OK: u8 = 0;
-/// Exit code: the input has errors.
-pub const EXIT_INPUT: u8 = 1;
-/// Exit code: usage or I/O error.
-pub const EXIT_USAGE: u8 = 2;
-/// Exit code: a numerical failure.
-pub const EXIT_NUMERIC: u8 = 3;
+pub use crate::driver::errors::{EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
+pub use output::Face;
 
 /// lgnc — compiler and toolchain for .lgn landing-gear network models.
 #[derive(Debug, Parser)]

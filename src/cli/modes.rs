@@ -5,9 +5,10 @@
 
 use std::path::PathBuf;
 
-use super::{CompileArgs, OutputFormat, Reporter, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
 use crate::airframe::{self, analysis::Analysis, AirframeError, Options};
 use crate::compile_paths;
+use crate::driver::{self, Want};
 use crate::model::{Flexibility, ItemDef, ItemId, Model};
 
 /// How flexible the airframe is (Section 4.1.1).
@@ -71,8 +72,7 @@ pub struct ModesArgs {
 }
 
 pub(super) fn fail(code: u8, msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    code
+    super::output::fail(code, msg)
 }
 
 /// The analysed item: its name, the airframe and the options to analyse it with.
@@ -84,18 +84,17 @@ pub(super) struct Target<'m> {
 }
 
 /// Compiles the file and finds the aircraft or airframe.
-pub(super) fn load(args: &AirframeArgs) -> Result<crate::Compilation, u8> {
+pub(super) fn load(args: &AirframeArgs, face: &mut Face) -> Result<crate::Compilation, u8> {
     if !args.file.is_file() {
         return Err(fail(
             EXIT_USAGE,
             format!("cannot read `{}`: no such file", args.file.display()),
         ));
     }
-    let reporter = Reporter::new(&args.compile);
     let compilation = compile_paths(std::slice::from_ref(&args.file));
-    let blocking = super::output::errors_except_pr(&compilation);
-    if !blocking.is_empty() {
-        reporter.emit(&blocking, &compilation.sources);
+    let shown = super::output::except_pr(&compilation);
+    face.report(&shown, &compilation.sources);
+    if super::output::has_errors(&shown) {
         return Err(EXIT_INPUT);
     }
     Ok(compilation)
@@ -111,12 +110,7 @@ pub(super) fn target<'m>(model: &'m Model, args: &AirframeArgs) -> Result<Target
             .map(|(id, _)| id)
     };
     let id: ItemId = match &args.name {
-        Some(n) => model.find(n).ok_or_else(|| {
-            fail(
-                EXIT_INPUT,
-                format!("no aircraft or airframe named `{n}` in the file"),
-            )
-        })?,
+        Some(n) => driver::find_item(model, n, Want::AIRFRAME).map_err(super::output::raise)?,
         None => pick(|d| matches!(d, ItemDef::Aircraft(_)))
             .or_else(|| pick(|d| matches!(d, ItemDef::Airframe(_))))
             .ok_or_else(|| fail(EXIT_INPUT, "the file defines no aircraft or airframe"))?,
@@ -175,14 +169,16 @@ pub(super) fn run_analysis(t: &Target<'_>) -> Result<Analysis, u8> {
 
 /// Runs `lgnc modes`.
 pub fn run(args: ModesArgs) -> u8 {
-    match execute(&args) {
+    let mut face = Face::new(&args.common.compile, args.format == OutputFormat::Json);
+    let code = match execute(&args, &mut face) {
         Ok(()) => EXIT_OK,
         Err(code) => code,
-    }
+    };
+    face.finish(code)
 }
 
-fn execute(args: &ModesArgs) -> Result<(), u8> {
-    let compilation = load(&args.common)?;
+fn execute(args: &ModesArgs, face: &mut Face) -> Result<(), u8> {
+    let compilation = load(&args.common, face)?;
     let t = target(&compilation.model, &args.common)?;
     let a = run_analysis(&t)?;
     if let (Some(path), Some(n)) = (&args.svg, args.mode) {
@@ -219,8 +215,8 @@ fn execute(args: &ModesArgs) -> Result<(), u8> {
         None
     };
     match args.format {
-        OutputFormat::Json => println!("{}", json(&t, &a, convergence.as_deref())),
-        OutputFormat::Text => print!("{}", text(&t, &a, convergence.as_deref())),
+        OutputFormat::Json => outln!("{}", json(&t, &a, convergence.as_deref())),
+        OutputFormat::Text => out!("{}", text(&t, &a, convergence.as_deref())),
     }
     Ok(())
 }

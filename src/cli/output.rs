@@ -1,20 +1,69 @@
-//! Printing diagnostics in the format the user chose.
+//! A command's face: its diagnostics and its result → the terminal.
+//!
+//! `--message-format human` (the default): diagnostics are rendered on
+//! stderr as they are reported, with one summary line at the end, and the
+//! result is printed on stdout as it is produced — byte for byte what the
+//! command printed before faces existed.
+//!
+//! `--message-format json`: stdout carries exactly one JSON document,
+//! `{"diagnostics": [...], "errors": n, "warnings": n}` as `lgnc check`
+//! prints, plus `"result"` when the command produced output: the JSON value
+//! with `--format json`, otherwise the text it would have printed, as a
+//! string. To that end the result is captured while the command runs
+//! ([`out!`]/[`outln!`] write through [`write_out`]).
 
+use std::fmt::Arguments;
 use std::io::{IsTerminal, Write};
+use std::sync::Mutex;
 
 use super::{ColourChoice, CompileArgs, MessageFormat};
-use crate::diag::{render_human, render_json, Diagnostic, RenderStyle};
+use crate::diag::{render_human, to_json, Diagnostic, JsonDiagnostic, RenderStyle, Severity};
+use crate::driver::errors::Failure;
 use crate::source::SourceMap;
 
-/// Prints diagnostics for one command.
-pub struct Reporter {
-    pub format: MessageFormat,
-    pub style: RenderStyle,
+/// The result text captured under `--message-format json` (`None`: print).
+static CAPTURE: Mutex<Option<String>> = Mutex::new(None);
+
+/// Writes result text: to stdout, or into the capture.
+pub fn write_out(args: Arguments<'_>) {
+    let mut capture = CAPTURE.lock().unwrap_or_else(|e| e.into_inner());
+    match capture.as_mut() {
+        Some(buf) => {
+            let _ = std::fmt::Write::write_fmt(buf, args);
+        }
+        None => print!("{args}"),
+    }
 }
 
-impl Reporter {
-    /// The reporter for a command's compile options.
-    pub fn new(args: &CompileArgs) -> Reporter {
+/// Unlocated failures raised deep in a command (see [`raise`]), reported
+/// when its face finishes.
+static PENDING: Mutex<Vec<Diagnostic>> = Mutex::new(Vec::new());
+
+/// Records a failure that has no source text to point at (an option, a
+/// path, a run-time fact) for the running command's face; returns its exit
+/// code.
+pub fn raise(f: Failure) -> u8 {
+    PENDING
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .push(f.diagnostic);
+    f.exit
+}
+
+/// Prints diagnostics and the result of one command.
+pub struct Face {
+    pub format: MessageFormat,
+    pub style: RenderStyle,
+    /// Whether the result is a JSON document (`--format json`).
+    result_json: bool,
+    json: Vec<JsonDiagnostic>,
+    errors: usize,
+    warnings: usize,
+}
+
+impl Face {
+    /// The face for a command's options; `result_json` when it prints JSON.
+    pub fn new(args: &CompileArgs, result_json: bool) -> Face {
         let colour = match args.color {
             ColourChoice::Always => true,
             ColourChoice::Never => false,
@@ -22,34 +71,88 @@ impl Reporter {
                 std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
             }
         };
-        Reporter {
+        if args.message_format == MessageFormat::Json {
+            *CAPTURE.lock().unwrap_or_else(|e| e.into_inner()) = Some(String::new());
+        }
+        Face {
             format: args.message_format,
             style: if colour {
                 RenderStyle::Colour
             } else {
                 RenderStyle::Plain
             },
+            result_json,
+            json: Vec::new(),
+            errors: 0,
+            warnings: 0,
         }
     }
 
-    /// Prints the diagnostics (human: stderr; JSON: one document on stdout).
-    pub fn emit(&self, diags: &[Diagnostic], sources: &SourceMap) {
+    /// Reports diagnostics whose spans lie in `sources`.
+    pub fn report(&mut self, diags: &[Diagnostic], sources: &SourceMap) {
+        self.errors += diags.iter().filter(|d| d.is_error()).count();
+        self.warnings += diags
+            .iter()
+            .filter(|d| d.severity == Severity::Warning)
+            .count();
         match self.format {
             MessageFormat::Human => {
                 let text = render_human(diags, sources, self.style);
-                let mut err = std::io::stderr().lock();
-                let _ = err.write_all(text.as_bytes());
-                let errors = diags.iter().filter(|d| d.is_error()).count();
-                let warnings = diags.len() - errors;
-                if errors + warnings > 0 {
-                    let _ = writeln!(err, "{}", summary(errors, warnings));
+                let _ = std::io::stderr().lock().write_all(text.as_bytes());
+            }
+            MessageFormat::Json => self.json.extend(to_json(diags, sources)),
+        }
+    }
+
+    /// Reports a failure and returns its exit code.
+    pub fn fail(&mut self, f: Failure, sources: &SourceMap) -> u8 {
+        self.report(std::slice::from_ref(&f.diagnostic), sources);
+        f.exit
+    }
+
+    /// Reports a failure without source text (an option or a path).
+    pub fn fail_unlocated(&mut self, f: Failure) -> u8 {
+        self.fail(f, &SourceMap::new())
+    }
+
+    /// Ends the command: the summary line, or the one JSON document.
+    pub fn finish(mut self, exit: u8) -> u8 {
+        let pending = std::mem::take(&mut *PENDING.lock().unwrap_or_else(|e| e.into_inner()));
+        self.report(&pending, &SourceMap::new());
+        let captured = CAPTURE.lock().unwrap_or_else(|e| e.into_inner()).take();
+        match self.format {
+            MessageFormat::Human => {
+                if self.errors + self.warnings > 0 {
+                    eprintln!("{}", summary(self.errors, self.warnings));
                 }
             }
             MessageFormat::Json => {
-                println!("{}", render_json(diags, sources));
+                let mut doc = serde_json::json!({
+                    "diagnostics": self.json,
+                    "errors": self.errors,
+                    "warnings": self.warnings,
+                });
+                if let Some(text) = captured.filter(|t| !t.is_empty()) {
+                    doc["result"] = result_value(text, self.result_json);
+                }
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&doc).unwrap_or_else(|_| "{}".to_string())
+                );
             }
         }
+        exit
     }
+}
+
+/// The captured result: parsed when it is one JSON document, else the text.
+fn result_value(text: String, json: bool) -> serde_json::Value {
+    if json {
+        if let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) {
+            return v;
+        }
+    }
+    serde_json::Value::String(text)
 }
 
 fn summary(errors: usize, warnings: usize) -> String {
@@ -71,12 +174,30 @@ fn summary(errors: usize, warnings: usize) -> String {
     }
 }
 
-/// The errors of a compilation other than E0300 (a target that is not
-/// positive-real), which analysis commands report on rather than refuse.
-pub fn errors_except_pr(c: &crate::Compilation) -> Vec<Diagnostic> {
+/// The diagnostics of a compilation other than E0300 errors (a target that
+/// is not positive-real), which analysis commands report on rather than
+/// refuse: its warnings and its blocking errors.
+pub fn except_pr(c: &crate::Compilation) -> Vec<Diagnostic> {
     c.diagnostics
         .iter()
-        .filter(|d| d.is_error() && d.code != "E0300")
+        .filter(|d| !(d.is_error() && d.code == "E0300"))
         .cloned()
         .collect()
+}
+
+/// Whether a list of diagnostics holds an error.
+pub fn has_errors(diags: &[Diagnostic]) -> bool {
+    diags.iter().any(Diagnostic::is_error)
+}
+
+/// Raises an unlocated error by its exit code: E0750 (usage, exit 2),
+/// E0770 (the input cannot be run, exit 1) or E0771 (numerical, exit 3).
+pub fn fail(exit: u8, message: impl std::fmt::Display) -> u8 {
+    let (code, title) = match exit {
+        super::EXIT_USAGE => ("E0750", "invalid command line"),
+        super::EXIT_NUMERIC => ("E0771", "numerical failure"),
+        _ => ("E0770", "the command cannot run on this input"),
+    };
+    let diagnostic = crate::driver::errors::unlocated(code, title, message.to_string());
+    raise(Failure { diagnostic, exit })
 }

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::study::{run_opt_study_with, EXIT_INTERRUPTED};
-use super::{CompileArgs, Reporter, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
 use crate::compile_paths;
 use crate::fmt::write_atomically;
 use crate::model::{ItemDef, StudyDef};
@@ -53,8 +53,7 @@ pub struct ReportArgs {
 }
 
 fn fail(code: u8, msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    code
+    super::output::fail(code, msg)
 }
 
 /// The Markdown that shows the figures: Figure 5.1, and the Bode diagrams.
@@ -71,12 +70,14 @@ struct Done {
 
 /// Runs `lgnc report`.
 pub fn run(args: ReportArgs) -> u8 {
-    match execute(&args) {
+    let mut face = Face::new(&args.compile, false);
+    let code = match execute(&args, &mut face) {
         Ok(code) | Err(code) => code,
-    }
+    };
+    face.finish(code)
 }
 
-fn execute(args: &ReportArgs) -> Result<u8, u8> {
+fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
     let thesis_path = args
         .thesis
         .clone()
@@ -101,7 +102,6 @@ fn execute(args: &ReportArgs) -> Result<u8, u8> {
         .map_err(|e| fail(EXIT_USAGE, format!("cannot start {jobs} threads: {e}")))?;
     let show = !args.quiet && std::io::stderr().is_terminal();
     let started = std::time::Instant::now();
-    let reporter = Reporter::new(&args.compile);
     let mut done: BTreeMap<String, Done> = BTreeMap::new();
     // Every study of the three files runs at once (each one's batches in
     // the same pool), so that neither Nelder–Mead, which evaluates one point
@@ -115,7 +115,7 @@ fn execute(args: &ReportArgs) -> Result<u8, u8> {
             continue;
         }
         let c = compile_paths(std::slice::from_ref(&path));
-        reporter.emit(&c.diagnostics, &c.sources);
+        face.report(&c.diagnostics, &c.sources);
         if c.has_errors() {
             return Err(EXIT_INPUT);
         }

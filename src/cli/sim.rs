@@ -1,12 +1,19 @@
 //! `lgnc sim FILE [--study NAME] [--case NAME] [--tolerance 1e-3]
 //! [--cutoff 100Hz] [--flexibility full|rigid|wings|wings+fuselage] [-o DIR]
-//! [--format json]`: one touchdown simulation of a study.
+//! [--set NAME=VALUE…] [--format json]`: one touchdown simulation of a
+//! study, at one design point when it has design variables.
 
 use std::path::PathBuf;
 
-use super::{OutputFormat, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
-use crate::model::{Flexibility, ItemDef};
+use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_OK};
+use crate::diag::Diagnostic;
+use crate::driver::errors::{self, Failure};
+use crate::driver::point::Margin;
+use crate::driver::{self, lookup, DesignPoint, PointSource, Want};
+use crate::model::{Flexibility, ItemDef, StudyDef};
+use crate::optimise::bind_design;
 use crate::sim::{self, output, SimError, SimOptions};
+use crate::source::Span;
 
 /// Arguments of `lgnc sim`.
 #[derive(Debug, clap::Args)]
@@ -34,9 +41,15 @@ pub struct SimArgs {
     /// Directory for timeseries.csv, metrics.json and the SVG plots.
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
+    /// Design-variable values: `--set F0=12kN,C0=3e4` (bare numbers are SI);
+    /// the others take their `start`, else the middle of their range.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub sets: Vec<String>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     pub format: OutputFormat,
+    #[command(flatten)]
+    pub compile: CompileArgs,
 }
 
 fn parse_with_unit(s: &str, unit: &str) -> Result<f64, String> {
@@ -70,52 +83,72 @@ fn parse_flexibility(s: &str) -> Result<Flexibility, String> {
 
 /// Runs `lgnc sim`.
 pub fn run(args: SimArgs) -> u8 {
-    if !args.file.is_file() {
-        eprintln!("error: cannot read `{}`: no such file", args.file.display());
-        return EXIT_USAGE;
+    let mut face = Face::new(&args.compile, args.format == OutputFormat::Json);
+    let code = execute(&args, &mut face);
+    face.finish(code)
+}
+
+fn execute(args: &SimArgs, face: &mut Face) -> u8 {
+    if let Err(f) = errors::require_file(&args.file) {
+        return face.fail_unlocated(f);
     }
-    let c = crate::compile_paths(std::slice::from_ref(&args.file));
+    let mut c = crate::compile_paths(std::slice::from_ref(&args.file));
+    face.report(&c.diagnostics, &c.sources);
     if c.has_errors() {
-        eprint!(
-            "{}",
-            crate::diag::render_human(&c.diagnostics, &c.sources, crate::diag::RenderStyle::Plain)
-        );
         return EXIT_INPUT;
     }
-    let studies: Vec<_> = c
-        .model
-        .root_items()
-        .filter(|(_, it)| matches!(it.def, ItemDef::Study(_)))
-        .collect();
-    let study = match &args.study {
-        Some(name) => match c.model.find(name) {
-            Some(id) if matches!(c.model.item(id).def, ItemDef::Study(_)) => id,
-            _ => {
-                eprintln!(
-                    "error: no study named `{name}` in `{}`",
-                    args.file.display()
-                );
-                return EXIT_INPUT;
-            }
-        },
-        None => match studies.as_slice() {
-            [(id, _)] => *id,
-            [] => {
-                eprintln!("error: `{}` defines no study", args.file.display());
-                return EXIT_INPUT;
-            }
-            _ => {
-                let names: Vec<&str> = studies.iter().map(|(_, it)| it.name.as_str()).collect();
-                eprintln!(
-                    "error: `{}` defines several studies ({}); choose one with --study",
-                    args.file.display(),
-                    names.join(", ")
-                );
-                return EXIT_INPUT;
-            }
-        },
+    let found = match &args.study {
+        Some(name) => lookup::find_item(&c.model, name, Want::STUDY),
+        None => lookup::only_item(&c.model, Want::STUDY, "--study"),
     };
-    let opts = SimOptions {
+    let id = match found {
+        Ok(id) => id,
+        Err(f) => return face.fail(f, &c.sources),
+    };
+    let ItemDef::Study(sd) = &c.model.item(id).def else {
+        return EXIT_INPUT;
+    };
+    let point = match driver::design_point(&mut c.sources, sd, &args.sets) {
+        Ok(p) => p,
+        Err(f) => return face.fail(f, &c.sources),
+    };
+    face.report(&point.warnings, &c.sources);
+    let bound = bind_design(sd, &point.x);
+    let result = sim::prepare_def(&c.model, &bound, &options(args), None)
+        .and_then(|p| sim::run(&p).map(|r| (p, r)));
+    let (p, r) = match result {
+        Ok(x) => x,
+        Err(e) => return face.fail_unlocated(sim_failure(&e)),
+    };
+    let warnings: Vec<Diagnostic> = r
+        .warnings
+        .iter()
+        .map(|w| Diagnostic::warning("W0751", "simulation warning", Span::DETACHED, w))
+        .collect();
+    face.report(&warnings, &c.sources);
+    let mut metrics = output::metrics_json(&r, &p.case_name);
+    metrics["preloads"] = preloads_json(&p.preloads);
+    let study = StudyResult::new(sd, &point, &metrics);
+    study.add_to(&mut metrics);
+    if let Some(dir) = &args.output {
+        if let Err(f) = write_files(dir, &r, &metrics) {
+            return face.fail_unlocated(f);
+        }
+    }
+    match args.format {
+        OutputFormat::Json => outln!("{metrics}"),
+        OutputFormat::Text => {
+            study.print_point();
+            print_text(&r, &p.case_name);
+            print_preloads(&p.preloads);
+            study.print_outcome();
+        }
+    }
+    EXIT_OK
+}
+
+fn options(args: &SimArgs) -> SimOptions {
+    SimOptions {
         case: args.case.clone(),
         tolerance: args.tolerance,
         cutoff_hz: args.cutoff,
@@ -124,61 +157,137 @@ pub fn run(args: SimArgs) -> u8 {
         sample_hz: None,
         attachment_factor: None,
         stop_at_bottoming: false,
-    };
-    let result = sim::prepare(&c.model, study, &opts).and_then(|p| sim::run(&p).map(|r| (p, r)));
-    let (p, r) = match result {
-        Ok(x) => x,
-        Err(SimError::Setup(m)) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-        Err(SimError::Preload(e)) => {
-            eprintln!("error: {e}");
-            return EXIT_INPUT;
-        }
-        Err(SimError::Integration(e)) => {
-            eprintln!("error: {e}");
-            eprintln!("  = hint: a tighter --tolerance, or a strut that does not bottom, may help");
-            return EXIT_NUMERIC;
-        }
-        Err(e @ SimError::Bottomed { .. }) => {
-            eprintln!("error: {e}");
-            return EXIT_NUMERIC;
-        }
-    };
-    for w in &r.warnings {
-        eprintln!("warning: {w}");
     }
-    let mut metrics = output::metrics_json(&r, &p.case_name);
-    metrics["preloads"] = preloads_json(&p.preloads);
-    if let Some(dir) = &args.output {
-        let mut files = vec![
-            ("timeseries.csv".to_string(), output::timeseries_csv(&r)),
-            (
-                "metrics.json".to_string(),
-                serde_json::to_string_pretty(&metrics).unwrap_or_default() + "\n",
-            ),
-        ];
-        match output::plots(&r) {
-            Ok(p) => files.extend(p),
-            Err(e) => {
-                eprintln!("error: {e}");
-                return EXIT_NUMERIC;
-            }
-        }
-        if let Err(e) = output::write_all(dir, &files) {
-            eprintln!("error: cannot write to `{}`: {e}", dir.display());
-            return EXIT_USAGE;
+}
+
+/// A simulator error as a diagnostic with its exit code (E0760–E0763).
+fn sim_failure(e: &SimError) -> Failure {
+    let msg = e.to_string();
+    match e {
+        SimError::Setup(_) => Failure::input(errors::unlocated(
+            "E0760",
+            "the study cannot be simulated",
+            msg,
+        )),
+        SimError::Preload(_) => Failure::input(errors::unlocated(
+            "E0761",
+            "the static stroke cannot be met",
+            msg,
+        )),
+        SimError::Integration(_) => Failure::numeric(
+            errors::unlocated("E0762", "integration failed", msg)
+                .with_hint("a tighter --tolerance, or a strut that does not bottom, may help"),
+        ),
+        SimError::Bottomed { .. } => {
+            Failure::numeric(errors::unlocated("E0763", "a strut bottomed", msg))
         }
     }
-    match args.format {
-        OutputFormat::Json => println!("{metrics}"),
-        OutputFormat::Text => {
-            print_text(&r, &p.case_name);
-            print_preloads(&p.preloads);
+}
+
+/// timeseries.csv, metrics.json and the SVG plots into `dir`.
+fn write_files(
+    dir: &std::path::Path,
+    r: &sim::SimResult,
+    metrics: &serde_json::Value,
+) -> Result<(), Failure> {
+    let mut files = vec![
+        ("timeseries.csv".to_string(), output::timeseries_csv(r)),
+        (
+            "metrics.json".to_string(),
+            serde_json::to_string_pretty(metrics).unwrap_or_default() + "\n",
+        ),
+    ];
+    let plots = output::plots(r).map_err(|e| {
+        Failure::numeric(errors::unlocated(
+            "E0764",
+            "the plots could not be drawn",
+            e.to_string(),
+        ))
+    })?;
+    files.extend(plots);
+    output::write_all(dir, &files).map_err(|e| errors::unwritable(dir, e))
+}
+
+/// What a study with design variables, an objective or constraints adds to
+/// a simulation: the point, the objective's value, the constraints' margins.
+struct StudyResult {
+    names: Vec<String>,
+    point: DesignPoint,
+    objective: Option<f64>,
+    margins: Vec<Margin>,
+}
+
+impl StudyResult {
+    fn new(sd: &StudyDef, point: &DesignPoint, metrics: &serde_json::Value) -> StudyResult {
+        let values = driver::point::metric_values(metrics);
+        StudyResult {
+            names: sd.vars.iter().map(|v| v.name.clone()).collect(),
+            point: point.clone(),
+            objective: driver::point::objective(sd, &point.x, &values),
+            margins: driver::point::margins(sd, &point.x, &values),
         }
     }
-    EXIT_OK
+
+    /// Adds `design_point`, `objective` and `constraints`, each only when
+    /// the study has them (so a study without keeps its output).
+    fn add_to(&self, metrics: &mut serde_json::Value) {
+        if !self.names.is_empty() {
+            let point: Vec<serde_json::Value> = self
+                .names
+                .iter()
+                .zip(&self.point.x)
+                .zip(&self.point.sources)
+                .map(|((n, x), s)| serde_json::json!({"name": n, "value": x, "source": s}))
+                .collect();
+            metrics["design_point"] = point.into();
+        }
+        if let Some(v) = self.objective {
+            metrics["objective"] = v.into();
+        }
+        if !self.margins.is_empty() {
+            metrics["constraints"] = serde_json::to_value(&self.margins).unwrap_or_default();
+        }
+    }
+
+    fn print_point(&self) {
+        if self.names.is_empty() {
+            return;
+        }
+        let parts: Vec<String> = self
+            .names
+            .iter()
+            .zip(&self.point.x)
+            .zip(&self.point.sources)
+            .map(|((n, x), s)| format!("{n} = {x} ({})", source_text(*s)))
+            .collect();
+        outln!("design point (SI): {}", parts.join(", "));
+    }
+
+    fn print_outcome(&self) {
+        if let Some(v) = self.objective {
+            outln!("objective (minimize): {v:.6}");
+        }
+        for m in &self.margins {
+            outln!(
+                "constraint {}.{}: {:.6e} {} {:.6e}, margin {:.6e} ({})",
+                m.constraint,
+                m.link,
+                m.lhs,
+                m.op,
+                m.rhs,
+                m.margin,
+                if m.satisfied { "satisfied" } else { "violated" }
+            );
+        }
+    }
+}
+
+fn source_text(s: PointSource) -> &'static str {
+    match s {
+        PointSource::Set => "--set",
+        PointSource::Start => "start",
+        PointSource::Midpoint => "midpoint",
+    }
 }
 
 /// The strut preloads of a study's `static_stroke`, by gear (SI units).
@@ -199,7 +308,7 @@ fn preloads_json(preloads: &[crate::gear::GearPreload]) -> serde_json::Value {
 
 fn print_preloads(preloads: &[crate::gear::GearPreload]) {
     for p in preloads {
-        println!(
+        outln!(
             "preload of gear {}: {:.0} N (static strut load {:.0} N − {:.0} N/m × static stroke {:.4} m)",
             p.gear, p.preload_n, p.strut_load_n, p.static_stiffness_n_m, p.static_stroke_m
         );
@@ -207,18 +316,23 @@ fn print_preloads(preloads: &[crate::gear::GearPreload]) {
 }
 
 fn print_text(r: &sim::SimResult, case: &str) {
-    println!(
+    outln!(
         "landing case {case}: {} s simulated, {} steps ({} rejected)",
         r.time_s.last().copied().unwrap_or(0.0),
         r.info.steps,
         r.info.rejected
     );
-    println!(
+    outln!(
         "{:<12} {:>14} {:>14} {:>11} {:>10} {:>10}",
-        "gear", "peak force N", "peak strut N", "max stroke", "η_s", "angle deg"
+        "gear",
+        "peak force N",
+        "peak strut N",
+        "max stroke",
+        "η_s",
+        "angle deg"
     );
     for g in &r.gears {
-        println!(
+        outln!(
             "{:<12} {:>14.0} {:>14.0} {:>9.4} m {:>10.4} {:>10.3}",
             g.name,
             g.peak_force_n,
@@ -228,37 +342,39 @@ fn print_text(r: &sim::SimResult, case: &str) {
             g.max_angle_deg
         );
     }
-    println!("peak force (main gears summed): {:.0} N", r.peak_force_n);
-    println!("stroke efficiency (main gears): {:.4}", r.stroke_efficiency);
+    outln!("peak force (main gears summed): {:.0} N", r.peak_force_n);
+    outln!("stroke efficiency (main gears): {:.4}", r.stroke_efficiency);
     let e = &r.energy;
-    println!("energy budget, J:");
-    println!(
+    outln!("energy budget, J:");
+    outln!(
         "  initial kinetic        {:>14.1}   (sink energy {:.1})",
-        e.kinetic_initial_j, e.sink_j
+        e.kinetic_initial_j,
+        e.sink_j
     );
-    println!("  gravity and lift work  {:>14.1}", e.gravity_lift_work_j);
-    println!("  = strut work           {:>14.1}", e.strut_work_j);
-    println!("  + tyre work            {:>14.1}", e.tyre_work_j);
-    println!("  + attachment springs   {:>14.1}", e.attachment_energy_j);
-    println!("  + structural strain    {:>14.1}", e.strain_energy_j);
-    println!(
+    outln!("  gravity and lift work  {:>14.1}", e.gravity_lift_work_j);
+    outln!("  = strut work           {:>14.1}", e.strut_work_j);
+    outln!("  + tyre work            {:>14.1}", e.tyre_work_j);
+    outln!("  + attachment springs   {:>14.1}", e.attachment_energy_j);
+    outln!("  + structural strain    {:>14.1}", e.strain_energy_j);
+    outln!(
         "  + structural damping   {:>14.1}",
         e.structural_dissipation_j
     );
-    println!("  + kinetic left         {:>14.1}", e.kinetic_final_j);
-    println!(
+    outln!("  + kinetic left         {:>14.1}", e.kinetic_final_j);
+    outln!(
         "  residual               {:>14.3}   ({:.2e} of the sink energy)",
-        e.residual_j, e.relative_residual
+        e.residual_j,
+        e.relative_residual
     );
     for (i, (name, a)) in r.stations.iter().enumerate() {
         let peak = a[2].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        print!(
+        out!(
             "station {name}: peak vertical acceleration {:.3} g",
             peak / 9.80665
         );
         if let Some((all, _)) = &r.comfort {
             let m = &all[i];
-            print!(
+            out!(
                 ", DRI {:.3}, seat {:.3} g, lumbar {:.3} g, BL PSD {:.4} g²/Hz, jerk {:.2} g/s",
                 m.dri,
                 m.peak_seat_accel_g,
@@ -267,10 +383,10 @@ fn print_text(r: &sim::SimResult, case: &str) {
                 m.avg_jerk_g_per_s
             );
         }
-        println!();
+        outln!();
     }
     if let (Some((_, m)), Some(cost)) = (&r.comfort, r.cost) {
-        println!(
+        outln!(
             "station means: DRI {:.3}, seat {:.3} g, lumbar {:.3} g, BL PSD {:.4} g²/Hz, jerk {:.2} g/s; cost (Eq. 3.36) {:.3}",
             m.dri, m.peak_seat_accel_g, m.peak_lumbar_accel_g, m.bl_psd_g2_per_hz, m.avg_jerk_g_per_s, cost
         );

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::{CompileArgs, OutputFormat, Reporter, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
 use crate::compile_paths;
 use crate::fmt::write_atomically;
 use crate::model::{ItemDef, ItemId, Method, Model, StudyDef};
@@ -70,19 +70,22 @@ pub(crate) fn interrupted() -> bool {
 }
 
 fn fail(code: u8, msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    code
+    super::output::fail(code, msg)
 }
 
 /// Runs `lgnc opt` or `lgnc sweep`.
 pub fn run(args: StudyArgs, mode: Mode) -> u8 {
-    match execute(&args, mode) {
-        Ok(code) => code,
-        Err(code) => code,
-    }
+    let mut face = Face::new(
+        &args.compile,
+        args.format == OutputFormat::Json && args.shard.is_none(),
+    );
+    let code = match execute(&args, mode, &mut face) {
+        Ok(code) | Err(code) => code,
+    };
+    face.finish(code)
 }
 
-fn execute(args: &StudyArgs, mode: Mode) -> Result<u8, u8> {
+fn execute(args: &StudyArgs, mode: Mode, face: &mut Face) -> Result<u8, u8> {
     if !args.file.is_file() {
         return Err(fail(
             EXIT_USAGE,
@@ -98,9 +101,8 @@ fn execute(args: &StudyArgs, mode: Mode) -> Result<u8, u8> {
             "a shard has part of the points: plot or tabulate after `lgnc merge`",
         ));
     }
-    let reporter = Reporter::new(&args.compile);
     let compilation = compile_paths(std::slice::from_ref(&args.file));
-    reporter.emit(&compilation.diagnostics, &compilation.sources);
+    face.report(&compilation.diagnostics, &compilation.sources);
     if compilation.has_errors() {
         return Err(EXIT_INPUT);
     }
@@ -154,8 +156,19 @@ fn execute(args: &StudyArgs, mode: Mode) -> Result<u8, u8> {
                     }
                 }
                 (_, Some(_)) if shard != Shard::ALL => {
-                    eprintln!(
-                        "warning: `{name}` is a single search and cannot be sliced; shard 1/N runs it"
+                    let w = crate::driver::errors::unlocated(
+                        "W0751",
+                        "run warning",
+                        format!(
+                            "`{name}` is a single search and cannot be sliced; shard 1/N runs it"
+                        ),
+                    );
+                    face.report(
+                        &[crate::diag::Diagnostic {
+                            severity: crate::diag::Severity::Warning,
+                            ..w
+                        }],
+                        &compilation.sources,
                     );
                     if shard.k == 1 {
                         opts.push(single(name, study, &problem, &objective));
@@ -181,8 +194,10 @@ fn execute(args: &StudyArgs, mode: Mode) -> Result<u8, u8> {
     Ok(if interrupted {
         EXIT_INTERRUPTED
     } else if all_failed && args.shard.is_none() {
-        eprintln!("error: a study found no feasible point (see the reasons in its history)");
-        EXIT_NUMERIC
+        fail(
+            EXIT_NUMERIC,
+            "a study found no feasible point (see the reasons in its history)",
+        )
     } else {
         EXIT_OK
     })
@@ -240,11 +255,12 @@ fn select<'m>(model: &'m Model, names: &[String], mode: Mode) -> Result<Selected
             Some(s) if fits(s.2) => chosen.push(s.clone()),
             Some(_) => return Err(fail(EXIT_USAGE, format!("`{n}`: {what}"))),
             None => {
-                let known: Vec<&str> = all.iter().map(|(_, n, _)| n.as_str()).collect();
-                return Err(fail(
-                    EXIT_USAGE,
-                    format!("no study `{n}` in the file (studies: {})", known.join(", ")),
-                ));
+                let f = crate::driver::find_item(model, n, crate::driver::Want::STUDY)
+                    .err()
+                    .unwrap_or_else(|| crate::driver::errors::usage(format!("no study `{n}`")));
+                return Err(super::output::raise(crate::driver::errors::Failure::usage(
+                    f.diagnostic,
+                )));
             }
         }
     }
@@ -445,7 +461,7 @@ fn write_outputs(
             Some(p) => write_atomically(p, &text)
                 .map_err(|e| fail(EXIT_USAGE, format!("cannot write `{}`: {e}", p.display()))),
             None => {
-                print!("{text}");
+                out!("{text}");
                 Ok(())
             }
         }

@@ -7,13 +7,15 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::{CompileArgs, Reporter, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
+use super::{CompileArgs, Face, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK};
 use crate::algebra::{Poly, Rational};
 use crate::diag::Diagnostic;
-use crate::model::{ItemDef, ParamDef};
+use crate::driver::errors::{self, Failure};
+use crate::driver::{self, lookup, Want};
+use crate::model::ItemDef;
 use crate::source::Span;
 use crate::synth::{self, Counts, ElementValue, Graph, Method, SynthParams};
-use crate::{compile_expr, compile_paths, network, pr, ExprMode, EXPR_ITEM};
+use crate::{compile_expr, compile_paths, pr, ExprMode, EXPR_ITEM};
 
 /// Synthesis methods on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -77,111 +79,75 @@ pub struct SynthReport {
 
 /// Runs `lgnc synth`.
 pub fn run(args: SynthArgs) -> u8 {
-    let reporter = Reporter::new(&args.compile);
-    let (compilation, name, sets) = match (&args.expr, &args.file, &args.name) {
-        (Some(expr), file, None) => (
+    let mut face = Face::new(&args.compile, args.format == super::OutputFormat::Json);
+    let code = execute(&args, &mut face);
+    face.finish(code)
+}
+
+/// Compiles the file (or the expression) and the name asked for, if any.
+fn load(args: &SynthArgs) -> Result<(crate::Compilation, Option<String>, Vec<String>), Failure> {
+    match (&args.expr, &args.file, &args.name) {
+        (Some(expr), file, None) => Ok((
             compile_expr(expr, file.clone(), ExprMode::Target, &args.sets),
             Some(EXPR_ITEM.to_string()),
             Vec::new(),
-        ),
+        )),
         (None, Some(file), name) => {
-            if !file.is_file() {
-                eprintln!("error: cannot read `{}`: no such file", file.display());
-                return EXIT_USAGE;
-            }
-            (
+            errors::require_file(file)?;
+            Ok((
                 compile_paths(std::slice::from_ref(file)),
                 name.clone(),
                 args.sets.clone(),
-            )
+            ))
         }
-        _ => {
-            eprintln!("error: give FILE [NAME], or --expr EXPR (see `lgnc synth --help`)");
-            return EXIT_USAGE;
-        }
+        _ => Err(errors::usage(
+            "give FILE [NAME], or --expr EXPR (see `lgnc synth --help`)",
+        )),
+    }
+}
+
+fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
+    let (mut compilation, name, sets) = match load(args) {
+        Ok(x) => x,
+        Err(f) => return face.fail_unlocated(f),
     };
+    face.report(&compilation.diagnostics, &compilation.sources);
     if compilation.has_errors() {
-        reporter.emit(&compilation.diagnostics, &compilation.sources);
         return EXIT_INPUT;
     }
     let model = &compilation.model;
     let name = match name {
         Some(n) => n,
-        None => {
-            let targets: Vec<&str> = model
-                .root_items()
-                .filter(|(_, it)| matches!(it.def, ItemDef::Target(_)))
-                .map(|(_, it)| it.name.as_str())
-                .collect();
-            match targets.as_slice() {
-                [one] => one.to_string(),
-                [] => {
-                    eprintln!(
-                        "error: the file defines no target; name a network or target to synthesise"
-                    );
-                    return EXIT_INPUT;
-                }
-                many => {
-                    eprintln!(
-                        "error: the file defines several targets ({}); name one",
-                        many.join(", ")
-                    );
-                    return EXIT_INPUT;
-                }
-            }
-        }
+        None => match lookup::only_item(model, Want::TARGET, "a NAME") {
+            Ok(id) => model.item(id).name.clone(),
+            Err(f) => return face.fail(f, &compilation.sources),
+        },
     };
-    let Some(id) = model.find(&name) else {
-        eprintln!("error: no network or target named `{name}` in the file");
-        return EXIT_INPUT;
+    let b = match driver::bind_item(
+        model,
+        &mut compilation.sources,
+        &name,
+        Want::NET_OR_TARGET,
+        &sets,
+    ) {
+        Ok(b) => b,
+        Err(f) => return face.fail(f, &compilation.sources),
     };
+    let id = b.id;
     let item = model.item(id);
-    let (params, span): (&[ParamDef], Span) = match &item.def {
-        ItemDef::Network(n) => (&n.params, item.name_span),
-        ItemDef::Target(t) => (&t.params, t.expr_span),
-        other => {
-            eprintln!(
-                "error: `{name}` is a {}, not a network or target",
-                other.kind().keyword()
-            );
-            return EXIT_INPUT;
-        }
+    let span = match &item.def {
+        ItemDef::Target(t) => t.expr_span,
+        _ => item.name_span,
     };
-    let values = match super::admittance::bind_sets(params, &sets) {
-        Ok(v) => v,
-        Err(msg) => {
-            eprintln!("error: {msg}");
-            return EXIT_INPUT;
-        }
-    };
-    let q = match &item.def {
-        ItemDef::Network(_) => network::network_admittance(model, id, &values),
-        ItemDef::Target(t) => network::target_rational(t, &values),
-        _ => return EXIT_INPUT,
-    };
-    let q = match q {
+    let q = match b.admittance(model) {
         Ok(q) => q,
-        Err(network::NetError::Unbound { name: p }) => {
-            eprintln!(
-                "error: parameter `{p}` of `{name}` has no value; give it with --set {p}=VALUE"
-            );
-            return EXIT_INPUT;
-        }
-        Err(network::NetError::Nonlinear { .. }) => {
-            eprintln!("error: `{name}` contains a nonlinear element (orifice or gas spring); it has no admittance to synthesise");
-            return EXIT_INPUT;
-        }
-        Err(e) => {
-            eprintln!("error: the admittance of `{name}` could not be formed: {e:?}");
-            return EXIT_NUMERIC;
-        }
+        Err(f) => return face.fail(f, &compilation.sources),
     };
     let certificate = match pr::certify(&q) {
         Ok(c) => c,
         Err(e) => {
             let d = not_pr(&q, &e, span, item.name_span, &name);
-            reporter.emit(&[d], &compilation.sources);
-            return EXIT_INPUT;
+            return face.fail(Failure::input(d), &compilation.sources);
         }
     };
     let params = SynthParams {
@@ -195,13 +161,20 @@ pub fn run(args: SynthArgs) -> u8 {
         allow_levers: args.allow_levers,
         ..SynthParams::default()
     };
-    let fail = |e: synth::SynthError| {
-        reporter.emit(&[e.to_diagnostic(span)], &compilation.sources);
-        if e.is_numerical() {
+    let sources = &compilation.sources;
+    let mut fail = |e: synth::SynthError| {
+        let exit = if e.is_numerical() {
             EXIT_NUMERIC
         } else {
             EXIT_INPUT
-        }
+        };
+        face.fail(
+            Failure {
+                diagnostic: e.to_diagnostic(span),
+                exit,
+            },
+            sources,
+        )
     };
     let real = match synth::synthesise(&certificate, &params) {
         Ok(r) => r,
@@ -256,8 +229,7 @@ pub fn run(args: SynthArgs) -> u8 {
     let text = real.tree.to_lgn(&net_name, &doc);
     if let Some(path) = &args.output {
         if let Err(e) = write_atomic(path, &text) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
-            return EXIT_USAGE;
+            return face.fail_unlocated(errors::unwritable(path, e));
         }
     }
     match args.format {
@@ -276,20 +248,17 @@ pub fn run(args: SynthArgs) -> u8 {
                 steps: real.steps,
             };
             match serde_json::to_string_pretty(&report) {
-                Ok(s) => println!("{s}"),
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return EXIT_USAGE;
-                }
+                Ok(s) => outln!("{s}"),
+                Err(e) => return face.fail_unlocated(errors::usage(e.to_string())),
             }
         }
         super::OutputFormat::Text => {
-            println!(
+            outln!(
                 "synthesised {target_text} by {}: {}",
                 real.method,
                 counts_text(&counts)
             );
-            println!(
+            outln!(
                 "verification: max relative error {:.3e} on {} points, {:.3e} to {:.3e} rad/s (tolerance {:.0e})",
                 check.max_relative_error,
                 check.points,
@@ -298,10 +267,10 @@ pub fn run(args: SynthArgs) -> u8 {
                 params.tol.verify
             );
             if let Some(p) = &args.output {
-                println!("written to {}", p.display());
+                outln!("written to {}", p.display());
             } else {
-                println!();
-                print!("{text}");
+                outln!();
+                out!("{text}");
             }
         }
     }

@@ -9,7 +9,7 @@ mod codes;
 mod render;
 
 pub use codes::{explain, lookup, Code, CODES};
-pub use render::{render_human, render_json, to_json, RenderStyle};
+pub use render::{render_human, render_json, to_json, JsonDiagnostic, RenderStyle};
 
 use crate::source::Span;
 

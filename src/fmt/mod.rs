@@ -22,11 +22,20 @@ pub const WIDTH: usize = 100;
 /// Formats a source text; on syntax errors returns the rendered diagnostics.
 pub fn format_source(name: &str, text: &str) -> Result<String, String> {
     let mut map = SourceMap::new();
+    format_in(&mut map, name, text).map_err(|diags| render_human(&diags, &map, RenderStyle::Plain))
+}
+
+/// Formats a source text added to `map`; on syntax errors returns them.
+pub fn format_in(
+    map: &mut SourceMap,
+    name: &str,
+    text: &str,
+) -> Result<String, Vec<crate::diag::Diagnostic>> {
     let file = map.add(name, None, text.to_string());
     let mut sink = Sink::new();
     let ast = crate::syntax::parse(file, text, &mut sink);
     if sink.has_errors() {
-        return Err(render_human(&sink.into_sorted(), &map, RenderStyle::Plain));
+        return Err(sink.into_sorted());
     }
     Ok(format_file(&ast, text))
 }

@@ -1,10 +1,112 @@
-//! `--set name=value` assignments: repeatable or comma-separated
+//! `--set name=value` text → SI values for named slots (a network's
+//! parameters, a study's design variables): repeatable or comma-separated
 //! (`--set c1=411,b1=4963`); a bare number is SI, a unit may follow
-//! (`--set k1=1.5e6N/m`).
+//! (`--set k1=1.5e6N/m`). Each assignment becomes its own `<set>` source,
+//! so that an unknown name (E0753, with a did-you-mean) or a bad value
+//! (E0754) is a diagnostic pointing into the command line.
 
+use super::errors::Failure;
 use crate::ast;
-use crate::diag::Diagnostic;
-use crate::source::SourceMap;
+use crate::diag::{did_you_mean, Diagnostic};
+use crate::model::ParamDef;
+use crate::source::{SourceMap, Span};
+use crate::units::Dim;
+
+/// One name a `--set` may give a value to, with its dimension when known.
+#[derive(Debug, Clone, Copy)]
+pub struct Slot<'a> {
+    pub name: &'a str,
+    pub dim: Option<Dim>,
+}
+
+impl<'a> Slot<'a> {
+    /// The slots of a network's or target's parameters.
+    pub fn params(params: &'a [ParamDef]) -> Vec<Slot<'a>> {
+        params
+            .iter()
+            .map(|p| Slot {
+                name: &p.name,
+                dim: Some(p.dim),
+            })
+            .collect()
+    }
+}
+
+/// Matches `--set` assignments to `slots` (values in SI, dimensions
+/// checked); `what` names the slots in messages ("parameter"). An unknown
+/// name is a usage error (exit 2), a bad value an input error (exit 1).
+pub fn bind_sets(
+    sources: &mut SourceMap,
+    slots: &[Slot<'_>],
+    sets: &[String],
+    what: &str,
+) -> Result<Vec<Option<f64>>, Failure> {
+    let values = bind_sets_at(sources, slots, sets, what)?;
+    Ok(values.into_iter().map(|v| v.map(|(x, _)| x)).collect())
+}
+
+/// [`bind_sets`] with the span of each value given, for later warnings.
+pub fn bind_sets_at(
+    sources: &mut SourceMap,
+    slots: &[Slot<'_>],
+    sets: &[String],
+    what: &str,
+) -> Result<Vec<Option<(f64, Span)>>, Failure> {
+    let assignments = parse_sets(sources, sets).map_err(|mut d| Failure::usage(d.remove(0)))?;
+    let mut values = vec![None; slots.len()];
+    for a in assignments {
+        let Some(i) = slots.iter().position(|p| p.name == a.name.name) else {
+            return Err(Failure::usage(unknown_name(&a, slots, what)));
+        };
+        values[i] = Some((value_of(&a, slots[i])?, a.value.span));
+    }
+    Ok(values)
+}
+
+/// E0753: a `--set` name that is not one of the slots.
+fn unknown_name(a: &Assignment, slots: &[Slot<'_>], what: &str) -> Diagnostic {
+    let names: Vec<&str> = slots.iter().map(|s| s.name).collect();
+    let mut d = Diagnostic::error(
+        "E0753",
+        format!("no {what} named `{}`", a.name.name),
+        a.name.span,
+        format!("not a {what} here"),
+    );
+    if let Some(s) = did_you_mean(&a.name.name, names.iter().copied()) {
+        d = d.with_hint(format!("did you mean `{s}`?"));
+    }
+    if names.is_empty() {
+        d.with_note(format!("there is no {what} to set"))
+    } else {
+        d.with_note(format!("{what}s: {}", names.join(", ")))
+    }
+}
+
+/// The SI value of one assignment, or E0754 at its value.
+fn value_of(a: &Assignment, slot: Slot<'_>) -> Result<f64, Failure> {
+    let bad = |label: String| {
+        Failure::input(Diagnostic::error(
+            "E0754",
+            format!("invalid value for `{}`", a.name.name),
+            a.value.span,
+            label,
+        ))
+    };
+    let (v, dim) = constant_value(&a.value).map_err(bad)?;
+    if let (Some(d), Some(want)) = (dim, slot.dim) {
+        if d != want {
+            return Err(bad(format!(
+                "expected {}, found {}",
+                crate::units::describe(want),
+                crate::units::describe(d)
+            )));
+        }
+    }
+    if !v.is_finite() {
+        return Err(bad("the value is not finite".to_string()));
+    }
+    Ok(v)
+}
 
 /// One parsed assignment.
 #[derive(Debug, Clone)]

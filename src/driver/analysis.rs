@@ -1,0 +1,127 @@
+//! A network or target named on the command line with its `--set` values →
+//! its id, parameters and their SI values, then its rational admittance;
+//! the network algebra's facts ([`NetError`]) become diagnostics located
+//! at the element or at the item (E0755–E0757).
+
+use super::errors::Failure;
+use super::lookup::{find_item, Want};
+use super::sets::{bind_sets, Slot};
+use crate::algebra::Rational;
+use crate::diag::Diagnostic;
+use crate::model::{ItemDef, ItemId, Model, ParamDef};
+use crate::network::{self, NetError};
+use crate::source::SourceMap;
+
+/// A network or target with values for its parameters.
+#[derive(Debug, Clone)]
+pub struct Bound<'m> {
+    pub id: ItemId,
+    pub name: String,
+    pub params: &'m [ParamDef],
+    /// `--set` values (or `None`: the default, if any).
+    pub values: Vec<Option<f64>>,
+}
+
+/// Finds `name` (a network, or a target when `want` allows) and binds `sets`.
+pub fn bind_item<'m>(
+    model: &'m Model,
+    sources: &mut SourceMap,
+    name: &str,
+    want: Want,
+    sets: &[String],
+) -> Result<Bound<'m>, Failure> {
+    let id = find_item(model, name, want)?;
+    let params: &[ParamDef] = match &model.item(id).def {
+        ItemDef::Network(n) => &n.params,
+        ItemDef::Target(t) => &t.params,
+        _ => &[],
+    };
+    let values = bind_sets(sources, &Slot::params(params), sets, "parameter")?;
+    Ok(Bound {
+        id,
+        name: name.to_string(),
+        params,
+        values,
+    })
+}
+
+impl Bound<'_> {
+    /// The SI values of every parameter (`--set`, else the default), or E0755.
+    pub fn all_values(&self, model: &Model) -> Result<Vec<f64>, Failure> {
+        network::bind(self.params, &self.values).map_err(|e| net_failure(model, self, &e))
+    }
+
+    /// The rational admittance Q(s) = F/V of the network or target.
+    pub fn admittance(&self, model: &Model) -> Result<Rational, Failure> {
+        let q = match &model.item(self.id).def {
+            ItemDef::Network(_) => network::network_admittance(model, self.id, &self.values),
+            ItemDef::Target(t) => network::target_rational(t, &self.values),
+            _ => Err(NetError::Invalid),
+        };
+        q.map_err(|e| net_failure(model, self, &e))
+    }
+}
+
+/// A network-algebra fact about `b` as a located failure.
+pub fn net_failure(model: &Model, b: &Bound<'_>, e: &NetError) -> Failure {
+    let item = model.item(b.id);
+    let name = &b.name;
+    match e {
+        NetError::Unbound { .. } => {
+            let missing: Vec<&str> = b
+                .params
+                .iter()
+                .zip(&b.values)
+                .filter(|(p, v)| v.is_none() && p.default.is_none())
+                .map(|(p, _)| p.name.as_str())
+                .collect();
+            let sets: Vec<String> = missing.iter().map(|p| format!("{p}=VALUE")).collect();
+            let mut d = Diagnostic::error(
+                "E0755",
+                format!("a parameter of `{name}` has no value"),
+                item.name_span,
+                format!("`{name}` is defined here"),
+            );
+            if !missing.is_empty() {
+                d = d
+                    .with_note(format!("without a value: {}", missing.join(", ")))
+                    .with_hint(format!("give it with --set {}", sets.join(",")));
+            }
+            Failure::input(d)
+        }
+        NetError::Nonlinear { span } => Failure::input(
+            Diagnostic::error(
+                "E0756",
+                format!("`{name}` has no admittance"),
+                *span,
+                "a nonlinear element (orifice or gas spring)",
+            )
+            .with_secondary(item.name_span, format!("`{name}` is defined here"))
+            .with_note("its force law is nonlinear, so it has no rational admittance"),
+        ),
+        NetError::NotFinite { span } => Failure::input(
+            Diagnostic::error(
+                "E0757",
+                format!("`{name}` has a non-finite element value"),
+                *span,
+                "this value is not finite at these parameter values",
+            )
+            .with_secondary(item.name_span, format!("`{name}` is defined here")),
+        ),
+        NetError::Singular { span } => Failure::numeric(
+            Diagnostic::error(
+                "E0757",
+                format!("the admittance of `{name}` could not be formed"),
+                *span,
+                "the terminals are not connected, or the node equations are singular",
+            )
+            .with_secondary(item.name_span, format!("`{name}` is defined here")),
+        ),
+        NetError::Invalid => Failure::input(Diagnostic::error(
+            "E0752",
+            format!("`{name}` is not a valid network or target"),
+            item.name_span,
+            "its definition has errors",
+        )),
+    }
+}
