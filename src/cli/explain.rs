@@ -34,10 +34,10 @@ pub fn run(args: ExplainArgs) -> u8 {
     face.finish(code)
 }
 
-/// E0767 with the closest code, if one is close.
+/// E0766 with the closest code, if one is close.
 fn unknown_code(code: &str) -> Failure {
     let mut d = errors::unlocated(
-        "E0767",
+        "E0766",
         "no such error code",
         format!("no error code `{code}`; `lgnc explain` lists them"),
     );

@@ -191,12 +191,12 @@ pub fn has_errors(diags: &[Diagnostic]) -> bool {
 }
 
 /// Raises an unlocated error by its exit code: E0750 (usage, exit 2),
-/// E0770 (the input cannot be run, exit 1) or E0771 (numerical, exit 3).
+/// E0767 (the input cannot be run, exit 1) or E0768 (numerical, exit 3).
 pub fn fail(exit: u8, message: impl std::fmt::Display) -> u8 {
     let (code, title) = match exit {
         super::EXIT_USAGE => ("E0750", "invalid command line"),
-        super::EXIT_NUMERIC => ("E0771", "numerical failure"),
-        _ => ("E0770", "the command cannot run on this input"),
+        super::EXIT_NUMERIC => ("E0768", "numerical failure"),
+        _ => ("E0767", "the command cannot run on this input"),
     };
     let diagnostic = crate::driver::errors::unlocated(code, title, message.to_string());
     raise(Failure { diagnostic, exit })

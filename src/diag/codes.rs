@@ -149,6 +149,81 @@ codes! {
          network algebra as `lgnc admittance`, and compares it with the target at 200 \
          frequencies on the jw axis. A relative mismatch above 1e-8 is reported instead of a \
          wrong network (exit code 3).";
+    "E0750", "invalid command line",
+        "The arguments do not make a command: a required argument is missing, two options \
+         conflict, or a value is out of range (`-j 0`, `--points-per-decade 0`). The message \
+         says which; `lgnc COMMAND --help` lists the arguments. Exit code 2.";
+    "E0751", "no such item",
+        "The command names a network, target, study, aircraft or airframe that the loaded \
+         files do not define, or it needs one and the file has none or several. The help \
+         suggests a close name and lists the items of the kind the command accepts.\n\n    \
+         lgnc admittance stdlib/layouts.lgn L2opt   // did you mean `L2`?";
+    "E0752", "item of the wrong kind",
+        "The named item exists but is not of a kind the command accepts: `lgnc admittance` \
+         takes a network or target, `lgnc sim` a study, `lgnc modes` an aircraft or airframe, \
+         `lgnc export` a network. The label points at the item's definition.";
+    "E0753", "unknown --set name",
+        "A `--set NAME=VALUE` names something that is neither a parameter of the item being \
+         analysed (admittance, lower, bode, export, synth) nor a design variable of the study \
+         being simulated (sim). The note lists the names it can set; the help suggests the \
+         closest. Exit code 2.";
+    "E0754", "invalid --set value",
+        "The value of a `--set` is not a constant quantity (a number with an optional unit, \
+         `pi`, `+ - * / ^` and parentheses), has the wrong dimension for the name it sets, \
+         or is not finite. Bare numbers are SI: `--set c1=411` is 411 N*s/m.";
+    "E0755", "parameter without a value",
+        "A network or target has a parameter without a default, and no `--set` gives it a \
+         value, so its admittance has no numbers. The help shows the `--set` to add.";
+    "E0756", "network has no admittance",
+        "The network contains an orifice or a gas spring. Their force laws are nonlinear, so \
+         the network has no rational admittance, no Bode diagram, no state space and no linear \
+         electrical analogue. `lgnc lower` gives its force law instead, and `lgnc sim` \
+         simulates it.";
+    "E0757", "admittance could not be formed",
+        "An element value is not finite at the given parameter values (an overflow, a \
+         division by zero), or a netlist's terminals are not connected and its node equations \
+         are singular. The label points at the value or the netlist.";
+    "E0758", "network cannot be lowered",
+        "`lgnc lower` turns a network into b-infinity, d0 and a state space, or a nonlinear \
+         network into a force law. An admittance whose numerator degree exceeds the \
+         denominator's by more than one (more than an inerter at high frequency), one with \
+         non-finite coefficients, or nonlinear elements joined in series cannot be lowered.";
+    "E0759", "cannot write file",
+        "An output file (`-o`, `--csv`, `--svg`, `--plot`, or a file `lgnc fmt` rewrites) \
+         could not be written. The message gives the operating system's reason. Exit code 2.";
+    "E0760", "study cannot be simulated",
+        "The simulator refused the study as given: an unknown landing case for `--case`, a \
+         tolerance not between 0 and 1, a duration that is not positive, or a model problem \
+         the checker does not catch yet. The message says which.";
+    "E0761", "static stroke cannot be met",
+        "The study's `static_stroke` asks the struts to sit at a stroke that their static \
+         springs cannot give at the static load (too stiff: the preload would have to pull; \
+         no spring: nothing to preload). The message gives the numbers and the largest \
+         static stroke that works.";
+    "E0762", "integration failed",
+        "The touchdown simulation could not be integrated: the step size fell below its \
+         minimum, usually because a strut bottoms hard or the network is very stiff. Try a \
+         tighter --tolerance. Exit code 3.";
+    "E0763", "strut bottomed",
+        "A strut reached its full stroke and the run was asked to stop there. Exit code 3.";
+    "E0764", "plots could not be drawn",
+        "`lgnc sim -o DIR` draws SVG plots of the run; drawing one failed (for example a \
+         series with no finite values). Exit code 3.";
+    "E0765", "cannot merge the shards",
+        "`lgnc merge` reads the JSON lines of `lgnc opt --shard` or `lgnc sweep --shard`. A \
+         line that is not such a shard line, shards of different studies or runs, or sweeps \
+         mixed with optimisations cannot be merged.";
+    "E0766", "no such error code",
+        "`lgnc explain CODE` knows the codes lgnc emits; `lgnc explain` lists them. Exit \
+         code 2.";
+    "E0767", "command cannot run on this input",
+        "The command cannot run on this (checked) input: for example an aircraft whose \
+         airframe is given in modal form has no stick model for `lgnc modes`, or a study has \
+         nothing for `lgnc opt` to vary. The message says which.";
+    "E0768", "numerical failure",
+        "A numerical step of the command failed (a modal analysis, a frequency response that \
+         is not finite on the grid, no feasible point in a study). The message says which. \
+         Exit code 3.";
     "W0001", "unused design variable",
         "A `vary` statement declares a design variable that no override, constraint or \
          objective of the study uses, so varying it changes nothing. Remove it, or use it, \
@@ -160,6 +235,13 @@ codes! {
         "Two `use ...::*` imports bring different items with the same name. The first \
          import wins; the warning points at both. Import the one you mean by name \
          (`use std::tyres::{nlg as nlg_tyre};`) or drop one glob.";
+    "W0750", "--set value outside its bounds",
+        "`lgnc sim --set` gives a design variable a value outside its `vary` range. The \
+         study is simulated at that value all the same, but an optimisation would never \
+         visit it; widen the range if it should.";
+    "W0751", "run warning",
+        "Something during a run that does not stop it: a strut that topped out, a PSD window \
+         shortened to fit the record, a study that cannot be sliced into shards.";
 }
 
 /// The code's entry, if it exists.

@@ -116,7 +116,7 @@ impl Strut {
             return Ok(s);
         }
         let q = network::admittance(model, net, &[])
-            .map_err(|e| StrutError::Admittance(format!("{e:?}")))?
+            .map_err(|e| StrutError::Admittance(e.to_string()))?
             .cancel();
         let ss = state_space(&q).map_err(|e| match e {
             LowerError::TooImproper { difference } => StrutError::TooImproper(difference),

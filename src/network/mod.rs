@@ -31,6 +31,25 @@ pub enum NetError {
     Invalid,
 }
 
+impl std::fmt::Display for NetError {
+    /// The fact in words, without the span (the driver locates it).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NetError::Nonlinear { .. } => {
+                f.write_str("it contains a nonlinear element (orifice or gas spring)")
+            }
+            NetError::Unbound { name } => write!(f, "{name} has no value"),
+            NetError::NotFinite { .. } => f.write_str("an element value is not finite"),
+            NetError::Singular { .. } => {
+                f.write_str("the terminals are not connected, or the node equations are singular")
+            }
+            NetError::Invalid => f.write_str("the network's definition has errors"),
+        }
+    }
+}
+
+impl std::error::Error for NetError {}
+
 /// Parameter values of the network or target being analysed.
 struct Values<'a>(&'a [f64]);
 

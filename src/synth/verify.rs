@@ -188,6 +188,6 @@ fn analyse(t: &Tree) -> Result<Rational, SynthError> {
     // Not cancelled: common factors (hidden modes of Bott–Duffin sections)
     // evaluate exactly, while cancelling them by root matching costs digits.
     crate::network::network_admittance(&comp.model, id, &[]).map_err(|e| SynthError::Rejected {
-        message: format!("{e:?}"),
+        message: e.to_string(),
     })
 }
