@@ -372,7 +372,7 @@ fn missing_parameters_name_the_set_to_give() {
     let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
     assert_eq!(v["series"].as_array().expect("array").len(), 2);
     let (code, _, err) = lgnc(&["bode", "stdlib/layouts.lgn", "L2", "--set", "zz=1"]);
-    assert_eq!(code, 1, "{err}");
+    assert_eq!(code, 2, "{err}");
     assert!(err.contains("zz"), "{err}");
 }
 

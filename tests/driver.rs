@@ -392,3 +392,63 @@ fn the_driver_and_lib_import_nothing_from_cli() {
         }
     }
 }
+
+/// Command lines whose stderr is pinned in `tests/driver/<name>.stderr`
+/// (`LGNC_BLESS=1` rewrites them), as `tests/ui` pins `lgnc check`.
+const SNAPSHOTS: &[(&str, &[&str])] = &[
+    (
+        "admittance_misspelt_item",
+        &["admittance", "stdlib/layouts.lgn", "L2opt"],
+    ),
+    (
+        "admittance_wrong_kind",
+        &["admittance", "examples/op_doe.lgn", "op_doe"],
+    ),
+    (
+        "admittance_unknown_parameter",
+        &["admittance", "stdlib/layouts.lgn", "L2", "--set", "b2=4kg"],
+    ),
+    (
+        "admittance_wrong_dimension",
+        &["admittance", "stdlib/layouts.lgn", "L2", "--set", "c1=4kg"],
+    ),
+    (
+        "admittance_unbound_parameter",
+        &["admittance", "stdlib/layouts.lgn", "L6_2"],
+    ),
+    ("sim_missing_file", &["sim", "no/such/file.lgn"]),
+    (
+        "sim_unknown_design_variable",
+        &["sim", "examples/op_doe.lgn", "--set", "C1=3e4"],
+    ),
+    (
+        "sim_several_studies",
+        &["sim", "examples/thesis/op_doe.lgn"],
+    ),
+    (
+        "lower_nonlinear_series",
+        &["lower", "tests/driver/series_oleo.lgn", "S"],
+    ),
+    ("explain_unknown_code", &["explain", "E0751x"]),
+];
+
+#[test]
+fn cli_diagnostics_match_their_snapshots() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/driver");
+    let bless = std::env::var_os("LGNC_BLESS").is_some();
+    let mut failures = Vec::new();
+    for (name, args) in SNAPSHOTS {
+        let (code, _, err) = lgnc(args);
+        let got = format!("exit {code}\n{err}");
+        let path = dir.join(format!("{name}.stderr"));
+        if bless {
+            std::fs::write(&path, &got).expect("writable");
+            continue;
+        }
+        let want = std::fs::read_to_string(&path).unwrap_or_default();
+        if want != got {
+            failures.push(format!("{name}:\n--- expected\n{want}--- got\n{got}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

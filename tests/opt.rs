@@ -154,7 +154,7 @@ fn usage_errors_are_reported() {
     let (code, _, err) = lgnc(&["opt", FILE, "--study", "nope", "-q"]);
     assert_eq!(code, 2);
     assert!(
-        err.contains("no study `nope`") && err.contains("op_grid"),
+        err.contains("no study named `nope`") && err.contains("op_grid"),
         "{err}"
     );
     let (code, _, err) = lgnc(&["sweep", FILE, "--study", "op_c0", "-q"]);

@@ -66,12 +66,7 @@ fn fail(code: u8, msg: impl std::fmt::Display) -> u8 {
 }
 
 fn execute(args: &BodeArgs, face: &mut Face) -> Result<(), u8> {
-    if !args.file.is_file() {
-        return Err(fail(
-            EXIT_USAGE,
-            format!("cannot read `{}`: no such file", args.file.display()),
-        ));
-    }
+    crate::driver::errors::require_file(&args.file).map_err(super::output::raise)?;
     if !(1..=100_000).contains(&args.points_per_decade) {
         return Err(fail(
             EXIT_USAGE,

@@ -85,12 +85,7 @@ pub(super) struct Target<'m> {
 
 /// Compiles the file and finds the aircraft or airframe.
 pub(super) fn load(args: &AirframeArgs, face: &mut Face) -> Result<crate::Compilation, u8> {
-    if !args.file.is_file() {
-        return Err(fail(
-            EXIT_USAGE,
-            format!("cannot read `{}`: no such file", args.file.display()),
-        ));
-    }
+    crate::driver::errors::require_file(&args.file).map_err(super::output::raise)?;
     let compilation = compile_paths(std::slice::from_ref(&args.file));
     let shown = super::output::except_pr(&compilation);
     face.report(&shown, &compilation.sources);

@@ -83,12 +83,7 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
         .clone()
         .unwrap_or_else(|| args.dir.join("thesis-tables.toml"));
     let thesis: toml::Value = std::fs::read_to_string(&thesis_path)
-        .map_err(|e| {
-            fail(
-                EXIT_USAGE,
-                format!("cannot read `{}`: {e}", thesis_path.display()),
-            )
-        })
+        .map_err(|e| super::output::raise(crate::driver::errors::unreadable(&thesis_path, e)))
         .and_then(|t| {
             t.parse()
                 .map_err(|e| fail(EXIT_INPUT, format!("`{}`: {e}", thesis_path.display())))

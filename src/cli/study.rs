@@ -86,12 +86,7 @@ pub fn run(args: StudyArgs, mode: Mode) -> u8 {
 }
 
 fn execute(args: &StudyArgs, mode: Mode, face: &mut Face) -> Result<u8, u8> {
-    if !args.file.is_file() {
-        return Err(fail(
-            EXIT_USAGE,
-            format!("cannot read `{}`: no such file", args.file.display()),
-        ));
-    }
+    crate::driver::errors::require_file(&args.file).map_err(super::output::raise)?;
     if mode == Mode::Opt && (args.csv.is_some() || args.plot.is_some()) {
         return Err(fail(EXIT_USAGE, "--csv and --plot belong to `lgnc sweep`"));
     }

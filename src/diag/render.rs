@@ -133,16 +133,21 @@ pub fn to_json(diags: &[Diagnostic], map: &SourceMap) -> Vec<JsonDiagnostic> {
         .iter()
         .map(|d| {
             let mut spans = Vec::new();
-            spans.extend(json_span(map, d.primary.span, true, &d.primary.message));
+            let primary = json_span(map, d.primary.span, true, &d.primary.message);
+            // A diagnostic with nowhere to point (a path, an option) keeps
+            // its label as the first note, as the terminal renderer does.
+            let unplaced = primary.is_none() && !d.primary.message.is_empty();
+            spans.extend(primary);
             for l in &d.secondary {
                 spans.extend(json_span(map, l.span, false, &l.message));
             }
-            let mut children: Vec<JsonChild> = d
-                .notes
-                .iter()
-                .map(|n| JsonChild {
+            let mut children: Vec<JsonChild> = unplaced
+                .then(|| d.primary.message.clone())
+                .into_iter()
+                .chain(d.notes.iter().cloned())
+                .map(|message| JsonChild {
                     level: "note",
-                    message: n.clone(),
+                    message,
                 })
                 .collect();
             if let Some(h) = &d.hint {

@@ -74,12 +74,18 @@ pub fn find_item(model: &Model, name: &str, want: Want) -> Result<ItemId, Failur
     }
     let d = crate::diag::Diagnostic::error(
         "E0752",
-        format!("`{name}` is not a {}", want.noun),
+        format!("`{name}` is not {}", article(want.noun)),
         item.name_span,
-        format!("`{name}` is a {} here", item.def.kind().noun()),
+        format!("`{name}` is {} here", article(item.def.kind().noun())),
     )
     .with_hint(list_hint(model, want));
     Err(Failure::input(d))
+}
+
+/// "a network", "an aircraft".
+fn article(noun: &str) -> String {
+    let vowel = noun.starts_with(['a', 'e', 'i', 'o', 'u']);
+    format!("{} {noun}", if vowel { "an" } else { "a" })
 }
 
 /// E0751 with a did-you-mean and the available names.
