@@ -69,12 +69,12 @@ fn execute(args: &ExportArgs, face: &mut Face) -> u8 {
         Ok(b) => b,
         Err(f) => {
             let f = match model.find(&args.name).map(|id| &model.item(id).def) {
-                Some(ItemDef::Target(_)) => Failure {
-                    diagnostic: f.diagnostic.with_hint(
+                Some(ItemDef::Target(_)) => Failure::new(
+                    f.diagnostic.with_hint(
                         "a target has no elements to export; synthesise a network from it first (`lgnc synth`)",
                     ),
-                    ..f
-                },
+                    f.exit,
+                ),
                 _ => f,
             };
             return face.fail(f, &c.sources);

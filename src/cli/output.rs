@@ -46,7 +46,7 @@ pub fn raise(f: Failure) -> u8 {
     PENDING
         .lock()
         .unwrap_or_else(|e| e.into_inner())
-        .push(f.diagnostic);
+        .push(*f.diagnostic);
     f.exit
 }
 
@@ -106,7 +106,7 @@ impl Face {
 
     /// Reports a failure and returns its exit code.
     pub fn fail(&mut self, f: Failure, sources: &SourceMap) -> u8 {
-        self.report(std::slice::from_ref(&f.diagnostic), sources);
+        self.report(std::slice::from_ref(&*f.diagnostic), sources);
         f.exit
     }
 
@@ -199,5 +199,5 @@ pub fn fail(exit: u8, message: impl std::fmt::Display) -> u8 {
         _ => ("E0767", "the command cannot run on this input"),
     };
     let diagnostic = crate::driver::errors::unlocated(code, title, message.to_string());
-    raise(Failure { diagnostic, exit })
+    raise(Failure::new(diagnostic, exit))
 }

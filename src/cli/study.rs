@@ -254,7 +254,7 @@ fn select<'m>(model: &'m Model, names: &[String], mode: Mode) -> Result<Selected
                     .err()
                     .unwrap_or_else(|| crate::driver::errors::usage(format!("no study `{n}`")));
                 return Err(super::output::raise(crate::driver::errors::Failure::usage(
-                    f.diagnostic,
+                    *f.diagnostic,
                 )));
             }
         }

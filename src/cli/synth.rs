@@ -168,13 +168,7 @@ fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
         } else {
             EXIT_INPUT
         };
-        face.fail(
-            Failure {
-                diagnostic: e.to_diagnostic(span),
-                exit,
-            },
-            sources,
-        )
+        face.fail(Failure::new(e.to_diagnostic(span), exit), sources)
     };
     let real = match synth::synthesise(&certificate, &params) {
         Ok(r) => r,

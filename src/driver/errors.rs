@@ -25,33 +25,33 @@ pub const EXIT_NUMERIC: u8 = 3;
 /// A located error or warning with the exit code it stands for.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Failure {
-    pub diagnostic: Diagnostic,
+    /// Boxed: a `Result<_, Failure>` stays small on its `Ok` path.
+    pub diagnostic: Box<Diagnostic>,
     pub exit: u8,
 }
 
 impl Failure {
+    /// A failure with an exit code.
+    pub fn new(diagnostic: Diagnostic, exit: u8) -> Failure {
+        Failure {
+            diagnostic: Box::new(diagnostic),
+            exit,
+        }
+    }
+
     /// An input error (exit 1).
     pub fn input(diagnostic: Diagnostic) -> Failure {
-        Failure {
-            diagnostic,
-            exit: EXIT_INPUT,
-        }
+        Failure::new(diagnostic, EXIT_INPUT)
     }
 
     /// A usage or I/O error (exit 2).
     pub fn usage(diagnostic: Diagnostic) -> Failure {
-        Failure {
-            diagnostic,
-            exit: EXIT_USAGE,
-        }
+        Failure::new(diagnostic, EXIT_USAGE)
     }
 
     /// A numerical failure (exit 3).
     pub fn numeric(diagnostic: Diagnostic) -> Failure {
-        Failure {
-            diagnostic,
-            exit: EXIT_NUMERIC,
-        }
+        Failure::new(diagnostic, EXIT_NUMERIC)
     }
 }
 

@@ -55,7 +55,7 @@ impl Want {
 }
 
 /// The names of the root files' items of the wanted kinds, in definition order.
-pub fn candidates<'m>(model: &'m Model, want: Want) -> Vec<&'m str> {
+pub fn candidates(model: &Model, want: Want) -> Vec<&str> {
     model
         .root_items()
         .filter(|(_, it)| want.accepts(&it.def))
