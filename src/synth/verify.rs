@@ -178,7 +178,7 @@ fn analyse(t: &Tree) -> Result<Rational, SynthError> {
     // evaluate exactly, while cancelling them by root matching costs digits.
     crate::network::admittance(&crate::model::Model::default(), &t.to_net(), &[]).map_err(|e| {
         SynthError::Numerical {
-            step: format!("the built network's admittance could not be formed: {e:?}"),
+            step: format!("the built network's admittance could not be formed: {e}"),
         }
     })
 }
