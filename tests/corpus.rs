@@ -3,8 +3,9 @@
 //! through every command that applies to its items — `admittance`, `lower`,
 //! `bode`, `export` for networks; `admittance` and `synth` for targets;
 //! `modes` for stick-model airframes; `sim --flexibility rigid` for studies.
-//! Every exit is 0, or 3 where listed below with its reason; none is 1, 2 or
-//! 101, none hangs, and no output shows an internal Debug form.
+//! Every exit is 0, or the code listed below with its reason; none is
+//! otherwise 1, 2, 3 or 101, none hangs, and no output shows an internal
+//! Debug form.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -15,8 +16,12 @@ use std::time::{Duration, Instant};
 
 use lgnc::model::ItemDef;
 
-/// Runs that may end in a numerical failure (exit 3), with the reason.
-const EXPECTED_3: &[(&str, &str)] = &[];
+/// Runs that may fail at run time, with their exit code and the reason.
+const EXPECTED: &[(&str, i32, &str)] = &[(
+    "sim tests/preload/rigid_l6_2.lgn --study too_stiff --flexibility rigid --format json",
+    1,
+    "a static stroke the spring cannot reach at this design point: a run-time infeasibility by design (tests/preload.rs)",
+)];
 
 /// Text that only Rust's `{:?}` of an internal type prints.
 const DEBUG_FORMS: &[&str] = &[
@@ -191,7 +196,10 @@ fn every_file_check_accepts_runs() {
             runs.extend(r);
         }
     }
-    let expected: BTreeSet<String> = EXPECTED_3.iter().map(|(r, _)| r.to_string()).collect();
+    let expected: BTreeSet<(String, i32)> = EXPECTED
+        .iter()
+        .map(|(r, code, _)| (r.to_string(), *code))
+        .collect();
     let next = AtomicUsize::new(0);
     let problems = Mutex::new(Vec::new());
     std::thread::scope(|s| {
@@ -204,7 +212,7 @@ fn every_file_check_accepts_runs() {
                 let mut bad = Vec::new();
                 match code {
                     Some(0) => {}
-                    Some(3) if expected.contains(&line) => {}
+                    Some(c) if expected.contains(&(line.clone(), c)) => {}
                     Some(c) => bad.push(format!("exit {c}")),
                     None => bad.push(format!("no answer within {} s", CAP.as_secs())),
                 }

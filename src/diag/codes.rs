@@ -194,6 +194,13 @@ codes! {
          directly; its modes carry no component labels, so `flexibility = wings` or \
          `wings+fuselage` cannot select some of them. Use `rigid` or `full`, or a stick-model \
          airframe.";
+    "E0716", "network has no simulation form",
+        "A network with nonlinear elements (orifice, gas spring) has no rational admittance; \
+         lgnc simulates it by its force law F = f(stroke, velocity), a sum of element forces, \
+         which exists only when the nonlinear elements are in parallel with each other and \
+         with the linear part. A nonlinear element in series (`orifice(...) -- \
+         gas_spring(...)`) makes the network dynamic in a way neither form covers. Put the \
+         elements in parallel, as `std::struts::oleo` does.";
     "E0730", "unknown gear role",
         "A gear's `role` is one of `main`, `nose` or `tail`, written as a bare word. The role \
          decides what a landing aggregates: the peak force (summed), the stroke efficiency \

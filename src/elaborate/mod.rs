@@ -14,7 +14,8 @@
 //!   can turn negative only for some combinations is a warning (W0700), as
 //!   is a strut that a zero element in series disconnects (W0701);
 //! - the admittance of every network whose parameters all have values
-//!   (finite, E0701; a singular netlist, E0702) and the rational function of
+//!   (finite, E0701; a singular netlist, E0702; a nonlinear one needs a
+//!   force law, E0716) and the rational function of
 //!   every target (a zero denominator, E0700);
 //! - for every study, the gears as the simulator builds them at the study's
 //!   start point: the landing case's mass configuration (E0710), gear
@@ -196,9 +197,33 @@ impl<'m> Elaborator<'m> {
         let before = self.diags.len();
         self.net(&n.body, &Scope::params(&bindings));
         let bound = n.params.iter().all(|p| p.default.is_some());
-        if self.diags.len() == before && bound && !n.body.is_nonlinear(self.model) {
+        if self.diags.len() != before || !bound {
+            return;
+        }
+        if n.body.is_nonlinear(self.model) {
+            self.force_law(n);
+        } else {
             self.admittance(id, n);
         }
+    }
+
+    /// A network with nonlinear elements has a simulation form only as a
+    /// force law: its nonlinear elements in parallel with the rest.
+    fn force_law(&mut self, n: &NetworkDef) {
+        let values: Vec<f64> = n.params.iter().filter_map(|p| p.default).collect();
+        if crate::lower::force_law(self.model, &n.body, &values).is_some() {
+            return;
+        }
+        let span = n.body.span;
+        let d = Diagnostic::error(
+            "E0716",
+            "network has no simulation form",
+            span,
+            "this network joins a nonlinear element (orifice, gas spring) in series",
+        )
+        .with_note("a network with nonlinear elements is simulated by its force law, which exists only when they are in parallel (`||`) with each other and with the linear part; it has no admittance either")
+        .with_hint("put the orifice and the gas spring in parallel, as `std::struts::oleo` does");
+        self.push("E0716", span, d);
     }
 
     /// The admittance of a network whose parameters all have values.
