@@ -168,7 +168,10 @@ fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
         } else {
             EXIT_INPUT
         };
-        face.fail(Failure::new(e.to_diagnostic(span), exit), sources)
+        face.fail(
+            Failure::new(crate::driver::synth::synth_diagnostic(&e, span), exit),
+            sources,
+        )
     };
     let real = match synth::synthesise(&certificate, &params) {
         Ok(r) => r,
