@@ -128,7 +128,7 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
     face.report(&warnings, &c.sources);
     let mut metrics = output::metrics_json(&r, &p.case_name);
     metrics["preloads"] = preloads_json(&p.preloads);
-    let study = StudyResult::new(sd, &point, &metrics);
+    let study = StudyResult::new(sd, &point, &output::Metrics::of(&r));
     study.add_to(&mut metrics);
     if let Some(dir) = &args.output {
         if let Err(f) = write_files(dir, &r, &metrics) {
@@ -218,13 +218,12 @@ struct StudyResult {
 }
 
 impl StudyResult {
-    fn new(sd: &StudyDef, point: &DesignPoint, metrics: &serde_json::Value) -> StudyResult {
-        let values = driver::point::metric_values(metrics);
+    fn new(sd: &StudyDef, point: &DesignPoint, metrics: &output::Metrics) -> StudyResult {
         StudyResult {
             names: sd.vars.iter().map(|v| v.name.clone()).collect(),
             point: point.clone(),
-            objective: driver::point::objective(sd, &point.x, &values),
-            margins: driver::point::margins(sd, &point.x, &values),
+            objective: driver::point::objective(sd, &point.x, metrics),
+            margins: driver::point::margins(sd, &point.x, metrics),
         }
     }
 

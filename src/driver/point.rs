@@ -8,7 +8,7 @@
 use super::errors::Failure;
 use super::sets::{bind_sets_at, Slot};
 use crate::diag::Diagnostic;
-use crate::model::{CmpOp, Env, Expr, Metric, StudyDef, Var};
+use crate::model::{CmpOp, Env, Expr, StudyDef, Var};
 use crate::optimise::{MetricValues, StudyProblem};
 use crate::source::SourceMap;
 
@@ -49,8 +49,8 @@ pub fn design_point(
         })
         .collect();
     let given = bind_sets_at(sources, &slots, sets, "design variable")?;
-    let space = StudyProblem::new(study).space;
-    let mid = space.to_physical(&vec![0.5; study.vars.len()]);
+    // The point `check` built the struts at (crate::elaborate::start_point).
+    let start = crate::elaborate::start_point(study);
     let mut point = DesignPoint {
         x: Vec::with_capacity(study.vars.len()),
         sources: Vec::with_capacity(study.vars.len()),
@@ -66,8 +66,8 @@ pub fn design_point(
                 }
                 (x, PointSource::Set)
             }
-            (None, Some(s)) => (s, PointSource::Start),
-            (None, None) => (mid[i], PointSource::Midpoint),
+            (None, Some(_)) => (start[i], PointSource::Start),
+            (None, None) => (start[i], PointSource::Midpoint),
         };
         point.x.push(x);
         point.sources.push(source);
@@ -162,19 +162,6 @@ fn op_text(op: CmpOp) -> &'static str {
     }
 }
 
-/// Metric values of one simulation read from `lgnc sim`'s metrics object.
-pub fn metric_values(metrics: &serde_json::Value) -> impl MetricValues + '_ {
-    JsonValues(metrics)
-}
-
-struct JsonValues<'a>(&'a serde_json::Value);
-
-impl MetricValues for JsonValues<'_> {
-    fn metric(&self, m: Metric) -> Option<f64> {
-        self.0.get(m.name()).and_then(serde_json::Value::as_f64)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -197,14 +184,15 @@ mod tests {
         aircraft = a220_300 with mlg.strut = oleo(F0, C0);\n    case = case4;\n\
         vary F0 in 1e4 N .. 1e6 N log;\n\
         vary C0 in 5000 N*s^2/m^2 .. 50000 N*s^2/m^2 start 20000 N*s^2/m^2;\n\
-        method = grid;\n}\n";
+        method = nelder_mead;\n}\n";
 
     #[test]
     fn midpoint_is_geometric_for_log_and_start_wins() {
         let (mut c, sd) = study(FILE);
         assert!(!c.has_errors(), "{:?}", c.diagnostics);
         let p = design_point(&mut c.sources, &sd, &[]).expect("a point");
-        assert!((p.x[0] - 1e4).abs() < 1e-6, "{}", p.x[0]);
+        // The geometric mean of 1e4 N and 1e6 N.
+        assert!((p.x[0] / 1e5 - 1.0).abs() < 1e-12, "{}", p.x[0]);
         assert_eq!(p.x[1], 20000.0);
         assert_eq!(p.sources, [PointSource::Midpoint, PointSource::Start]);
     }

@@ -683,19 +683,13 @@ impl<'m> Elaborator<'m> {
 /// range in the search's normalised coordinates (the geometric mean for
 /// `log` variables), as the optimiser starts.
 pub fn start_point(sd: &StudyDef) -> Vec<f64> {
-    let problem = crate::optimise::StudyProblem::new(sd);
-    let x: Vec<f64> = sd
-        .vars
+    let space = crate::optimise::StudyProblem::new(sd).space;
+    let mid = space.to_physical(&vec![0.5; sd.vars.len()]);
+    sd.vars
         .iter()
-        .map(|v| v.start.unwrap_or(f64::NAN))
-        .collect();
-    let u: Vec<f64> = problem
-        .space
-        .to_unit(&x)
-        .into_iter()
-        .map(|u| if u.is_finite() { u } else { 0.5 })
-        .collect();
-    problem.space.to_physical(&u)
+        .zip(mid)
+        .map(|(v, m)| v.start.unwrap_or(m))
+        .collect()
 }
 
 /// The binding of parameter `p` to argument `a` evaluated in `sc`.
