@@ -363,8 +363,8 @@ fn results_and_diagnostics_share_one_document() {
 fn every_new_code_is_explained() {
     for code in [
         "E0750", "E0751", "E0752", "E0753", "E0754", "E0755", "E0756", "E0757", "E0758", "E0759",
-        "E0760", "E0761", "E0762", "E0763", "E0764", "E0765", "E0766", "E0767", "E0768", "W0750",
-        "W0751",
+        "E0760", "E0761", "E0762", "E0763", "E0764", "E0765", "E0766", "E0767", "E0768", "E0769",
+        "W0750", "W0751",
     ] {
         let (status, out, err) = lgnc(&["explain", code]);
         assert_eq!(status, 0, "{code}: {err}");

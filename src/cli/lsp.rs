@@ -1,6 +1,8 @@
 //! `lgnc lsp`: the language server on stdin/stdout (see `docs/editors.md`).
 
 use super::{EXIT_OK, EXIT_USAGE};
+use crate::diag::{render_human, RenderStyle};
+use crate::source::SourceMap;
 
 /// Arguments of `lgnc lsp`.
 #[derive(Debug, clap::Args)]
@@ -17,7 +19,13 @@ pub fn run(_args: LspArgs) -> u8 {
         // `exit` without `shutdown` first: the LSP asks for exit code 1.
         Ok(_) => super::EXIT_INPUT,
         Err(e) => {
-            eprintln!("error: lgnc lsp: {e}");
+            let d = crate::driver::errors::unlocated(
+                "E0769",
+                "the language server stopped",
+                format!("lgnc lsp: {e}"),
+            );
+            let text = render_human(&[d], &SourceMap::new(), RenderStyle::Plain);
+            eprint!("{text}");
             EXIT_USAGE
         }
     }

@@ -50,6 +50,17 @@ pub fn raise(f: Failure) -> u8 {
     f.exit
 }
 
+/// Records a run warning (W0751) that has no source text to point at.
+pub fn warn(message: impl Into<String>) {
+    let d = Diagnostic::warning(
+        "W0751",
+        "run warning",
+        crate::source::Span::DETACHED,
+        message,
+    );
+    PENDING.lock().unwrap_or_else(|e| e.into_inner()).push(d);
+}
+
 /// Prints diagnostics and the result of one command.
 pub struct Face {
     pub format: MessageFormat,

@@ -179,7 +179,7 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
                     })?;
                     fig_note = "![Figure 5.1 recomputed](figures/fig-5-1-op-doe.svg)\n\n".into();
                 }
-                Err(m) => eprintln!("warning: Figure 5.1 not drawn: {m}"),
+                Err(m) => super::output::warn(format!("Figure 5.1 not drawn: {m}")),
             }
         }
     }
@@ -598,10 +598,10 @@ fn bode_figures(
                 let p = figures.join(file);
                 match write_atomically(&p, &svg) {
                     Ok(()) => note.push_str(&format!("![{title}](figures/{file})\n\n")),
-                    Err(e) => eprintln!("warning: cannot write `{}`: {e}", p.display()),
+                    Err(e) => super::output::warn(format!("cannot write `{}`: {e}", p.display())),
                 }
             }
-            Err(m) => eprintln!("warning: {title} not drawn: {m}"),
+            Err(m) => super::output::warn(format!("{title} not drawn: {m}")),
         }
     }
     note

@@ -224,6 +224,9 @@ codes! {
         "A numerical step of the command failed (a modal analysis, a frequency response that \
          is not finite on the grid, no feasible point in a study). The message says which. \
          Exit code 3.";
+    "E0769", "language server stopped",
+        "`lgnc lsp` lost its connection to the editor (stdin closed or an I/O error on \
+         stdout) before the client sent `exit`. The message gives the reason. Exit code 2.";
     "W0001", "unused design variable",
         "A `vary` statement declares a design variable that no override, constraint or \
          objective of the study uses, so varying it changes nothing. Remove it, or use it, \

@@ -197,14 +197,15 @@ mod tests {
         aircraft = a220_300 with mlg.strut = oleo(F0, C0);\n    case = case4;\n\
         vary F0 in 1e4 N .. 1e6 N log;\n\
         vary C0 in 5000 N*s^2/m^2 .. 50000 N*s^2/m^2 start 20000 N*s^2/m^2;\n\
-        method = grid;\n}\n";
+        method = nelder_mead;\n}\n";
 
     #[test]
     fn midpoint_is_geometric_for_log_and_start_wins() {
         let (mut c, sd) = study(FILE);
         assert!(!c.has_errors(), "{:?}", c.diagnostics);
         let p = design_point(&mut c.sources, &sd, &[]).expect("a point");
-        assert!((p.x[0] - 1e4).abs() < 1e-6, "{}", p.x[0]);
+        // 1e4 N .. 1e6 N log: the geometric mean, not the arithmetic 505 000 N.
+        assert!((p.x[0] - 1e5).abs() < 1e-9 * 1e5, "{}", p.x[0]);
         assert_eq!(p.x[1], 20000.0);
         assert_eq!(p.sources, [PointSource::Midpoint, PointSource::Start]);
     }
