@@ -304,6 +304,7 @@ fn every_subcommand_prints_one_json_document_for_a_missing_file() {
         vec!["sweep", missing],
         vec!["fmt", missing],
         vec!["merge", "no/such/shard.jsonl"],
+        vec!["report", "no/such/dir"],
     ];
     for args in runs {
         let (code, v) = doc(&args);
