@@ -191,8 +191,8 @@ mod tests {
         let (mut c, sd) = study(FILE);
         assert!(!c.has_errors(), "{:?}", c.diagnostics);
         let p = design_point(&mut c.sources, &sd, &[]).expect("a point");
-        // The geometric mean of 1e4 N and 1e6 N.
-        assert!((p.x[0] / 1e5 - 1.0).abs() < 1e-12, "{}", p.x[0]);
+        // 1e4 N .. 1e6 N log: the geometric mean, not the arithmetic 505 000 N.
+        assert!((p.x[0] - 1e5).abs() < 1e-9 * 1e5, "{}", p.x[0]);
         assert_eq!(p.x[1], 20000.0);
         assert_eq!(p.sources, [PointSource::Midpoint, PointSource::Start]);
     }
