@@ -2,7 +2,7 @@
 //!
 //! Each subcommand is a face: clap arguments → the driver → output → exit
 //! code. Diagnostics go through [`output::Face`] (terminal text or one JSON
-//! document); results are written with [`out!`]/[`outln!`].
+//! document); results are written with `out!`/`outln!`.
 //!
 //! Exit codes: 0 success, 1 the input has errors, 2 usage or I/O error,
 //! 3 numerical failure.

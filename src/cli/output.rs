@@ -10,7 +10,7 @@
 //! prints, plus `"result"` when the command produced output: the JSON value
 //! with `--format json`, otherwise the text it would have printed, as a
 //! string. To that end the result is captured while the command runs
-//! ([`out!`]/[`outln!`] write through [`write_out`]).
+//! (`out!`/`outln!` write through `write_out`).
 
 use std::fmt::Arguments;
 use std::io::{IsTerminal, Write};
