@@ -9,8 +9,10 @@
 //! - Only the faces import `cli` and `lsp`; `lib.rs` imports no `cli`.
 //! - No cycle between top-level modules.
 
+mod common;
+
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const NUMERIC: &[&str] = &[
     "algebra", "pr", "synth", "lower", "network", "airframe", "gear", "tyre", "sim", "metrics",
@@ -30,22 +32,6 @@ const UPPER: &[&str] = &[
     "render",
 ];
 const FACES: &[&str] = &["cli", "lsp"];
-
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("readable")
-        .flatten()
-        .map(|e| e.path())
-        .collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            rust_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "rs") {
-            out.push(p);
-        }
-    }
-}
 
 /// The source without `//` comments (doc comments name modules in prose).
 fn code(text: &str) -> String {
@@ -91,9 +77,7 @@ fn crate_names(text: &str) -> BTreeSet<String> {
 fn graph() -> BTreeMap<String, BTreeSet<String>> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
-    let mut files = Vec::new();
-    rust_files(&src, &mut files);
-    for f in files {
+    for f in common::files_with_ext(&src, "rs") {
         let rel = f.strip_prefix(&src).expect("under src");
         let first = rel.components().next().expect("a component");
         let module = first

@@ -7,6 +7,8 @@
 //! otherwise 1, 2, 3 or 101, none hangs, and no output shows an internal
 //! Debug form.
 
+mod common;
+
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -35,21 +37,6 @@ const DEBUG_FORMS: &[&str] = &[
 
 /// Per-run time cap.
 const CAP: Duration = Duration::from_secs(120);
-
-fn lgn_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(rd) = std::fs::read_dir(dir) else {
-        return;
-    };
-    let mut entries: Vec<PathBuf> = rd.flatten().map(|e| e.path()).collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            lgn_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "lgn") {
-            out.push(p);
-        }
-    }
-}
 
 /// The ```lgn blocks of the docs that form whole files (they open with an
 /// item, not a fragment), written to a scratch directory.
@@ -185,7 +172,7 @@ fn every_file_check_accepts_runs() {
     std::fs::create_dir_all(&scratch).expect("scratch");
     let mut files = Vec::new();
     for dir in ["stdlib", "examples", "tests"] {
-        lgn_files(Path::new(dir), &mut files);
+        files.extend(common::files_with_ext(Path::new(dir), "lgn"));
     }
     files.extend(doc_examples(&scratch));
     let mut runs = Vec::new();

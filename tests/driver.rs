@@ -453,3 +453,31 @@ fn cli_diagnostics_match_their_snapshots() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+#[test]
+fn a_design_point_with_an_active_strut_is_refused_at_the_strut() {
+    // W0700 at check time: c2 − c1x can turn negative in the box. A `--set`
+    // point where it does is refused before simulating, at the override.
+    let file = "tests/ui/elaborate/elaborate_vary_maybe_negative.lgn";
+    let (code, _, err) = lgnc(&["check", file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("W0700"), "{err}");
+    let (code, _, err) = lgnc(&[
+        "sim",
+        file,
+        "--set",
+        "c2=1e4,c1x=2e4",
+        "--flexibility",
+        "rigid",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    for w in [
+        "E0203",
+        "not passive at this design point",
+        "damper",
+        "-10000",
+        "c1x = 20000",
+    ] {
+        assert!(err.contains(w), "`{w}` not in {err}");
+    }
+}

@@ -114,6 +114,9 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
     };
     face.report(&point.warnings, &c.sources);
     let bound = bind_design(sd, &point.x);
+    if let Err(f) = driver::point::passive_at(&c.model, &bound, &point.x) {
+        return face.fail(f, &c.sources);
+    }
     let result = sim::prepare_def(&c.model, &bound, &options(args), None)
         .and_then(|p| sim::run(&p).map(|r| (p, r)));
     let (p, r) = match result {

@@ -69,6 +69,12 @@ pub fn compile(roots: &[RootSource], opts: LoadOptions) -> Compilation {
     let mut sink = Sink::new();
     let (loaded, root_ids) = resolve::load(&mut sources, roots, opts, &mut sink);
     let model = check::check(&mut sources, &loaded, &root_ids, &mut sink);
+    finish(sources, model, sink)
+}
+
+/// The stages after checking, while nothing has failed: elaboration (every
+/// model refusal of a later stage, located) and positive-realness.
+fn finish(sources: SourceMap, model: Model, mut sink: Sink) -> Compilation {
     if !sink.has_errors() {
         crate::elaborate::elaborate(&model, &mut sink);
     }
@@ -215,17 +221,7 @@ pub fn compile_expr(
         Err(diags) => sink.extend(diags),
     }
     let model = check::check(&mut sources, &loaded, &root_ids, &mut sink);
-    if !sink.has_errors() {
-        crate::elaborate::elaborate(&model, &mut sink);
-    }
-    if !sink.has_errors() {
-        certify_targets(&model, &mut sink);
-    }
-    Compilation {
-        sources,
-        model,
-        diagnostics: sink.into_sorted(),
-    }
+    finish(sources, model, sink)
 }
 
 /// Whether an expression is written as a network (elements, `||`, `--`, levers).

@@ -8,7 +8,7 @@
 use super::errors::Failure;
 use super::sets::{bind_sets_at, Slot};
 use crate::diag::Diagnostic;
-use crate::model::{CmpOp, Env, Expr, StudyDef, Var};
+use crate::model::{CmpOp, Env, Expr, Model, StudyDef, Var};
 use crate::optimise::{MetricValues, StudyProblem};
 use crate::source::SourceMap;
 
@@ -73,6 +73,36 @@ pub fn design_point(
         point.sources.push(source);
     }
     Ok(point)
+}
+
+/// Refuses a design point at which a bound strut is not passive (a `--set`
+/// value, or a point W0700 warned of): E0203 at the strut override, with the
+/// element and its value. `bound` is the study with the point bound.
+pub fn passive_at(model: &Model, bound: &StudyDef, x: &[f64]) -> Result<(), Failure> {
+    for ov in &bound.aircraft.overrides {
+        let Some(a) = crate::network::active_element(model, &ov.strut, &[]) else {
+            continue;
+        };
+        let point: Vec<String> = bound
+            .vars
+            .iter()
+            .zip(x)
+            .map(|(v, x)| format!("{} = {x}", v.name))
+            .collect();
+        let d = Diagnostic::error(
+            "E0203",
+            "value out of range",
+            ov.span,
+            format!(
+                "the strut of gear `{}` is not passive at this design point: {a}",
+                model.item(ov.gear).name
+            ),
+        )
+        .with_note(format!("the design point: {}", point.join(", ")))
+        .with_hint("passive elements have non-negative values: choose a point inside the range the strut allows");
+        return Err(Failure::input(d));
+    }
+    Ok(())
 }
 
 fn out_of_bounds(name: &str, x: f64, lo: f64, hi: f64, span: crate::source::Span) -> Diagnostic {
