@@ -8,12 +8,10 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use super::{CompileArgs, Face, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK};
-use crate::algebra::{Poly, Rational};
-use crate::diag::Diagnostic;
+use crate::algebra::Poly;
 use crate::driver::errors::{self, Failure};
 use crate::driver::{self, lookup, Want};
 use crate::model::ItemDef;
-use crate::source::Span;
 use crate::synth::{self, Counts, ElementValue, Graph, Method, SynthParams};
 use crate::{compile_expr, compile_paths, pr, ExprMode, EXPR_ITEM};
 
@@ -146,7 +144,7 @@ fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
     let certificate = match pr::certify(&q) {
         Ok(c) => c,
         Err(e) => {
-            let d = not_pr(&q, &e, span, item.name_span, &name);
+            let d = crate::driver::not_positive_real(&q, &e, span, item.name_span, &name);
             return face.fail(Failure::input(d), &compilation.sources);
         }
     };
@@ -323,31 +321,6 @@ fn poly_text(p: &Poly) -> String {
     } else {
         terms.join(" + ").replace("+ -", "- ")
     }
-}
-
-/// The E0300 diagnostic of `lgnc check` for a function bound with --set.
-fn not_pr(q: &Rational, e: &pr::PrError, span: Span, name_span: Span, name: &str) -> Diagnostic {
-    let (label, note) = pr::describe(e);
-    let hint = match e {
-        pr::PrError::NegativeRealPart { .. } => {
-            "a passive network dissipates energy at every frequency; raise the damping terms or move the zeros"
-        }
-        pr::PrError::DegreeDifference { .. } => {
-            "springs, dampers and inerters give admittances whose degrees differ by at most one"
-        }
-        _ => "a passive admittance has no poles or zeros in the right half-plane, and simple jω-axis poles with positive residues",
-    };
-    let mut d = Diagnostic::error("E0300", "target is not positive-real", span, label);
-    if name_span != span {
-        d = d.with_secondary(name_span, format!("target `{name}`"));
-    }
-    d = d.with_note(note);
-    if matches!(e, pr::PrError::NegativeRealPart { .. }) {
-        if let Some(cause) = pr::structural_cause(q) {
-            d = d.with_note(pr::describe(&cause).1);
-        }
-    }
-    d.with_hint(hint)
 }
 
 /// Writes through a temporary file and a rename, so a failure never leaves half a file.

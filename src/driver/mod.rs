@@ -99,30 +99,48 @@ pub fn certify_targets(model: &Model, sink: &mut Sink) {
             continue;
         };
         if let Err(e) = pr::certify(&q) {
-            let (label, note) = pr::describe(&e);
-            let hint = match e {
-                pr::PrError::NegativeRealPart { .. } => {
-                    "a passive network dissipates energy at every frequency; raise the damping terms or move the zeros"
-                }
-                pr::PrError::DegreeDifference { .. } => {
-                    "springs, dampers and inerters give admittances whose degrees differ by at most one"
-                }
-                _ => "a passive admittance has no poles or zeros in the right half-plane, and simple jω-axis poles with positive residues",
-            };
-            let mut d =
-                Diagnostic::error("E0300", "target is not positive-real", t.expr_span, label);
-            if item.name_span != t.expr_span {
-                d = d.with_secondary(item.name_span, format!("target `{}`", item.name));
-            }
-            d = d.with_note(note);
-            if matches!(e, pr::PrError::NegativeRealPart { .. }) {
-                if let Some(cause) = pr::structural_cause(&q) {
-                    d = d.with_note(pr::describe(&cause).1);
-                }
-            }
-            sink.push(d.with_hint(hint));
+            sink.push(not_positive_real(
+                &q,
+                &e,
+                t.expr_span,
+                item.name_span,
+                &item.name,
+            ));
         }
     }
+}
+
+/// E0300 for the target `name` whose function `q` (written at `span`) is
+/// not positive-real: the fact `e` as label and note, its structural cause
+/// where one is known, and a hint. One builder for `check` and `synth`.
+pub fn not_positive_real(
+    q: &crate::algebra::Rational,
+    e: &pr::PrError,
+    span: crate::source::Span,
+    name_span: crate::source::Span,
+    name: &str,
+) -> Diagnostic {
+    let (label, note) = pr::describe(e);
+    let hint = match e {
+        pr::PrError::NegativeRealPart { .. } => {
+            "a passive network dissipates energy at every frequency; raise the damping terms or move the zeros"
+        }
+        pr::PrError::DegreeDifference { .. } => {
+            "springs, dampers and inerters give admittances whose degrees differ by at most one"
+        }
+        _ => "a passive admittance has no poles or zeros in the right half-plane, and simple jω-axis poles with positive residues",
+    };
+    let mut d = Diagnostic::error("E0300", "target is not positive-real", span, label);
+    if name_span != span {
+        d = d.with_secondary(name_span, format!("target `{name}`"));
+    }
+    d = d.with_note(note);
+    if matches!(e, pr::PrError::NegativeRealPart { .. }) {
+        if let Some(cause) = pr::structural_cause(q) {
+            d = d.with_note(pr::describe(&cause).1);
+        }
+    }
+    d.with_hint(hint)
 }
 
 /// What `--expr` text is read as.
