@@ -236,7 +236,7 @@ fn json(t: &Target<'_>, a: &Analysis, conv: Option<&[(f64, f64)]>) -> String {
     let mut doc = serde_json::json!({
         "item": t.name,
         "config": t.opts.config,
-        "flexibility": format!("{:?}", t.opts.flexibility).to_lowercase(),
+        "flexibility": t.opts.flexibility.name(),
         "cutoff_hz": t.opts.cutoff_hz,
         "damping": a.damping,
         "mass": a.mass_kg,
@@ -261,10 +261,10 @@ fn text(t: &Target<'_>, a: &Analysis, conv: Option<&[(f64, f64)]>) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{}: configuration {}, flexibility {:?}, modes up to {} Hz, damping {}",
+        "{}: configuration {}, flexibility {}, modes up to {} Hz, damping {}",
         t.name,
         t.opts.config.as_deref().unwrap_or("(none)"),
-        t.opts.flexibility,
+        t.opts.flexibility.name(),
         t.opts.cutoff_hz,
         a.damping
     );

@@ -205,6 +205,18 @@ pub enum Flexibility {
     Full,
 }
 
+impl Flexibility {
+    /// The level as a study writes it (`flexibility = wings+fuselage;`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Flexibility::Rigid => "rigid",
+            Flexibility::Wings => "wings",
+            Flexibility::WingsAndFuselage => "wings+fuselage",
+            Flexibility::Full => "full",
+        }
+    }
+}
+
 /// A study: simulations of an aircraft in a landing case, possibly over design variables.
 #[derive(Debug, Clone)]
 pub struct StudyDef {
