@@ -20,6 +20,16 @@ fn json(out: &str) -> Value {
     serde_json::from_str(out).unwrap_or_else(|e| panic!("not one JSON document ({e}): {out}"))
 }
 
+/// `lgnc sim FILE --flexibility rigid --format json EXTRA…`, which must
+/// succeed: its metrics document.
+fn sim_rigid(file: &str, extra: &[&str]) -> Value {
+    let mut args = vec!["sim", file, "--flexibility", "rigid", "--format", "json"];
+    args.extend_from_slice(extra);
+    let (code, out, err) = lgnc(&args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    json(&out)
+}
+
 fn point(v: &Value) -> Vec<(String, f64, String)> {
     v["design_point"]
         .as_array()
@@ -109,30 +119,13 @@ fn a_study_without_start_runs_at_the_midpoint() {
 
 #[test]
 fn log_variables_start_at_start_or_the_geometric_mean() {
-    let (code, out, err) = lgnc(&[
-        "sim",
+    let p = point(&sim_rigid(
         "examples/thesis/candidates.lgn",
-        "--study",
-        "L1_nm",
-        "--flexibility",
-        "rigid",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let p = point(&json(&out));
+        &["--study", "L1_nm"],
+    ));
     assert_eq!(p[0], ("k1".to_string(), 1e8, "start".to_string()));
     assert_eq!(p[2], ("b1".to_string(), 100.0, "start".to_string()));
-    let (code, out, err) = lgnc(&[
-        "sim",
-        "examples/syn1_study.lgn",
-        "--flexibility",
-        "rigid",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let p = point(&json(&out));
+    let p = point(&sim_rigid("examples/syn1_study.lgn", &[]));
     // 598410 N/m .. 1e9 N/m log: the geometric mean.
     let k = (598410.0f64 * 1e9).sqrt();
     assert!((p[0].1 - k).abs() < 1e-6 * k, "{p:?}");
@@ -202,17 +195,8 @@ fn an_unknown_set_name_is_exit_two_with_did_you_mean() {
 
 #[test]
 fn objective_and_constraint_margins_are_reported() {
-    let (code, out, err) = lgnc(&[
-        "sim",
-        "examples/syn1_study.lgn",
-        "--flexibility",
-        "rigid",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v = json(&out);
-    let num = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k}: {out}"));
+    let v = sim_rigid("examples/syn1_study.lgn", &[]);
+    let num = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k}: {v}"));
     // minimize peak_force / 58740 N + dri - 2 * stroke_efficiency;
     let expected = num("peak_force") / 58740.0 + num("dri") - 2.0 * num("stroke_efficiency");
     assert!((num("objective") - expected).abs() < 1e-12 * expected.abs().max(1.0));

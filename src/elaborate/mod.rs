@@ -42,11 +42,7 @@ use interval::{Interval, IntervalEnv};
 
 /// Elaborates every item of `model`, reporting into `sink`.
 pub fn elaborate(model: &Model, sink: &mut Sink) {
-    let mut e = Elaborator {
-        model,
-        diags: Vec::new(),
-        seen: HashSet::new(),
-    };
+    let mut e = Elaborator::new(model);
     for (i, item) in model.items.iter().enumerate() {
         let id = ItemId(i as u32);
         match &item.def {
@@ -68,11 +64,7 @@ pub fn check_bound_network(
     id: ItemId,
     values: &[Option<(f64, Span)>],
 ) -> Vec<Diagnostic> {
-    let mut e = Elaborator {
-        model,
-        diags: Vec::new(),
-        seen: HashSet::new(),
-    };
+    let mut e = Elaborator::new(model);
     if let Some(def) = model.network(id) {
         let bindings: Vec<Binding> = def
             .params
@@ -182,6 +174,14 @@ struct Elaborator<'m> {
 }
 
 impl<'m> Elaborator<'m> {
+    fn new(model: &'m Model) -> Elaborator<'m> {
+        Elaborator {
+            model,
+            diags: Vec::new(),
+            seen: HashSet::new(),
+        }
+    }
+
     fn push(&mut self, code: &'static str, span: Span, d: Diagnostic) {
         if self.seen.insert((code, span)) {
             self.diags.push(d);
