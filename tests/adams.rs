@@ -13,10 +13,10 @@ const LBF: f64 = 4.4482216152605;
 const INCH: f64 = 0.0254;
 const DEG: f64 = PI / 180.0;
 
-/// The reference directories: the shared copy, and the stdlib copy if present.
+/// The reference directories: the tests' copy, and the stdlib copy if present.
 fn reference_dirs() -> Vec<PathBuf> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut dirs = vec![root.join("../shared/reference/tyres")];
+    let mut dirs = vec![root.join("tests/reference/tyres")];
     let stdlib = root.join("stdlib/tyres");
     if stdlib.join("mlg.tir").exists() {
         dirs.push(stdlib);

@@ -1,5 +1,5 @@
 //! Network admittances against the reference formulas of
-//! `../shared/reference/admittances.toml` (Eq. 5.3a–h, 5.32, with the
+//! `tests/reference/admittances.toml` (Eq. 5.3a–h, 5.32, with the
 //! thesis's typos corrected there): for every layout of `std::layouts`, at 20
 //! random parameter sets, Q(jω) from the network's topology equals the
 //! formula at 50 frequencies to 1e-10 relative.
@@ -12,7 +12,7 @@ use lgnc::algebra::C64;
 use lgnc::model::ItemDef;
 
 fn reference() -> Option<toml::Table> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/admittances.toml");
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/admittances.toml");
     let text = std::fs::read_to_string(p).ok()?;
     text.parse().ok()
 }
@@ -112,12 +112,7 @@ fn eval_formula(f: &str, vars: &dyn Fn(&str) -> C64) -> C64 {
 #[test]
 fn layouts_match_the_reference_formulas() {
     let Some(reference) = reference() else {
-        eprintln!("SKIPPED: ../shared/reference/admittances.toml not found");
-        assert!(
-            std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
-            "reference data required"
-        );
-        return;
+        panic!("the reference data in tests/reference/ is part of the repository")
     };
     let layouts = reference["layouts"].as_table().expect("layouts table");
     let c =
@@ -225,12 +220,7 @@ fn l6_2_at_table_6_2_has_a_zero_pair_near_2_hz() {
 #[test]
 fn symbolic_forms_equal_the_reference_formulas() {
     let Some(reference) = reference() else {
-        eprintln!("SKIPPED: ../shared/reference/admittances.toml not found");
-        assert!(
-            std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
-            "reference data required"
-        );
-        return;
+        panic!("the reference data in tests/reference/ is part of the repository")
     };
     let layouts = reference["layouts"].as_table().expect("layouts table");
     let c =
@@ -285,12 +275,7 @@ fn the_printed_typos_of_the_thesis_are_detected() {
     // admittances.toml keeps the printed (typo) forms of Eq. 5.3e, 5.3h and 5.32;
     // the symbolic forms lgnc derives differ from them.
     let Some(reference) = reference() else {
-        eprintln!("SKIPPED: ../shared/reference/admittances.toml not found");
-        assert!(
-            std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
-            "reference data required"
-        );
-        return;
+        panic!("the reference data in tests/reference/ is part of the repository")
     };
     let layouts = reference["layouts"].as_table().expect("layouts table");
     let c =

@@ -3,7 +3,7 @@
 //! pitch inertia (Section 4.2), the modes of Table 3.11 at OEM and MLM,
 //! Eq. 4.1, the shape of Figure 4.3, mesh convergence and the simulator's
 //! interface (`aircraft_basis`). Reference numbers come from
-//! ../shared/reference/thesis-tables.toml.
+//! tests/reference/thesis-tables.toml.
 
 mod common;
 
@@ -13,16 +13,11 @@ use lgnc::airframe::{self, frf, Analysis, Options};
 use lgnc::model::{Flexibility, ItemDef, ItemId, Model};
 
 fn tables() -> Option<toml::Value> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/thesis-tables.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/thesis-tables.toml");
     match std::fs::read_to_string(path) {
         Ok(t) => Some(toml::from_str(&t).expect("thesis-tables.toml parses")),
         Err(_) => {
-            eprintln!("SKIPPED: ../shared/reference/thesis-tables.toml not found");
-            assert!(
-                std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
-                "reference data required"
-            );
-            None
+            panic!("the reference data in tests/reference/ is part of the repository")
         }
     }
 }

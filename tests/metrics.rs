@@ -1,5 +1,5 @@
 //! Comfort and strut metrics against closed forms, an independent integration,
-//! the ISO 2631-5 oracle values of `../shared/reference/metrics-tyre-oleo.md`
+//! the ISO 2631-5 oracle values of `tests/reference/metrics-tyre-oleo.md`
 //! §1 and §7, SciPy (`tests/oracles/metrics.py`, skipped loudly without it,
 //! required under `LGNC_REQUIRE_ORACLES`) and the thesis's Table 6.2.
 
@@ -469,14 +469,9 @@ fn stroke_efficiency_of_rectangle_and_triangle() {
 
 #[test]
 fn cost_reproduces_table_6_2() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/thesis-tables.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/thesis-tables.toml");
     let Ok(text) = std::fs::read_to_string(&path) else {
-        eprintln!("SKIPPED: ../shared/reference/thesis-tables.toml not found");
-        assert!(
-            std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
-            "reference data required"
-        );
-        return;
+        panic!("the reference data in tests/reference/ is part of the repository")
     };
     let tables: toml::Value = text.parse().expect("valid TOML");
     let rows = tables["table_6_2"]["rows"].as_array().expect("rows");

@@ -208,7 +208,7 @@ fn positive_real_table() {
 
 #[test]
 fn brune_biquad_reference_facts() {
-    // shared/reference/synthesis-notes.md §8: A(x) = (x − 2)², N + D = 2s² + 2s + 5, ω0 = √2.
+    // tests/reference/synthesis-notes.md §8: A(x) = (x − 2)², N + D = 2s² + 2s + 5, ω0 = √2.
     let f = q(p(&[1.0, 1.0, 1.0]), p(&[4.0, 1.0, 1.0]));
     let c = certify(&f).expect("PR");
     assert_eq!(c.brune_points.len(), 1);

@@ -98,15 +98,10 @@ fn layouts_have_the_thesis_names_and_parameters() {
 #[test]
 fn cases_match_table_3_18() {
     let tables = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/thesis-tables.toml"),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/thesis-tables.toml"),
     );
     let Ok(tables) = tables else {
-        eprintln!("SKIPPED: ../shared/reference/thesis-tables.toml not found");
-        assert!(
-            std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
-            "reference data required"
-        );
-        return;
+        panic!("the reference data in tests/reference/ is part of the repository")
     };
     for case in 1..=6 {
         let (c, id) = root_item("stdlib/cases.lgn", &format!("case{case}"));

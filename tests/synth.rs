@@ -11,18 +11,15 @@ use lgnc::synth::{self, Method, SynthParams, Tree};
 
 fn shared(path: &str) -> Option<String> {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/reference")
+        .join("tests/reference")
         .join(path);
     match std::fs::read_to_string(&p) {
         Ok(s) => Some(s),
         Err(_) => {
-            assert!(
-                std::env::var("LGNC_REQUIRE_ORACLES").as_deref() != Ok("1"),
-                "reference data {} missing and LGNC_REQUIRE_ORACLES=1",
+            panic!(
+                "reference data {} is missing (tests/reference/ is part of the repository)",
                 p.display()
-            );
-            eprintln!("SKIPPED: reference data {} is missing", p.display());
-            None
+            )
         }
     }
 }

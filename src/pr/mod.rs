@@ -2,7 +2,7 @@
 //! an admittance Q = N/D is positive-real, exactly for the `f64`
 //! coefficients given (every finite `f64` is a dyadic rational).
 //!
-//! The recipe (shared/reference/synthesis-notes.md §4):
+//! The recipe (docs: tests/reference/synthesis-notes.md §4):
 //! 1. |deg N − deg D| ≤ 1.
 //! 2. N + D strictly Hurwitz (Routh array in exact arithmetic), which for
 //!    coprime N, D is equivalent to: no poles or zeros in Re s > 0, and poles on

@@ -4,7 +4,7 @@
 //! MSC's own equations are not public; this follows the thesis (Section
 //! 3.8.2, Eq. 3.27, 3.28, 3.33, 3.34) and the public Adams-Fiala
 //! re-implementation in Project Chrono, as collected in
-//! `shared/reference/metrics-tyre-oleo.md` §5. lgnc's choices where the
+//! `tests/reference/metrics-tyre-oleo.md` §5. lgnc's choices where the
 //! documentation is silent are in [`TyreOptions`] and `docs/simulator.md`.
 
 use crate::adams::Tyre;
