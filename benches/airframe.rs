@@ -8,20 +8,16 @@ use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lgnc::airframe::{self, build, eigen, mass, Options};
-use lgnc::model::ItemDef;
+use lgnc::model::AircraftDef;
 
 fn benches(c: &mut Criterion) {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/a220_300.lgn");
     let comp = lgnc::compile_paths(&[file]);
     assert!(!comp.has_errors());
     let model = &comp.model;
-    let id = model.find("a220_300").expect("aircraft");
-    let ItemDef::Aircraft(a) = &model.item(id).def else {
-        panic!("not an aircraft")
-    };
-    let def = airframe::airframe_def(model, a.airframe).expect("airframe");
+    let id = model.find_def::<AircraftDef>("a220_300").expect("aircraft");
+    let def = model.get(model.get(id).airframe);
     let extra: Vec<_> = airframe::gear_points(model, id)
-        .expect("gears")
         .into_iter()
         .map(|g| g.1)
         .collect();

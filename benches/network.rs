@@ -29,7 +29,7 @@ fn benches(c: &mut Criterion) {
     });
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/layouts.lgn");
     let comp = lgnc::compile_paths(&[file]);
-    let syn1 = comp.model.find("Syn1_opt").expect("Syn1_opt");
+    let syn1 = comp.model.find_def("Syn1_opt").expect("Syn1_opt");
     c.bench_function("admittance_syn1", |b| {
         b.iter(|| lgnc::network::network_admittance(&comp.model, syn1, &[]))
     });
@@ -41,7 +41,7 @@ fn benches(c: &mut Criterion) {
     });
     let bridge =
         lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/bridge.lgn")]);
-    let id = bridge.model.find("Bridge").expect("Bridge");
+    let id = bridge.model.find_def("Bridge").expect("Bridge");
     let vals = [Some(1e5), Some(2e5), Some(300.0), Some(1e3), Some(5e3)];
     c.bench_function("admittance_bridge_netlist", |b| {
         b.iter(|| lgnc::network::network_admittance(&bridge.model, id, &vals))

@@ -19,7 +19,7 @@ fn benches(c: &mut Criterion) {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/opt/rigid_studies.lgn");
     let comp = lgnc::compile_paths(&[file]);
     assert!(!comp.has_errors(), "fixture compiles");
-    let id = comp.model.find("op_grid").expect("study");
+    let id = comp.model.find_def("op_grid").expect("study");
     let ItemDef::Study(study) = &comp.model.item(id).def else {
         panic!("op_grid is a study")
     };
@@ -47,7 +47,7 @@ fn benches(c: &mut Criterion) {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/thesis/op_doe.lgn");
     let comp = lgnc::compile_paths(&[file]);
     assert!(!comp.has_errors(), "the thesis study compiles");
-    let id = comp.model.find("op_doe").expect("study");
+    let id = comp.model.find_def("op_doe").expect("study");
     let ItemDef::Study(study) = &comp.model.item(id).def else {
         panic!("op_doe is a study")
     };

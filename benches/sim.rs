@@ -10,7 +10,6 @@
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use lgnc::model::ItemDef;
 use lgnc::sim::integrator::{integrate, OdeSystem};
 use lgnc::sim::{prepare, prepare_def, run, study_basis, SimOptions};
 
@@ -18,7 +17,7 @@ fn benches(c: &mut Criterion) {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/sim/flexible.lgn");
     let comp = lgnc::compile_paths(&[file]);
     assert!(!comp.has_errors(), "fixture compiles");
-    let id = comp.model.find("flex_case4").expect("study");
+    let id = comp.model.find_def("flex_case4").expect("study");
     let p = prepare(&comp.model, id, &SimOptions::default()).expect("prepares");
     c.bench_function("sim_case4_flexible_integrate", |b| {
         b.iter(|| {
@@ -33,10 +32,8 @@ fn benches(c: &mut Criterion) {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/tail_down_op.lgn");
     let comp = lgnc::compile_paths(&[file]);
     assert!(!comp.has_errors(), "example compiles");
-    let id = comp.model.find("tail_down_op").expect("study");
-    let ItemDef::Study(sd) = &comp.model.item(id).def else {
-        panic!("not a study")
-    };
+    let id = comp.model.find_def("tail_down_op").expect("study");
+    let sd = comp.model.get(id);
     let o = SimOptions::default();
     let mut g = c.benchmark_group("a220");
     g.sample_size(10);

@@ -9,7 +9,7 @@ use common::Rng;
 use std::path::Path;
 
 use lgnc::algebra::C64;
-use lgnc::model::ItemDef;
+use lgnc::model::{ItemDef, NetworkDef};
 
 fn reference() -> Option<toml::Table> {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/admittances.toml");
@@ -142,7 +142,7 @@ fn layouts_match_the_reference_formulas() {
                 .collect();
             let q = lgnc::network::network_admittance(
                 &c.model,
-                id,
+                c.model.id(id).expect("a network"),
                 &values.iter().map(|v| Some(*v)).collect::<Vec<_>>(),
             )
             .expect("linear network");
@@ -179,10 +179,7 @@ fn every_layout_is_positive_real_for_positive_parameters() {
     let c =
         lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/layouts.lgn")]);
     let mut rng = Rng(7);
-    for (id, item) in c.model.root_items() {
-        let ItemDef::Network(net) = &item.def else {
-            continue;
-        };
+    for (id, item, net) in c.model.root_defs::<NetworkDef>() {
         for _ in 0..20 {
             let values: Vec<Option<f64>> = net
                 .params
@@ -200,7 +197,7 @@ fn every_layout_is_positive_real_for_positive_parameters() {
 fn l6_2_at_table_6_2_has_a_zero_pair_near_2_hz() {
     let c =
         lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/layouts.lgn")]);
-    let id = c.model.find("L6_2").expect("L6_2");
+    let id = c.model.find_def("L6_2").expect("L6_2");
     let q = lgnc::network::network_admittance(
         &c.model,
         id,
@@ -228,7 +225,7 @@ fn symbolic_forms_equal_the_reference_formulas() {
     let mut rng = Rng(5150);
     for (key, entry) in layouts {
         let name = key.replace('-', "_");
-        let id = c.model.find(&name).expect("layout");
+        let id = c.model.find_def(&name).expect("layout");
         let sym = lgnc::network::symbolic_admittance(&c.model, id)
             .unwrap_or_else(|| panic!("{name} has a symbolic form"));
         let formula = entry["formula"].as_str().expect("formula");
@@ -260,7 +257,7 @@ fn symbolic_forms_equal_the_reference_formulas() {
         }
     }
     // The printed form of Eq. 5.3g (L6-2), expanded.
-    let id = c.model.find("L6_2").expect("L6_2");
+    let id = c.model.find_def("L6_2").expect("L6_2");
     let text = lgnc::network::symbolic_admittance(&c.model, id)
         .expect("symbolic")
         .text();
@@ -287,7 +284,7 @@ fn the_printed_typos_of_the_thesis_are_detected() {
             .as_str()
             .expect("printed")
             .replace("b*(", "b1*(");
-        let id = c.model.find(key).expect("layout");
+        let id = c.model.find_def(key).expect("layout");
         let sym = lgnc::network::symbolic_admittance(&c.model, id).expect("symbolic");
         let x: Vec<f64> = sym
             .names

@@ -10,7 +10,7 @@ mod common;
 use std::path::Path;
 
 use lgnc::airframe::{self, frf, Analysis, Options};
-use lgnc::model::{Flexibility, ItemDef, ItemId, Model};
+use lgnc::model::{AircraftId, Flexibility, Model};
 
 fn tables() -> Option<toml::Value> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/thesis-tables.toml");
@@ -28,21 +28,18 @@ fn num(v: &toml::Value) -> f64 {
         .expect("a number")
 }
 
-fn a220() -> (Model, ItemId) {
+fn a220() -> (Model, AircraftId) {
     let c =
         lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/a220_300.lgn")]);
     assert!(!c.has_errors(), "{:?}", c.diagnostics);
-    let id = c.model.find("a220_300").expect("aircraft a220_300");
+    let id = c.model.find_def("a220_300").expect("aircraft a220_300");
     (c.model, id)
 }
 
 /// The whole aircraft (gear as point masses) in a configuration.
-fn analyse(model: &Model, id: ItemId, config: &str, refine: usize) -> Analysis {
-    let ItemDef::Aircraft(a) = &model.item(id).def else {
-        panic!("not an aircraft")
-    };
-    let def = airframe::airframe_def(model, a.airframe).expect("airframe");
-    let gears = airframe::gear_points(model, id).expect("gears");
+fn analyse(model: &Model, id: AircraftId, config: &str, refine: usize) -> Analysis {
+    let def = model.get(model.get(id).airframe);
+    let gears = airframe::gear_points(model, id);
     let opts = Options {
         config: Some(config.into()),
         cutoff_hz: 20.0,
@@ -324,7 +321,6 @@ fn aircraft_basis_for_the_simulator() {
     // The gear is simulated separately: its 3100 kg are not in the basis.
     let with_gear = analyse(&model, id, "MLM", 1);
     let gear: f64 = airframe::gear_points(&model, id)
-        .expect("gears")
         .iter()
         .map(|g| g.1.mass)
         .sum();
@@ -386,7 +382,7 @@ fn configurations_that_cannot_be_reached_are_errors() {
             Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/a220_300.lgn")),
         );
         assert!(!c.has_errors(), "{:?}", c.diagnostics);
-        let id = c.model.find("a220_300").expect("aircraft");
+        let id = c.model.find_def("a220_300").expect("aircraft");
         let e = airframe::aircraft_basis(&c.model, id, Some("MTOM"), 20.0, Flexibility::Full)
             .expect_err("unreachable total");
         assert!(e.to_string().contains(says), "{e}");
@@ -399,11 +395,8 @@ fn configurations_that_cannot_be_reached_are_errors() {
 #[test]
 fn subspace_modes_equal_the_dense_solution() {
     let (model, id) = a220();
-    let ItemDef::Aircraft(a) = &model.item(id).def else {
-        panic!("not an aircraft")
-    };
-    let def = airframe::airframe_def(&model, a.airframe).expect("airframe");
-    let gears = airframe::gear_points(&model, id).expect("gears");
+    let def = model.get(model.get(id).airframe);
+    let gears = airframe::gear_points(&model, id);
     for (config, flex, cutoff) in [
         ("MLM", Flexibility::Full, 150.0),
         ("OEM", Flexibility::Full, 100.0),

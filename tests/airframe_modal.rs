@@ -48,7 +48,7 @@ fn basis(
 ) -> Result<airframe::ModalBasis, airframe::AirframeError> {
     let c = lgnc::compile_text("brought.lgn", text, None);
     assert!(!c.has_errors(), "{:?}", c.diagnostics);
-    let id = c.model.find("brought").expect("airframe");
+    let id = c.model.find_def("brought").expect("airframe");
     airframe::modal_basis(&c.model, id, None, cutoff, flex)
 }
 

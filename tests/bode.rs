@@ -35,7 +35,7 @@ fn temp_file(name: &str, text: &str) -> PathBuf {
 fn admittance(src: &str, name: &str) -> Rational {
     let c = lgnc::compile_text("test.lgn", src.to_string(), None);
     assert!(!c.has_errors(), "{:?}", c.diagnostics);
-    let id = c.model.find(name).expect("defined");
+    let id = c.model.find_def(name).expect("defined");
     lgnc::network::network_admittance(&c.model, id, &[]).expect("linear")
 }
 
@@ -44,7 +44,7 @@ fn layout(name: &str) -> Rational {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/layouts.lgn");
     let c = lgnc::compile_paths(&[path]);
     assert!(!c.has_errors(), "{:?}", c.diagnostics);
-    let id = c.model.find(name).expect("defined");
+    let id = c.model.find_def(name).expect("defined");
     lgnc::network::network_admittance(&c.model, id, &[]).expect("linear")
 }
 

@@ -403,6 +403,30 @@ const SNAPSHOTS: &[(&str, &[&str])] = &[
     ),
     ("sim_missing_file", &["sim", "no/such/file.lgn"]),
     (
+        "sim_misspelt_case",
+        &["sim", "tests/driver/sim_case.lgn", "--case", "case44"],
+    ),
+    (
+        "sim_case_unknown_config",
+        &["sim", "tests/driver/sim_case.lgn", "--case", "heavy"],
+    ),
+    (
+        "sim_case_not_a_landing",
+        &["sim", "tests/driver/sim_case.lgn", "--case", "base"],
+    ),
+    (
+        "sim_modal_airframe_by_component",
+        &["sim", "tests/sim/flexible.lgn", "--flexibility", "wings"],
+    ),
+    (
+        "sim_tolerance_out_of_range",
+        &["sim", "tests/sim/rigid.lgn", "--tolerance", "nan"],
+    ),
+    (
+        "sim_duration_zero",
+        &["sim", "tests/sim/rigid.lgn", "--duration", "0s"],
+    ),
+    (
         "sim_unknown_design_variable",
         &["sim", "examples/op_doe.lgn", "--set", "C1=3e4"],
     ),
@@ -463,5 +487,24 @@ fn a_design_point_with_an_active_strut_is_refused_at_the_strut() {
         "c1x = 20000",
     ] {
         assert!(err.contains(w), "`{w}` not in {err}");
+    }
+}
+
+#[test]
+fn an_item_that_uses_an_item_with_errors_is_invalid_too() {
+    // `Outer` instances `Inner` (defined after it), whose body has an error:
+    // `Outer` is marked invalid so that no stage meets an id without a
+    // definition; the study that uses it through a gear is invalid too.
+    let src = "network Outer = Inner() -- spring(1);\n\
+               network Inner = damper(nope);\n";
+    let c = lgnc::compile_text("t.lgn", src.to_string(), None);
+    assert!(c.has_errors());
+    for name in ["Outer", "Inner"] {
+        let id = c.model.find(name).expect("defined");
+        assert!(
+            matches!(c.model.item(id).def, lgnc::model::ItemDef::Invalid(_)),
+            "{name} should be invalid"
+        );
+        assert!(c.model.find_def::<lgnc::model::NetworkDef>(name).is_none());
     }
 }

@@ -11,7 +11,6 @@ use std::path::Path;
 
 use lgnc::algebra::{Poly, Rational, C64};
 use lgnc::lower::state_space;
-use lgnc::model::ItemDef;
 
 fn rel(a: C64, b: C64) -> f64 {
     (a - b).norm() / b.norm().max(1e-300)
@@ -27,10 +26,7 @@ fn every_layout_at_table_6_2_lowers_exactly() {
         lgnc::compile_paths(&[Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/layouts.lgn")]);
     assert!(c.diagnostics.is_empty());
     let mut n = 0;
-    for (id, item) in c.model.root_items() {
-        if !matches!(item.def, ItemDef::Network(_)) {
-            continue;
-        }
+    for (id, item, _) in c.model.root_defs::<lgnc::model::NetworkDef>() {
         let q = lgnc::network::network_admittance(&c.model, id, &[])
             .expect("linear")
             .cancel();

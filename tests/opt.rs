@@ -287,14 +287,13 @@ fn the_full_thesis_study_reproduces_its_report() {
 fn the_typed_metrics_are_the_json_metrics() {
     // The optimiser reads `Metric::of(&Metrics)`; reports print the JSON.
     // Both come from one landing and must agree on every metric.
-    use lgnc::model::{ItemDef, Metric};
+    use lgnc::model::Metric;
     let c = lgnc::compile_paths(&["tests/sim/rigid.lgn".into()]);
     assert!(!c.has_errors());
-    let id = c
+    let (id, _, _) = c
         .model
-        .root_items()
-        .find(|(_, it)| matches!(it.def, ItemDef::Study(_)))
-        .map(|(id, _)| id)
+        .root_defs::<lgnc::model::StudyDef>()
+        .next()
         .expect("a study");
     let o = lgnc::sim::SimOptions::default();
     let p = lgnc::sim::prepare(&c.model, id, &o).expect("prepares");

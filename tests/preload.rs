@@ -8,7 +8,7 @@
 mod common;
 
 use lgnc::gear::{PreloadError, Strut};
-use lgnc::model::{GearRole, ItemDef};
+use lgnc::model::{GearRole, NetworkDef};
 use lgnc::sim::system::Probe;
 use lgnc::sim::{prepare, run, Prepared, SimError, SimOptions, SimResult};
 
@@ -22,17 +22,15 @@ fn compile() -> lgnc::Compilation {
 }
 
 fn prepared(c: &lgnc::Compilation, study: &str, o: &SimOptions) -> Result<Prepared, SimError> {
-    let id = c.model.find(study).expect("study");
+    let id = c.model.find_def(study).expect("study");
     prepare(&c.model, id, o)
 }
 
 fn strut_of(src: &str, name: &str) -> Strut {
     let c = lgnc::compile_text("strut.lgn", src.to_string(), None);
     assert!(!c.has_errors(), "{:?}", c.diagnostics);
-    let id = c.model.find(name).expect("network");
-    let ItemDef::Network(n) = &c.model.item(id).def else {
-        panic!("not a network")
-    };
+    let id = c.model.find_def(name).expect("network");
+    let n: &NetworkDef = c.model.get(id);
     Strut::new(&c.model, &n.body, 0.5, 1000.0).expect("simulable")
 }
 
@@ -381,7 +379,7 @@ fn the_cli_names_the_gear_and_the_fix() {
 #[test]
 fn an_unreachable_static_stroke_is_an_infeasible_design_point() {
     let c = compile();
-    let id = c.model.find("ka_sweep").expect("study");
+    let id = c.model.find_def("ka_sweep").expect("study");
     let mut cache = lgnc::optimise::BasisCache::default();
     let sim = lgnc::optimise::simulator(&c.model, id, &mut cache).expect("simulator");
     let f = sim.simulate(&[1.2e6]).expect_err("too stiff for 0.25 m");

@@ -3,7 +3,7 @@
 //! gear is a main gear with finite metrics and cost; a gear that does not
 //! stroke reports no stroke and no efficiency and stays out of the sums.
 
-use lgnc::model::{GearRole, ItemDef, Model};
+use lgnc::model::{AircraftDef, GearRole, Model};
 use lgnc::sim::{prepare, run, SimOptions, SimResult, STROKE_THRESHOLD_M};
 
 fn compile_file(file: &str) -> Model {
@@ -20,9 +20,7 @@ fn compile_src(src: &str) -> Model {
 
 /// Each gear of aircraft `name` with its role, by gear name.
 fn roles(m: &Model, name: &str) -> Vec<(String, GearRole)> {
-    let ItemDef::Aircraft(ac) = &m.item(m.find(name).expect("aircraft")).def else {
-        panic!("`{name}` is not an aircraft");
-    };
+    let ac = m.get(m.find_def::<AircraftDef>(name).expect("aircraft"));
     assert_eq!(ac.gears.len(), ac.roles.len(), "one role per gear");
     ac.gears
         .iter()
@@ -33,7 +31,12 @@ fn roles(m: &Model, name: &str) -> Vec<(String, GearRole)> {
 
 fn simulate(file: &str, study: &str) -> SimResult {
     let m = compile_file(file);
-    let p = prepare(&m, m.find(study).expect("study"), &SimOptions::default()).expect("prepares");
+    let p = prepare(
+        &m,
+        m.find_def(study).expect("study"),
+        &SimOptions::default(),
+    )
+    .expect("prepares");
     run(&p).expect("simulates")
 }
 

@@ -2067,7 +2067,7 @@ fn accepted_files_run(text: &str) -> Result<(), TestCaseError> {
                 if n.body.is_nonlinear(&c.model) {
                     continue;
                 }
-                lgnc::network::network_admittance(&c.model, id, &[])
+                lgnc::network::network_admittance(&c.model, c.model.id(id).expect("a network"), &[])
             }
             lgnc::model::ItemDef::Target(t) if t.params.iter().all(|p| p.default.is_some()) => {
                 lgnc::network::target_rational(t, &[])

@@ -5,7 +5,7 @@
 mod common;
 
 use lgnc::gear::Strut;
-use lgnc::model::ItemDef;
+use lgnc::model::NetworkDef;
 use lgnc::sim::integrator::{integrate, IntegratorParams, OdeSystem, RhsError};
 use lgnc::sim::{prepare, run, SimError, SimOptions, SimResult};
 
@@ -33,10 +33,8 @@ impl OdeSystem for Drop {
 fn strut_of(src: &str, name: &str, stroke_m: f64, m: f64) -> Strut {
     let c = lgnc::compile_text("drop.lgn", src.to_string(), None);
     assert!(!c.has_errors(), "{:?}", c.diagnostics);
-    let id = c.model.find(name).expect("network");
-    let ItemDef::Network(n) = &c.model.item(id).def else {
-        panic!("not a network")
-    };
+    let id = c.model.find_def(name).expect("network");
+    let n: &NetworkDef = c.model.get(id);
     Strut::new(&c.model, &n.body, stroke_m, m).expect("simulable")
 }
 
@@ -145,7 +143,7 @@ fn oleo_drop_matches_fine_rk4() {
 fn simulate(file: &str, study: &str, o: &SimOptions) -> Result<SimResult, SimError> {
     let c = lgnc::compile_paths(&[file.into()]);
     assert!(!c.has_errors(), "{file} does not compile");
-    let id = c.model.find(study).expect("study");
+    let id = c.model.find_def(study).expect("study");
     let p = prepare(&c.model, id, o)?;
     run(&p)
 }

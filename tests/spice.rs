@@ -58,8 +58,7 @@ fn compile(path: &Path) -> Model {
 
 /// Parameter values by name (SI) in the network's parameter order.
 fn values(model: &Model, name: &str, sets: &[(&str, f64)]) -> Vec<Option<f64>> {
-    let id = model.find(name).expect("network exists");
-    let def = model.network(id).expect("a network");
+    let def: &lgnc::model::NetworkDef = model.get(model.find_def(name).expect("network exists"));
     def.params
         .iter()
         .map(|p| sets.iter().find(|(n, _)| *n == p.name).map(|(_, v)| *v))
@@ -166,7 +165,7 @@ fn oracle_with(
 
     let alpha = alpha_of(&netlist);
     let model = compile(file);
-    let id = model.find(network).expect("network exists");
+    let id = model.find_def(network).expect("network exists");
     let vals = values(&model, network, sets);
     let graph = export::flatten(&model, id, &vals).expect("flattens");
     let q = lgnc::network::network_admittance(&model, id, &vals);
@@ -234,7 +233,10 @@ fn oracle_with(
 fn exported_expr(expr: &str) -> String {
     let c = lgnc::compile_expr(expr, None, lgnc::ExprMode::Network, &[]);
     assert!(!c.has_errors(), "{expr}: {:?}", c.diagnostics);
-    let id = c.model.find(lgnc::EXPR_ITEM).expect("the expression item");
+    let id = c
+        .model
+        .find_def(lgnc::EXPR_ITEM)
+        .expect("the expression item");
     spice::export(&c.model, id, &[]).expect("exports")
 }
 
@@ -356,7 +358,7 @@ fn json_graph_of_a_netlist_and_a_lever() {
 #[test]
 fn instances_are_flattened_with_prefixed_nodes() {
     let model = compile(&root().join("examples/layouts.lgn"));
-    let id = model.find("L5_opt").expect("L5_opt");
+    let id = model.find_def("L5_opt").expect("L5_opt");
     let g = export::flatten(&model, id, &[]).expect("flattens");
     let values: Vec<(String, f64)> = g
         .edges

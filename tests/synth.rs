@@ -467,7 +467,7 @@ fn candidate_layouts_are_synthesised_back_with_no_more_elements() {
         );
         let comp = lgnc::compile_text("layout.lgn", src.clone(), None);
         assert!(!comp.has_errors(), "{src}: {:?}", comp.diagnostics);
-        let id = comp.model.find("T").expect("T");
+        let id = comp.model.find_def("T").expect("T");
         let q = lgnc::network::network_admittance(&comp.model, id, &[]).expect("linear");
         let n = layout_elements(&comp.model, &comp.model.network(id).expect("net").body);
         let (tree, err) = run(&q, Method::Auto, false);

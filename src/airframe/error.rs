@@ -3,8 +3,6 @@
 /// An airframe that cannot be built or solved.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AirframeError {
-    #[error("`{0}` is not an airframe or aircraft")]
-    NotAnAirframe(String),
     #[error("the airframe has no mass configuration `{name}` (it has: {known})")]
     UnknownConfig { name: String, known: String },
     #[error("beam `{beam}`: {what}")]

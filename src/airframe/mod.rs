@@ -24,40 +24,17 @@ pub use analysis::{analyse, Analysis, Options};
 pub use error::AirframeError;
 pub use modal::{BasisMode, BasisPoint, ModalBasis};
 
-use crate::model::{AirframeDef, Flexibility, GearDef, ItemDef, ItemId, Model};
+use crate::model::{AircraftId, AirframeDef, AirframeId, Flexibility, GearDef, Model};
 use mass::ExtraMass;
-
-fn item_name(model: &Model, id: ItemId) -> String {
-    model
-        .items
-        .get(id.0 as usize)
-        .map(|i| i.name.clone())
-        .unwrap_or_else(|| format!("#{}", id.0))
-}
-
-/// The airframe definition of an item.
-pub fn airframe_def(model: &Model, id: ItemId) -> Result<&AirframeDef, AirframeError> {
-    match model.items.get(id.0 as usize).map(|i| &i.def) {
-        Some(ItemDef::Airframe(a)) => Ok(a),
-        _ => Err(AirframeError::NotAnAirframe(item_name(model, id))),
-    }
-}
 
 /// The gear of an aircraft as named attachment points and point masses
 /// (`NAME`, or `NAME.right`/`NAME.left` for a mirrored gear).
-pub fn gear_points(
-    model: &Model,
-    aircraft: ItemId,
-) -> Result<Vec<(String, ExtraMass)>, AirframeError> {
-    let Some(ItemDef::Aircraft(a)) = model.items.get(aircraft.0 as usize).map(|i| &i.def) else {
-        return Err(AirframeError::NotAnAirframe(item_name(model, aircraft)));
-    };
+pub fn gear_points(model: &Model, aircraft: AircraftId) -> Vec<(String, ExtraMass)> {
+    let a = model.get(aircraft);
     let mut out = Vec::new();
     for &g in &a.gears {
-        let Some(ItemDef::Gear(gear)) = model.items.get(g.0 as usize).map(|i| &i.def) else {
-            continue;
-        };
-        let name = item_name(model, g);
+        let gear = model.get(g);
+        let name = model.name(g).to_string();
         let m = gear_mass(gear);
         let [x, y, z] = gear.attach_m;
         if gear.mirror {
@@ -84,7 +61,7 @@ pub fn gear_points(
             ));
         }
     }
-    Ok(out)
+    out
 }
 
 /// A gear's mass: body, piston and axle plus its wheels (Tables 3.6–3.7).
@@ -138,12 +115,12 @@ fn from_modal(
 /// airframe only `Rigid` (no modes) differs from the rest.
 pub fn modal_basis(
     model: &Model,
-    airframe: ItemId,
+    airframe: AirframeId,
     config: Option<&str>,
     cutoff_hz: f64,
     flexible: Flexibility,
 ) -> Result<ModalBasis, AirframeError> {
-    let def = airframe_def(model, airframe)?;
+    let def = model.get(airframe);
     if let Some(b) = from_modal(def, cutoff_hz, flexible) {
         return b;
     }
@@ -163,16 +140,13 @@ pub fn modal_basis(
 /// (Section 3.3.1: the MNF omits them).
 pub fn aircraft_basis(
     model: &Model,
-    aircraft: ItemId,
+    aircraft: AircraftId,
     config: Option<&str>,
     cutoff_hz: f64,
     flexible: Flexibility,
 ) -> Result<ModalBasis, AirframeError> {
-    let Some(ItemDef::Aircraft(a)) = model.items.get(aircraft.0 as usize).map(|i| &i.def) else {
-        return Err(AirframeError::NotAnAirframe(item_name(model, aircraft)));
-    };
-    let def = airframe_def(model, a.airframe)?;
-    let gears = gear_points(model, aircraft)?;
+    let def = model.get(model.get(aircraft).airframe);
+    let gears = gear_points(model, aircraft);
     if let Some(b) = from_modal(def, cutoff_hz, flexible) {
         let b = b?;
         for (name, _) in &gears {

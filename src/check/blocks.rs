@@ -505,10 +505,7 @@ impl Checker<'_> {
                 ok = false;
                 continue;
             };
-            let Some(tyre) = segs
-                .first()
-                .and_then(|s| self.item_ref(s, ItemKindName::Tyre, module))
-            else {
+            let Some(tyre) = segs.first().and_then(|s| self.item_ref(s, module)) else {
                 ok = false;
                 continue;
             };
@@ -548,7 +545,7 @@ impl Checker<'_> {
             .require(self, "airframe", "a220_300_airframe")
             .and_then(|x| {
                 let w = self.word(&x.value, "`airframe`")?;
-                self.item_ref(w, ItemKindName::Airframe, module)
+                self.item_ref(w, module)
             });
         let gears_field = f.require(self, "gears", "[nlg, mlg]");
         let gears = gears_field.and_then(|x| {
@@ -565,15 +562,14 @@ impl Checker<'_> {
             let mut out = Vec::new();
             for it in items {
                 let w = self.word(it, "a gear")?;
-                out.push(self.item_ref(w, ItemKindName::Gear, module)?);
+                out.push(self.item_ref(w, module)?);
             }
             Some(out)
         });
         let road = match f.take(self, "road") {
             Some(x) => {
                 let w = self.word(&x.value, "`road`");
-                w.and_then(|w| self.item_ref(w, ItemKindName::Road, module))
-                    .map(Some)
+                w.and_then(|w| self.item_ref(w, module)).map(Some)
             }
             None => Some(None),
         };
@@ -618,7 +614,7 @@ impl Checker<'_> {
     /// The role of each gear of an aircraft (stated, or by the default rule
     /// among these gears); E0731 at `at` when none is `main`. `None` when a
     /// gear has errors of its own (already reported).
-    fn gear_roles(&mut self, gears: &[ItemId], at: Span) -> Option<Vec<GearRole>> {
+    fn gear_roles(&mut self, gears: &[GearId], at: Span) -> Option<Vec<GearRole>> {
         let mut roles = Vec::with_capacity(gears.len());
         for &g in gears {
             let ItemDef::Gear(gd) = &self.model.item(g).def else {

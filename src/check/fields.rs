@@ -360,12 +360,8 @@ impl Checker<'_> {
     }
 
     /// A reference to an item of the given kind.
-    pub fn item_ref(
-        &mut self,
-        ident: &ast::Ident,
-        kind: ItemKindName,
-        module: ModuleId,
-    ) -> Option<ItemId> {
+    pub fn item_ref<D: Def>(&mut self, ident: &ast::Ident, module: ModuleId) -> Option<Id<D>> {
+        let kind = D::KIND;
         let Some(id) = self.model.module(module).lookup(&ident.name) else {
             let scope = Scope {
                 module,
@@ -393,10 +389,8 @@ impl Checker<'_> {
             );
             return None;
         }
-        if matches!(item.def, ItemDef::Invalid(_)) {
-            return None;
-        }
-        Some(id)
+        // `None` for an item whose definition had errors: not re-reported.
+        self.model.id(id)
     }
 
     /// Refuses `at` and `with` clauses where they have no meaning.

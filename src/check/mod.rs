@@ -91,6 +91,7 @@ pub fn check(
         }
     }
     c.find_network_cycles();
+    c.invalidate_dangling();
     c.model
 }
 
@@ -422,10 +423,35 @@ impl Checker<'_> {
         }
     }
 
+    /// Restores the invariant of [`crate::model::Id`]: an item that refers
+    /// (directly or through others) to an item whose definition had errors
+    /// is marked invalid too. Its errors are already reported; this only
+    /// keeps later stages from meeting an id with no definition.
+    fn invalidate_dangling(&mut self) {
+        let items = &mut self.model.items;
+        let mut users: Vec<Vec<usize>> = vec![Vec::new(); items.len()];
+        for (i, it) in items.iter().enumerate() {
+            for r in it.def.references() {
+                users[r.0 as usize].push(i);
+            }
+        }
+        let mut stack: Vec<usize> = (0..items.len())
+            .filter(|&i| matches!(items[i].def, ItemDef::Invalid(_)))
+            .collect();
+        while let Some(i) = stack.pop() {
+            for &u in &users[i] {
+                if !matches!(items[u].def, ItemDef::Invalid(_)) {
+                    items[u].def = ItemDef::Invalid(items[u].def.kind());
+                    stack.push(u);
+                }
+            }
+        }
+    }
+
     fn instance_deps(&self, id: ItemId) -> Vec<(ItemId, Span)> {
         fn walk(net: &Net, out: &mut Vec<(ItemId, Span)>) {
             match &net.kind {
-                NetKind::Instance { network, .. } => out.push((*network, net.span)),
+                NetKind::Instance { network, .. } => out.push((network.item(), net.span)),
                 NetKind::Lever { inner, .. } => walk(inner, out),
                 NetKind::Series(v) | NetKind::Parallel(v) => v.iter().for_each(|n| walk(n, out)),
                 NetKind::Netlist(nl) => {

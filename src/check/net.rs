@@ -193,7 +193,10 @@ impl Checker<'_> {
             scope,
         )?;
         Some(Net {
-            kind: NetKind::Instance { network: id, args },
+            kind: NetKind::Instance {
+                network: crate::model::Id::unchecked(id),
+                args,
+            },
             span,
         })
     }

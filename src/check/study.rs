@@ -133,7 +133,7 @@ impl Checker<'_> {
             .and_then(|x| self.aircraft_ref(&x.value, &vscope));
         let case = f.require(self, "case", "case4").and_then(|x| {
             let w = self.word(&x.value, "`case`")?;
-            self.item_ref(w, ItemKindName::Landing, module)
+            self.item_ref(w, module)
         });
         let method_field = f.take(self, "method");
         let method = match method_field {
@@ -260,14 +260,12 @@ impl Checker<'_> {
         }
         // The shortest stroke among the gears it applies to.
         let shortest = aircraft.and_then(|a| {
-            let ItemDef::Aircraft(def) = &self.model.item(a.aircraft).def else {
-                return None;
-            };
+            let def = self.model.get(a.aircraft);
             def.gears
                 .iter()
                 .filter(|g| gears.is_empty() || gears.contains(g))
-                .filter_map(|g| match &self.model.item(*g).def {
-                    ItemDef::Gear(gd) => Some((self.model.item(*g).name.clone(), gd.stroke_m)),
+                .filter_map(|&g| match &self.model.item(g).def {
+                    ItemDef::Gear(gd) => Some((self.model.name(g).to_string(), gd.stroke_m)),
                     _ => None,
                 })
                 .min_by(|a, b| a.1.total_cmp(&b.1))
@@ -308,7 +306,7 @@ impl Checker<'_> {
         key: &ast::Ident,
         list: &ast::Expr,
         a: &AircraftRef,
-    ) -> Option<Vec<ItemId>> {
+    ) -> Option<Vec<GearId>> {
         if key.name != "gear" {
             self.report(
                 Diagnostic::error(
@@ -321,10 +319,7 @@ impl Checker<'_> {
             );
             return None;
         }
-        let ItemDef::Aircraft(def) = &self.model.item(a.aircraft).def else {
-            return None;
-        };
-        let all = def.gears.clone();
+        let all = self.model.get(a.aircraft).gears.clone();
         let names: Vec<String> = all
             .iter()
             .map(|g| self.model.item(*g).name.clone())
@@ -343,7 +338,7 @@ impl Checker<'_> {
             );
             return None;
         }
-        let mut out: Vec<ItemId> = Vec::new();
+        let mut out: Vec<GearId> = Vec::new();
         let mut ok = true;
         for e in exprs {
             let ident = match &e.kind {
@@ -588,7 +583,7 @@ impl Checker<'_> {
             return None;
         };
         let ident = segs.first()?;
-        let id = self.item_ref(ident, ItemKindName::Aircraft, scope.module)?;
+        let id = self.item_ref(ident, scope.module)?;
         let ItemDef::Aircraft(def) = &self.model.item(id).def else {
             return None;
         };

@@ -10,7 +10,7 @@ use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_OK};
 use crate::algebra::{Poly, Rational, C64};
 use crate::driver::errors::{self, Failure};
 use crate::driver::{self, Want};
-use crate::model::{ItemDef, ParamDef};
+use crate::model::ParamDef;
 use crate::{compile_expr, compile_paths, network, pr, ExprMode, EXPR_ITEM};
 
 /// Arguments of `lgnc admittance`.
@@ -106,8 +106,8 @@ fn execute(args: &AdmittanceArgs, face: &mut Face) -> u8 {
     };
     let bound = network::bind(b.params, &b.values).unwrap_or_default();
     let mut report = build_report(&name, b.params, &bound, &q);
-    if matches!(model.item(b.id).def, ItemDef::Network(_)) && !b.params.is_empty() {
-        report.symbolic = network::symbolic_admittance(model, b.id).map(|s| s.text());
+    if let (Some(n), false) = (b.what.network(), b.params.is_empty()) {
+        report.symbolic = network::symbolic_admittance(model, n).map(|s| s.text());
     }
     match args.format {
         OutputFormat::Json => match serde_json::to_string_pretty(&report) {

@@ -80,16 +80,23 @@ fn execute(args: &ExportArgs, face: &mut Face) -> u8 {
             return face.fail(f, &c.sources);
         }
     };
+    // `Want::NETWORK` found a network; a target never reaches here.
+    let Some(net) = b.what.network() else {
+        return face.fail(
+            driver::lookup::not_bindable(model, b.id, &args.name),
+            &c.sources,
+        );
+    };
     let result = match args.to {
-        ExportFormat::Spice => export::flatten(model, b.id, &b.values).and_then(|graph| {
-            let mut opts = spice::options(model, b.id, &b.values)?;
+        ExportFormat::Spice => export::flatten(model, net, &b.values).and_then(|graph| {
+            let mut opts = spice::options(model, net, &b.values)?;
             opts.source = Some(args.file.display().to_string());
             if args.no_scale {
                 opts.scale_exponent = 0;
             }
             Ok(spice::render(&graph, &opts))
         }),
-        ExportFormat::Json => export::flatten(model, b.id, &b.values).map(|g| g.to_json() + "\n"),
+        ExportFormat::Json => export::flatten(model, net, &b.values).map(|g| g.to_json() + "\n"),
     };
     let text = match result {
         Ok(t) => t,

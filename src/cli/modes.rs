@@ -9,7 +9,7 @@ use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, 
 use crate::airframe::{self, analysis::Analysis, AirframeError, Options};
 use crate::compile_paths;
 use crate::driver::{self, Want};
-use crate::model::{Flexibility, ItemDef, ItemId, Model};
+use crate::model::{AircraftDef, AirframeDef, Flexibility, ItemDef, ItemId, Model};
 
 /// How flexible the airframe is (Section 4.1.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -111,24 +111,21 @@ pub(super) fn target<'m>(model: &'m Model, args: &AirframeArgs) -> Result<Target
             .ok_or_else(|| fail(EXIT_INPUT, "the file defines no aircraft or airframe"))?,
     };
     let item = model.item(id);
-    let (af, gears) = match &item.def {
-        ItemDef::Aircraft(a) => (
-            a.airframe,
-            airframe::gear_points(model, id).map_err(|e| fail(EXIT_INPUT, e))?,
-        ),
-        ItemDef::Airframe(_) => (id, Vec::new()),
-        other => {
-            return Err(fail(
-                EXIT_INPUT,
-                format!(
-                    "`{}` is a {}, not an aircraft or airframe",
-                    item.name,
-                    other.kind().noun()
-                ),
-            ))
-        }
+    let (af, gears) = if let Some(a) = model.id::<AircraftDef>(id) {
+        (model.get(a).airframe, airframe::gear_points(model, a))
+    } else if let Some(af) = model.id::<AirframeDef>(id) {
+        (af, Vec::new())
+    } else {
+        return Err(fail(
+            EXIT_INPUT,
+            format!(
+                "`{}` is a {}, not an aircraft or airframe",
+                item.name,
+                item.def.kind().noun()
+            ),
+        ));
     };
-    let def = airframe::airframe_def(model, af).map_err(|e| fail(EXIT_INPUT, e))?;
+    let def = model.get(af);
     if def.modal.is_some() {
         return Err(fail(
             EXIT_INPUT,

@@ -15,7 +15,7 @@ use super::study::{run_opt_study_with, EXIT_INTERRUPTED};
 use super::{CompileArgs, Face, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
 use crate::compile_paths;
 use crate::fmt::write_atomically;
-use crate::model::{ItemDef, StudyDef};
+use crate::model::{NetworkDef, StudyDef};
 use crate::optimise::{OptReport, PointReport, StudyProblem, SweepReport};
 
 /// The candidate layouts of Section 5.2 (study prefixes; the thesis writes L6-2).
@@ -119,10 +119,7 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
     let mut runs = Vec::new();
     for c in &compiled {
         let mut bases = crate::optimise::BasisCache::default();
-        for (id, item) in c.model.root_items() {
-            let ItemDef::Study(study) = &item.def else {
-                continue;
-            };
+        for (id, item, study) in c.model.root_defs::<StudyDef>() {
             if study.vars.is_empty() {
                 continue;
             }
@@ -544,8 +541,11 @@ fn bode_figures(
     }
     // A layout's admittance with its parameters taken by name from `value`.
     let admittance = |layout: &str, value: &dyn Fn(&str) -> Option<f64>| {
-        let id = c.model.find(layout)?;
-        let def = c.model.network(id)?;
+        let id = c
+            .model
+            .find(layout)
+            .and_then(|id| c.model.id::<NetworkDef>(id))?;
+        let def = c.model.get(id);
         let values: Vec<Option<f64>> = def.params.iter().map(|p| value(&p.name)).collect();
         crate::network::network_admittance(&c.model, id, &values).ok()
     };

@@ -6,13 +6,15 @@
 use std::path::PathBuf;
 
 use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_OK};
+use crate::airframe::AirframeError;
 use crate::diag::Diagnostic;
 use crate::driver::errors::{self, Failure};
 use crate::driver::point::Margin;
+use crate::driver::simulate::SimFlags;
 use crate::driver::{self, lookup, DesignPoint, PointSource, Want};
-use crate::model::{Flexibility, ItemDef, StudyDef};
+use crate::model::{Flexibility, StudyDef};
 use crate::optimise::bind_design;
-use crate::sim::{self, output, SimError, SimOptions};
+use crate::sim::{self, output, SimError};
 use crate::source::Span;
 
 /// Arguments of `lgnc sim`.
@@ -26,8 +28,8 @@ pub struct SimArgs {
     /// The landing case (default: the study's).
     #[arg(long)]
     pub case: Option<String>,
-    /// Relative and absolute integration tolerance.
-    #[arg(long)]
+    /// Relative and absolute integration tolerance, between 0 and 1.
+    #[arg(long, value_parser = parse_tolerance)]
     pub tolerance: Option<f64>,
     /// Mode cut-off frequency, e.g. `100Hz`.
     #[arg(long, value_parser = parse_hz)]
@@ -61,12 +63,31 @@ fn parse_with_unit(s: &str, unit: &str) -> Result<f64, String> {
         .ok_or_else(|| format!("`{s}` is not a number of {unit}"))
 }
 
+/// A non-negative frequency (a cut-off of 0 Hz keeps no mode).
 fn parse_hz(s: &str) -> Result<f64, String> {
-    parse_with_unit(s, "Hz")
+    parse_with_unit(s, "Hz").and_then(|v| {
+        (v >= 0.0)
+            .then_some(v)
+            .ok_or_else(|| format!("`{s}` is negative"))
+    })
 }
 
+/// A positive time.
 fn parse_s(s: &str) -> Result<f64, String> {
-    parse_with_unit(s, "s")
+    parse_with_unit(s, "s").and_then(|v| {
+        (v > 0.0)
+            .then_some(v)
+            .ok_or_else(|| format!("`{s}` is not a positive time"))
+    })
+}
+
+/// A tolerance strictly between 0 and 1.
+fn parse_tolerance(s: &str) -> Result<f64, String> {
+    s.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| *v > 0.0 && *v < 1.0)
+        .ok_or_else(|| format!("`{s}` is not a number between 0 and 1 (e.g. 1e-3)"))
 }
 
 fn parse_flexibility(s: &str) -> Result<Flexibility, String> {
@@ -105,8 +126,14 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
         Ok(id) => id,
         Err(f) => return face.fail(f, &c.sources),
     };
-    let ItemDef::Study(sd) = &c.model.item(id).def else {
-        return EXIT_INPUT;
+    let Some(study) = c.model.id::<StudyDef>(id) else {
+        let name = c.model.item(id).name.clone();
+        return face.fail(lookup::not_bindable(&c.model, id, &name), &c.sources);
+    };
+    let sd = c.model.get(study);
+    let options = match driver::simulate::options(&c.model, study, &flags(args)) {
+        Ok(o) => o,
+        Err(f) => return face.fail(f, &c.sources),
     };
     let point = match driver::design_point(&mut c.sources, sd, &args.sets) {
         Ok(p) => p,
@@ -117,7 +144,7 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
     if let Err(f) = driver::point::passive_at(&c.model, &bound, &point.x) {
         return face.fail(f, &c.sources);
     }
-    let result = sim::prepare_def(&c.model, &bound, &options(args), None)
+    let result = sim::prepare_def(&c.model, &bound, &options, None)
         .and_then(|p| sim::run(&p).map(|r| (p, r)));
     let (p, r) = match result {
         Ok(x) => x,
@@ -150,16 +177,13 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
     EXIT_OK
 }
 
-fn options(args: &SimArgs) -> SimOptions {
-    SimOptions {
-        case: args.case.clone(),
+fn flags(args: &SimArgs) -> SimFlags<'_> {
+    SimFlags {
+        case: args.case.as_deref(),
         tolerance: args.tolerance,
         cutoff_hz: args.cutoff,
         flexibility: args.flexibility,
         duration_s: args.duration,
-        sample_hz: None,
-        attachment_factor: None,
-        stop_at_bottoming: false,
     }
 }
 
@@ -167,7 +191,14 @@ fn options(args: &SimArgs) -> SimOptions {
 fn sim_failure(e: &SimError) -> Failure {
     let msg = e.to_string();
     match e {
-        SimError::Setup(_) => Failure::input(errors::unlocated(
+        SimError::Airframe {
+            error: AirframeError::Numerical(_),
+            ..
+        }
+        | SimError::Equilibrium(_) => {
+            Failure::numeric(errors::unlocated("E0768", "numerical failure", msg))
+        }
+        SimError::Airframe { .. } | SimError::Gear(_) => Failure::input(errors::unlocated(
             "E0760",
             "the study cannot be simulated",
             msg,

@@ -12,7 +12,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
 use crate::compile_paths;
 use crate::fmt::write_atomically;
-use crate::model::{ItemDef, ItemId, Method, Model, StudyDef};
+use crate::model::{Method, Model, StudyDef, StudyId};
 use crate::optimise::{
     aggregate_starts, full_factorial, latin_hypercube, multi_start, run_study, Evaluator,
     OptReport, PointReport, RunReport, Shard, ShardLine, StudyObjective, StudyProblem, SweepReport,
@@ -198,7 +198,7 @@ fn execute(args: &StudyArgs, mode: Mode, face: &mut Face) -> Result<u8, u8> {
     })
 }
 
-type Selected<'m> = Vec<(ItemId, String, &'m StudyDef)>;
+type Selected<'m> = Vec<(StudyId, String, &'m StudyDef)>;
 
 /// Runs one optimisation study with its simulator built and its progress bar
 /// given (the report runs several studies at once, their bars in one
@@ -223,11 +223,8 @@ pub(crate) fn run_opt_study_with(
 /// The root studies to run: named ones, or every one that fits the command.
 fn select<'m>(model: &'m Model, names: &[String], mode: Mode) -> Result<Selected<'m>, u8> {
     let all: Selected<'m> = model
-        .root_items()
-        .filter_map(|(id, it)| match &it.def {
-            ItemDef::Study(s) => Some((id, it.name.clone(), s)),
-            _ => None,
-        })
+        .root_defs::<StudyDef>()
+        .map(|(id, it, s)| (id, it.name.clone(), s))
         .collect();
     let fits = |s: &StudyDef| match mode {
         Mode::Sweep => !s.vars.is_empty() && s.vars.iter().all(|v| v.points.is_some()),

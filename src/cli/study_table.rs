@@ -14,7 +14,7 @@ const TABLE_METRICS: [&str; 5] = [
     "peak_seat_accel_g",
 ];
 
-type Studies<'m> = [(crate::model::ItemId, String, &'m StudyDef)];
+type Studies<'m> = [(crate::model::StudyId, String, &'m StudyDef)];
 
 /// `{"studies": [...]}` for optimisations.
 pub fn opt_json(reports: &[OptReport]) -> String {

@@ -258,9 +258,11 @@ codes! {
         "An output file (`-o`, `--csv`, `--svg`, `--plot`, or a file `lgnc fmt` rewrites) \
          could not be written. The message gives the operating system's reason. Exit code 2.";
     "E0760", "study cannot be simulated",
-        "The simulator refused the study as given: an unknown landing case for `--case`, a \
-         tolerance not between 0 and 1, a duration that is not positive, or a model problem \
-         the checker does not catch yet. The message says which.";
+        "`check` built every gear of the study at its start point; at another design point \
+         (`--set`, or a point of a sweep or optimisation) a gear or the airframe may still \
+         fail to build: a strut whose form changes there, or a stick-model airframe whose \
+         mass configuration or sections cannot be assembled. The message says which; \
+         in a study the point is infeasible with that reason.";
     "E0761", "static stroke cannot be met",
         "The study's `static_stroke` asks the struts to sit at a stroke that their static \
          springs cannot give at the static load (too stiff: the preload would have to pull; \

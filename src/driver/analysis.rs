@@ -8,14 +8,40 @@ use super::lookup::{find_item, Want};
 use super::sets::{bind_sets_at, Slot};
 use crate::algebra::Rational;
 use crate::diag::Diagnostic;
-use crate::model::{ItemDef, ItemId, Model, ParamDef};
+use crate::model::{ItemId, Model, NetworkId, ParamDef, TargetId};
 use crate::network::{self, NetError};
 use crate::source::SourceMap;
+
+/// What `--set` values can bind: a network or a target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bindable {
+    Network(NetworkId),
+    Target(TargetId),
+}
+
+impl Bindable {
+    /// The untyped item, for its name and spans.
+    pub fn item(self) -> ItemId {
+        match self {
+            Bindable::Network(n) => n.item(),
+            Bindable::Target(t) => t.item(),
+        }
+    }
+
+    /// The network, if it is one.
+    pub fn network(self) -> Option<NetworkId> {
+        match self {
+            Bindable::Network(n) => Some(n),
+            Bindable::Target(_) => None,
+        }
+    }
+}
 
 /// A network or target with values for its parameters.
 #[derive(Debug, Clone)]
 pub struct Bound<'m> {
     pub id: ItemId,
+    pub what: Bindable,
     pub name: String,
     pub params: &'m [ParamDef],
     /// `--set` values (or `None`: the default, if any).
@@ -31,16 +57,20 @@ pub fn bind_item<'m>(
     sets: &[String],
 ) -> Result<Bound<'m>, Failure> {
     let id = find_item(model, name, want)?;
-    let params: &[ParamDef] = match &model.item(id).def {
-        ItemDef::Network(n) => &n.params,
-        ItemDef::Target(t) => &t.params,
-        _ => &[],
+    let what = match (model.id(id), model.id(id)) {
+        (Some(n), _) => Bindable::Network(n),
+        (None, Some(t)) => Bindable::Target(t),
+        (None, None) => return Err(super::lookup::not_bindable(model, id, name)),
+    };
+    let params: &[ParamDef] = match what {
+        Bindable::Network(n) => &model.get(n).params,
+        Bindable::Target(t) => &model.get(t).params,
     };
     let at = bind_sets_at(sources, &Slot::params(params), sets, "parameter")?;
     // A `--set` value reaches the elements as any other value does: it must
     // keep them passive and finite (E0203/E0202 at the `--set`).
-    if matches!(model.item(id).def, ItemDef::Network(_)) {
-        let refused = crate::elaborate::check_bound_network(model, id, &at);
+    if let Bindable::Network(n) = what {
+        let refused = crate::elaborate::check_bound_network(model, n, &at);
         if let Some(d) = refused.into_iter().find(Diagnostic::is_error) {
             return Err(Failure::input(d));
         }
@@ -48,6 +78,7 @@ pub fn bind_item<'m>(
     let values = at.into_iter().map(|v| v.map(|(x, _)| x)).collect();
     Ok(Bound {
         id,
+        what,
         name: name.to_string(),
         params,
         values,
@@ -62,10 +93,9 @@ impl Bound<'_> {
 
     /// The rational admittance Q(s) = F/V of the network or target.
     pub fn admittance(&self, model: &Model) -> Result<Rational, Failure> {
-        let q = match &model.item(self.id).def {
-            ItemDef::Network(_) => network::network_admittance(model, self.id, &self.values),
-            ItemDef::Target(t) => network::target_rational(t, &self.values),
-            _ => Err(NetError::Invalid),
+        let q = match self.what {
+            Bindable::Network(n) => network::network_admittance(model, n, &self.values),
+            Bindable::Target(t) => network::target_rational(model.get(t), &self.values),
         };
         q.map_err(|e| net_failure(model, self, &e))
     }
@@ -126,11 +156,5 @@ pub fn net_failure(model: &Model, b: &Bound<'_>, e: &NetError) -> Failure {
             )
             .with_secondary(item.name_span, format!("`{name}` is defined here")),
         ),
-        NetError::Invalid => Failure::input(Diagnostic::error(
-            "E0752",
-            format!("`{name}` is not a valid network or target"),
-            item.name_span,
-            "its definition has errors",
-        )),
     }
 }

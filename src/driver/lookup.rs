@@ -42,6 +42,12 @@ impl Want {
         noun: "study",
         nouns: "studies",
     };
+    /// A landing case (`sim --case`).
+    pub const LANDING: Want = Want {
+        kinds: &[ItemKindName::Landing],
+        noun: "landing case",
+        nouns: "landing cases",
+    };
     /// An aircraft or airframe (modes, frf).
     pub const AIRFRAME: Want = Want {
         kinds: &[ItemKindName::Aircraft, ItemKindName::Airframe],
@@ -54,13 +60,28 @@ impl Want {
     }
 }
 
-/// The names of the root files' items of the wanted kinds, in definition order.
+/// The names of the root files' items of the wanted kinds, in definition
+/// order, then the names they import (`use std::cases::case4;`).
 pub fn candidates(model: &Model, want: Want) -> Vec<&str> {
-    model
+    let own = model
         .root_items()
         .filter(|(_, it)| want.accepts(&it.def))
-        .map(|(_, it)| it.name.as_str())
-        .collect()
+        .map(|(_, it)| it.name.as_str());
+    let imported = model.roots.iter().flat_map(|&m| {
+        model
+            .module(m)
+            .imports
+            .iter()
+            .filter(|(_, (id, _))| want.accepts(&model.item(*id).def))
+            .map(|(name, _)| name.as_str())
+    });
+    let mut names: Vec<&str> = Vec::new();
+    for n in own.chain(imported) {
+        if !names.contains(&n) {
+            names.push(n);
+        }
+    }
+    names
 }
 
 /// Finds `name` among the items visible in the root files.
@@ -69,8 +90,11 @@ pub fn find_item(model: &Model, name: &str, want: Want) -> Result<ItemId, Failur
         return Err(Failure::input(not_found(model, name, want)));
     };
     let item = model.item(id);
-    if want.accepts(&item.def) || matches!(item.def, ItemDef::Invalid(_)) {
+    if want.accepts(&item.def) {
         return Ok(id);
+    }
+    if matches!(item.def, ItemDef::Invalid(_)) {
+        return Err(not_bindable(model, id, name));
     }
     let d = crate::diag::Diagnostic::error(
         "E0752",
@@ -80,6 +104,20 @@ pub fn find_item(model: &Model, name: &str, want: Want) -> Result<ItemId, Failur
     )
     .with_hint(list_hint(model, want));
     Err(Failure::input(d))
+}
+
+/// E0752 for an item whose definition had errors (reported by `check`).
+pub fn not_bindable(model: &Model, id: ItemId, name: &str) -> Failure {
+    let item = model.item(id);
+    Failure::input(
+        crate::diag::Diagnostic::error(
+            "E0752",
+            format!("`{name}` cannot be used: its definition has errors"),
+            item.name_span,
+            format!("`{name}` is defined here"),
+        )
+        .with_hint("`lgnc check` lists the errors"),
+    )
 }
 
 /// "a network", "an aircraft".

@@ -17,6 +17,7 @@ pub mod errors;
 pub mod lookup;
 pub mod point;
 pub mod sets;
+pub mod simulate;
 pub mod synth;
 
 pub use analysis::{bind_item, Bound};

@@ -32,8 +32,8 @@ use std::collections::HashSet;
 
 use crate::diag::{Diagnostic, Sink};
 use crate::model::{
-    AirframeDef, DesignVar, EdgeKind, Expr, ExprKind, GearRole, Item, ItemDef, ItemId, Model, Net,
-    NetKind, NetworkDef, ParamDef, StudyDef, TargetDef, Var,
+    AirframeDef, DesignVar, EdgeKind, Expr, ExprKind, GearId, GearRole, Item, ItemDef, ItemId,
+    Model, Net, NetKind, NetworkDef, NetworkId, ParamDef, StudyDef, StudyId, TargetDef, Var,
 };
 use crate::network::NetError;
 use crate::source::Span;
@@ -46,7 +46,7 @@ pub fn elaborate(model: &Model, sink: &mut Sink) {
     for (i, item) in model.items.iter().enumerate() {
         let id = ItemId(i as u32);
         match &item.def {
-            ItemDef::Network(n) => e.network_item(id, n),
+            ItemDef::Network(n) => e.network_item(NetworkId::unchecked(id), n),
             ItemDef::Target(t) => e.target_item(t),
             ItemDef::Gear(g) => e.net(&g.strut, &Scope::EMPTY),
             ItemDef::Study(sd) => e.study_item(item, sd),
@@ -56,16 +56,25 @@ pub fn elaborate(model: &Model, sink: &mut Sink) {
     sink.extend(e.diags);
 }
 
+/// Elaborates study `id` as `sd` says it runs (e.g. with `lgnc sim
+/// --case` or `--flexibility` applied), returning the diagnostics.
+pub fn check_study(model: &Model, id: StudyId, sd: &StudyDef) -> Vec<Diagnostic> {
+    let mut e = Elaborator::new(model);
+    e.study_item(model.item(id), sd);
+    e.diags
+}
+
 /// Checks the element values of network `id` with its parameters bound to
 /// `values` (SI, in parameter order, each with the span where it is written,
 /// e.g. a `--set` on the command line; `None` takes the default).
 pub fn check_bound_network(
     model: &Model,
-    id: ItemId,
+    id: NetworkId,
     values: &[Option<(f64, Span)>],
 ) -> Vec<Diagnostic> {
     let mut e = Elaborator::new(model);
-    if let Some(def) = model.network(id) {
+    {
+        let def = model.get(id);
         let bindings: Vec<Binding> = def
             .params
             .iter()
@@ -188,7 +197,7 @@ impl<'m> Elaborator<'m> {
         }
     }
 
-    fn network_item(&mut self, id: ItemId, n: &NetworkDef) {
+    fn network_item(&mut self, id: NetworkId, n: &NetworkDef) {
         let bindings: Vec<Binding> = n
             .params
             .iter()
@@ -227,7 +236,7 @@ impl<'m> Elaborator<'m> {
     }
 
     /// The admittance of a network whose parameters all have values.
-    fn admittance(&mut self, id: ItemId, n: &NetworkDef) {
+    fn admittance(&mut self, id: NetworkId, n: &NetworkDef) {
         match crate::network::network_admittance(self.model, id, &[]) {
             Ok(q) if q.num.is_finite() && q.den.is_finite() => {}
             Ok(_) => self.push(
@@ -344,10 +353,8 @@ impl<'m> Elaborator<'m> {
         }
     }
 
-    fn instance(&mut self, network: ItemId, args: &[Expr], sc: &Scope<'_>) {
-        let Some(def) = self.model.network(network) else {
-            return;
-        };
+    fn instance(&mut self, network: NetworkId, args: &[Expr], sc: &Scope<'_>) {
+        let def = self.model.get(network);
         let bindings: Vec<Binding> = def
             .params
             .iter()
@@ -515,9 +522,7 @@ impl<'m> Elaborator<'m> {
             self.net(&ov.strut, &Scope { params: &[], vars });
         }
         let before = self.diags.iter().filter(|d| d.is_error()).count();
-        let Some(ac) = self.aircraft(sd) else {
-            return;
-        };
+        let ac = self.aircraft(sd);
         self.mass_config(item, sd, ac.1);
         self.modal_flexibility(item, sd, ac.1);
         if self.diags.iter().filter(|d| d.is_error()).count() == before {
@@ -526,28 +531,16 @@ impl<'m> Elaborator<'m> {
     }
 
     /// The aircraft's gears and airframe.
-    fn aircraft(&self, sd: &StudyDef) -> Option<(Vec<(ItemId, GearRole)>, &'m AirframeDef)> {
+    fn aircraft(&self, sd: &StudyDef) -> (Vec<(GearId, GearRole)>, &'m AirframeDef) {
         let model: &'m Model = self.model;
-        let ItemDef::Aircraft(ac) = &model.item(sd.aircraft.aircraft).def else {
-            return None;
-        };
-        let ItemDef::Airframe(af) = &model.item(ac.airframe).def else {
-            return None;
-        };
-        let roles = ac
-            .roles
-            .iter()
-            .copied()
-            .chain(std::iter::repeat(GearRole::Main));
-        Some((ac.gears.iter().copied().zip(roles).collect(), af))
+        let ac = model.get(sd.aircraft.aircraft);
+        let gears = ac.gears.iter().copied().zip(ac.roles.iter().copied());
+        (gears.collect(), model.get(ac.airframe))
     }
 
     /// The landing case's mass configuration exists in a stick-model airframe.
     fn mass_config(&mut self, item: &Item, sd: &StudyDef, af: &AirframeDef) {
-        let case = self.model.item(sd.case);
-        let ItemDef::Landing(l) = &case.def else {
-            return;
-        };
+        let (case, l) = (self.model.item(sd.case), self.model.get(sd.case));
         let Some(name) = &l.config else {
             return;
         };
@@ -580,14 +573,11 @@ impl<'m> Elaborator<'m> {
 
     /// Every gear as the simulator builds it, with the struts at the study's
     /// start point.
-    fn gears(&mut self, item: &Item, sd: &StudyDef, gears: &[(ItemId, GearRole)]) {
+    fn gears(&mut self, item: &Item, sd: &StudyDef, gears: &[(GearId, GearRole)]) {
         let start = start_point(sd);
         let bound = crate::optimise::bind_design(sd, &start);
         for (gid, role) in gears {
-            let g = self.model.item(*gid);
-            let ItemDef::Gear(gd) = &g.def else {
-                continue;
-            };
+            let (g, gd) = (self.model.item(*gid), self.model.get(*gid));
             let ov = bound.aircraft.overrides.iter().find(|o| o.gear == *gid);
             let (net, strut_span) = match ov {
                 Some(o) => (&o.strut, o.span),
@@ -772,7 +762,7 @@ fn gear_diagnostic(
             format!("gear `{}` has no tyres", g.name),
         )
         .with_hint("add a `tyre = ...;` to the gear"),
-        G::BadMass(_) | G::NotATyre(_) => Diagnostic::error(
+        G::BadMass(_) => Diagnostic::error(
             "E0712",
             "gear cannot be simulated",
             g.name_span,

@@ -25,8 +25,8 @@ pub use crate::network::graph::{Edge, Graph};
 
 /// Flattens a network item with its parameters bound to `values` (SI, in
 /// parameter order; missing values take the defaults).
-pub fn flatten(model: &Model, id: ItemId, values: &[Option<f64>]) -> Result<Graph, NetError> {
-    let def = model.network(id).ok_or(NetError::Invalid)?;
+pub fn flatten(model: &Model, id: NetworkId, values: &[Option<f64>]) -> Result<Graph, NetError> {
+    let def = model.get(id);
     let bound = network::bind(&def.params, values)?;
     let mut b = Builder {
         model,
@@ -168,7 +168,7 @@ impl Builder<'_> {
                 }
             }
             NetKind::Instance { network, args } => {
-                let def = self.model.network(*network).ok_or(NetError::Invalid)?;
+                let def = self.model.get(*network);
                 let given: Vec<Option<f64>> = args
                     .iter()
                     .map(|a| value(a, values).map(Some))

@@ -33,7 +33,7 @@ use std::collections::{HashMap, HashSet};
 
 use super::{flatten, Edge, Graph};
 use crate::algebra::Rational;
-use crate::model::{ItemId, Model};
+use crate::model::{Model, NetworkId};
 use crate::network::{self, NetError};
 
 /// What the netlist says besides the circuit.
@@ -165,7 +165,7 @@ fn trustworthy(q: &Rational, graph: &Graph, corners: &[f64]) -> bool {
 
 /// Exports a network item at `values` (SI, parameter order; missing values
 /// take the defaults) with the options of [`options`].
-pub fn export(model: &Model, id: ItemId, values: &[Option<f64>]) -> Result<String, NetError> {
+pub fn export(model: &Model, id: NetworkId, values: &[Option<f64>]) -> Result<String, NetError> {
     let graph = flatten(model, id, values)?;
     Ok(render(&graph, &options(model, id, values)?))
 }
@@ -180,11 +180,11 @@ pub fn export(model: &Model, id: ItemId, values: &[Option<f64>]) -> Result<Strin
 /// 10 mHz to 1 kHz; the netlist header says which.
 pub fn options(
     model: &Model,
-    id: ItemId,
+    id: NetworkId,
     values: &[Option<f64>],
 ) -> Result<SpiceOptions, NetError> {
     let item = model.item(id);
-    let def = model.network(id).ok_or(NetError::Invalid)?;
+    let def = model.get(id);
     let graph = flatten(model, id, values)?;
     let mut opts = SpiceOptions::new(&item.name);
     let bound = network::bind(&def.params, values)?;

@@ -94,8 +94,6 @@ pub enum GearError {
     NoTyres(String),
     #[error("gear `{gear}`: {source}")]
     Strut { gear: String, source: StrutError },
-    #[error("gear `{0}`: a tyre refers to an item that is not a tyre")]
-    NotATyre(String),
     #[error("gear `{0}` has a non-positive mass or length")]
     BadMass(String),
 }
@@ -145,9 +143,7 @@ pub fn gears(
         ];
         let mut tyres = Vec::new();
         for t in &def.tyres {
-            let crate::model::ItemDef::Tyre(td) = &model.item(t.tyre).def else {
-                return Err(GearError::NotATyre(name.into()));
-            };
+            let td = model.get(t.tyre);
             points.push(GearPoint {
                 mass_kg: def.wheel_mass_kg,
                 y_m: sign * t.y_m - sign * def.attach_m[1],

@@ -113,7 +113,7 @@ pub fn symbol_at(a: &Analysis, offset: usize) -> Option<(Symbol, std::ops::Range
         _ => None,
     });
     if let Some(g) = gear {
-        return Some((Symbol::Item(g), word));
+        return Some((Symbol::Item(g.item()), word));
     }
     if let Some(i) = ELEMENTS.iter().position(|(n, _, _)| *n == name) {
         return Some((Symbol::Element(i), word));

@@ -9,7 +9,7 @@ use super::convert;
 use super::definition::{params, symbol_at, Symbol, ELEMENTS};
 use super::state::Analysis;
 use crate::algebra::{Poly, Rational, C64};
-use crate::model::{ItemDef, ItemId, Model, ParamDef};
+use crate::model::{ItemDef, ItemId, Model, NetworkId, ParamDef};
 use crate::units::{describe, si_unit, Dim};
 use crate::{network, pr};
 
@@ -147,6 +147,7 @@ pub fn item_text(model: &Model, id: ItemId) -> String {
             ));
         }
         ItemDef::Network(n) => {
+            let id = NetworkId::unchecked(id);
             if !n.params.is_empty() {
                 if let Some(sym) = network::symbolic_admittance(model, id) {
                     s.push_str(&format!("Q(s) = {}\n\n", sym.text()));

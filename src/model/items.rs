@@ -1,6 +1,6 @@
 //! Checked tyres, roads, gears, aircraft, landing cases and studies.
 
-use super::{Expr, GearRole, ItemId, Net};
+use super::{AircraftId, AirframeId, Expr, GearId, GearRole, LandingId, Net, RoadId, TyreId};
 use crate::adams;
 use crate::source::Span;
 use crate::units::Dim;
@@ -35,7 +35,7 @@ pub enum RoadDef {
 /// A tyre on a gear's axle.
 #[derive(Debug, Clone)]
 pub struct TyrePlacement {
-    pub tyre: ItemId,
+    pub tyre: TyreId,
     /// Lateral position of the wheel centre (global y, right positive).
     pub y_m: f64,
     pub span: Span,
@@ -84,7 +84,7 @@ pub struct GearDef {
 /// A gear's field replaced by a `with` override.
 #[derive(Debug, Clone)]
 pub struct GearOverride {
-    pub gear: ItemId,
+    pub gear: GearId,
     pub strut: Net,
     pub span: Span,
 }
@@ -92,18 +92,18 @@ pub struct GearOverride {
 /// An aircraft: an airframe with gears.
 #[derive(Debug, Clone)]
 pub struct AircraftDef {
-    pub airframe: ItemId,
-    pub gears: Vec<ItemId>,
+    pub airframe: AirframeId,
+    pub gears: Vec<GearId>,
     /// The role of each gear of `gears` (same order and length): stated, or
     /// by the default rule of [`GearRole::resolve`] among these gears.
     pub roles: Vec<GearRole>,
-    pub road: Option<ItemId>,
+    pub road: Option<RoadId>,
 }
 
 /// An aircraft reference with overrides (`a220_300 with mlg.strut = L2(...)`).
 #[derive(Debug, Clone)]
 pub struct AircraftRef {
-    pub aircraft: ItemId,
+    pub aircraft: AircraftId,
     pub overrides: Vec<GearOverride>,
     pub span: Span,
 }
@@ -221,7 +221,7 @@ impl Flexibility {
 #[derive(Debug, Clone)]
 pub struct StudyDef {
     pub aircraft: AircraftRef,
-    pub case: ItemId,
+    pub case: LandingId,
     pub vars: Vec<DesignVar>,
     pub constraints: Vec<Constraint>,
     /// The cost; `None` means Eq. 3.36.
@@ -260,12 +260,12 @@ impl StaticStroke {
 pub struct Preload {
     pub static_stroke: StaticStroke,
     /// The gear definitions it applies to (`at gear = ...`); empty: every gear.
-    pub gears: Vec<ItemId>,
+    pub gears: Vec<GearId>,
 }
 
 impl Preload {
     /// Whether the preload applies to the gear definition `gear`.
-    pub fn applies_to(&self, gear: ItemId) -> bool {
+    pub fn applies_to(&self, gear: GearId) -> bool {
         self.gears.is_empty() || self.gears.contains(&gear)
     }
 }

@@ -18,12 +18,123 @@ pub use net::*;
 pub use role::*;
 
 use std::collections::BTreeMap;
+use std::marker::PhantomData;
 
 use crate::source::{FileId, Span};
 
 /// Index of an item in [`Model::items`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ItemId(pub u32);
+
+/// A reference to an item of one kind, as naga's `Handle<T>`: an
+/// `Id<GearDef>` ([`GearId`]) names an item whose definition is a
+/// [`GearDef`]. The checker makes one only for an item that checked
+/// ([`Model::id`]), so [`Model::get`] needs no kind test and later stages
+/// have no "`x` is not a gear" error of their own.
+pub struct Id<D> {
+    item: ItemId,
+    kind: PhantomData<fn() -> D>,
+}
+
+impl<D> Id<D> {
+    /// An id for an item that will be a `D` once checked: the checker's
+    /// forward references between networks. `check` restores the invariant
+    /// of [`Id`] before it returns the model: an item that refers to an item
+    /// whose definition had errors is itself marked invalid.
+    pub(crate) fn unchecked(item: ItemId) -> Id<D> {
+        Id {
+            item,
+            kind: PhantomData,
+        }
+    }
+
+    /// The untyped index (for the name, span and doc of [`Model::item`]).
+    pub fn item(self) -> ItemId {
+        self.item
+    }
+}
+
+impl<D> From<Id<D>> for ItemId {
+    fn from(id: Id<D>) -> ItemId {
+        id.item
+    }
+}
+
+// By hand: a derive would require `D` itself to be `Copy`, `Eq`, ….
+impl<D> Clone for Id<D> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<D> Copy for Id<D> {}
+impl<D> PartialEq for Id<D> {
+    fn eq(&self, other: &Self) -> bool {
+        self.item == other.item
+    }
+}
+impl<D> Eq for Id<D> {}
+impl<D> PartialOrd for Id<D> {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl<D> Ord for Id<D> {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.item.cmp(&other.item)
+    }
+}
+impl<D> std::hash::Hash for Id<D> {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.item.hash(state);
+    }
+}
+impl<D: Def> std::fmt::Debug for Id<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}({})", D::KIND.keyword(), self.item.0)
+    }
+}
+
+pub type NetworkId = Id<NetworkDef>;
+pub type TargetId = Id<TargetDef>;
+pub type TyreId = Id<TyreDef>;
+pub type RoadId = Id<RoadDef>;
+pub type AirframeId = Id<AirframeDef>;
+pub type GearId = Id<GearDef>;
+pub type AircraftId = Id<AircraftDef>;
+pub type LandingId = Id<LandingDef>;
+pub type StudyId = Id<StudyDef>;
+
+/// A definition an [`Id`] can name: its kind and how to find it in an [`ItemDef`].
+pub trait Def: Sized {
+    const KIND: ItemKindName;
+    fn of(def: &ItemDef) -> Option<&Self>;
+}
+
+macro_rules! def_kind {
+    ($($ty:ident => $variant:ident),* $(,)?) => {$(
+        impl Def for $ty {
+            const KIND: ItemKindName = ItemKindName::$variant;
+            fn of(def: &ItemDef) -> Option<&Self> {
+                match def {
+                    ItemDef::$variant(d) => Some(d),
+                    _ => None,
+                }
+            }
+        }
+    )*};
+}
+
+def_kind!(
+    NetworkDef => Network,
+    TargetDef => Target,
+    TyreDef => Tyre,
+    RoadDef => Road,
+    AirframeDef => Airframe,
+    GearDef => Gear,
+    AircraftDef => Aircraft,
+    LandingDef => Landing,
+    StudyDef => Study,
+);
 
 /// Index of a module in [`Model::modules`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -124,6 +235,41 @@ impl ItemKindName {
 }
 
 impl ItemDef {
+    /// Every item this definition refers to (networks it instances, a
+    /// gear's tyres, an aircraft's airframe and gears, a study's aircraft,
+    /// case and overridden gears), with repeats.
+    pub fn references(&self) -> Vec<ItemId> {
+        let nets = |n: &Net| n.instances().into_iter().map(|(id, _)| id.item());
+        match self {
+            ItemDef::Network(n) => nets(&n.body).collect(),
+            ItemDef::Gear(g) => g
+                .tyres
+                .iter()
+                .map(|t| t.tyre.item())
+                .chain(nets(&g.strut))
+                .collect(),
+            ItemDef::Aircraft(a) => std::iter::once(a.airframe.item())
+                .chain(a.gears.iter().map(|g| g.item()))
+                .chain(a.road.map(|r| r.item()))
+                .collect(),
+            ItemDef::Study(s) => {
+                let mut out = vec![s.aircraft.aircraft.item(), s.case.item()];
+                for o in &s.aircraft.overrides {
+                    out.push(o.gear.item());
+                    out.extend(nets(&o.strut));
+                }
+                out
+            }
+            ItemDef::Const(_)
+            | ItemDef::Target(_)
+            | ItemDef::Tyre(_)
+            | ItemDef::Road(_)
+            | ItemDef::Airframe(_)
+            | ItemDef::Landing(_)
+            | ItemDef::Invalid(_) => Vec::new(),
+        }
+    }
+
     /// The kind of item.
     pub fn kind(&self) -> ItemKindName {
         match self {
@@ -154,8 +300,30 @@ pub struct Model {
 impl Model {
     /// The item with this id.
     #[track_caller]
-    pub fn item(&self, id: ItemId) -> &Item {
-        &self.items[id.0 as usize]
+    pub fn item(&self, id: impl Into<ItemId>) -> &Item {
+        &self.items[id.into().0 as usize]
+    }
+
+    /// The typed id of `id` if its item checked as a `D`; `None` for another
+    /// kind or an item whose definition had errors.
+    pub fn id<D: Def>(&self, id: ItemId) -> Option<Id<D>> {
+        D::of(&self.item(id).def).map(|_| Id::unchecked(id))
+    }
+
+    /// The definition a typed id names.
+    ///
+    /// # Panics
+    ///
+    /// Only if `id` comes from another model: [`Model::id`] makes a typed id
+    /// only for an item of its kind, and a checked item keeps its definition.
+    #[track_caller]
+    pub fn get<D: Def>(&self, id: Id<D>) -> &D {
+        D::of(&self.item(id.item).def).expect("a typed id names an item of its kind")
+    }
+
+    /// The name of the item a typed id names.
+    pub fn name<D>(&self, id: Id<D>) -> &str {
+        &self.item(id.item).name
     }
 
     /// The module with this id.
@@ -169,6 +337,11 @@ impl Model {
         self.roots.iter().find_map(|m| self.module(*m).lookup(name))
     }
 
+    /// Finds a checked item of kind `D` by name, as [`Model::find`] does.
+    pub fn find_def<D: Def>(&self, name: &str) -> Option<Id<D>> {
+        self.find(name).and_then(|id| self.id(id))
+    }
+
     /// Items of root modules, in definition order.
     pub fn root_items(&self) -> impl Iterator<Item = (ItemId, &Item)> {
         self.items
@@ -178,8 +351,14 @@ impl Model {
             .filter(|(_, it)| self.roots.contains(&it.module))
     }
 
+    /// The checked items of kind `D` in root modules, in definition order.
+    pub fn root_defs<'a, D: Def + 'a>(&'a self) -> impl Iterator<Item = (Id<D>, &'a Item, &'a D)> {
+        self.root_items()
+            .filter_map(|(id, it)| D::of(&it.def).map(|d| (Id::unchecked(id), it, d)))
+    }
+
     /// The network definition of an item, if it is one.
-    pub fn network(&self, id: ItemId) -> Option<&NetworkDef> {
+    pub fn network(&self, id: impl Into<ItemId>) -> Option<&NetworkDef> {
         match &self.item(id).def {
             ItemDef::Network(n) => Some(n),
             _ => None,
@@ -187,7 +366,7 @@ impl Model {
     }
 
     /// The target definition of an item, if it is one.
-    pub fn target(&self, id: ItemId) -> Option<&TargetDef> {
+    pub fn target(&self, id: impl Into<ItemId>) -> Option<&TargetDef> {
         match &self.item(id).def {
             ItemDef::Target(t) => Some(t),
             _ => None,

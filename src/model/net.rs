@@ -1,7 +1,7 @@
 //! Checked networks: elements, series/parallel compositions, instances of
 //! named networks, levers and netlists.
 
-use super::{Expr, ItemId};
+use super::{Expr, NetworkId};
 use crate::source::Span;
 use crate::units::Dim;
 
@@ -45,7 +45,7 @@ pub enum NetKind {
     /// Admittances add.
     Parallel(Vec<Net>),
     /// A named network with every argument given (defaults filled in).
-    Instance { network: ItemId, args: Vec<Expr> },
+    Instance { network: NetworkId, args: Vec<Expr> },
     /// Elements between named nodes.
     Netlist(Netlist),
 }
@@ -66,6 +66,34 @@ impl Net {
                 EdgeKind::Lever { .. } => false,
             }),
         }
+    }
+}
+
+impl Net {
+    /// The named networks this network instances, each with the span of the
+    /// instance, in written order (walked with a stack, not recursion).
+    pub fn instances(&self) -> Vec<(NetworkId, Span)> {
+        let mut out = Vec::new();
+        let mut stack = vec![self];
+        while let Some(net) = stack.pop() {
+            match &net.kind {
+                NetKind::Instance { network, .. } => out.push((*network, net.span)),
+                NetKind::Lever { inner, .. } => stack.push(inner),
+                NetKind::Series(v) | NetKind::Parallel(v) => stack.extend(v.iter().rev()),
+                NetKind::Netlist(nl) => {
+                    stack.extend(nl.edges.iter().rev().filter_map(|e| match &e.kind {
+                        EdgeKind::Element(n, _, _) => Some(&**n),
+                        EdgeKind::Lever { .. } => None,
+                    }))
+                }
+                NetKind::Spring(_)
+                | NetKind::Damper(_)
+                | NetKind::Inerter(_)
+                | NetKind::Orifice(_)
+                | NetKind::GasSpring { .. } => {}
+            }
+        }
+        out
     }
 }
 

@@ -30,8 +30,6 @@ pub enum NetError {
     NotFinite { span: Span },
     /// A netlist whose terminals are not connected, or whose equations are singular.
     Singular { span: Span },
-    /// An item that is not a valid network (it had errors).
-    Invalid,
 }
 
 impl std::fmt::Display for NetError {
@@ -46,7 +44,6 @@ impl std::fmt::Display for NetError {
             NetError::Singular { .. } => {
                 f.write_str("the terminals are not connected, or the node equations are singular")
             }
-            NetError::Invalid => f.write_str("the network's definition has errors"),
         }
     }
 }
@@ -76,10 +73,10 @@ fn value(e: &Expr, env: &Values<'_>) -> Result<f64, NetError> {
 /// (SI, in parameter order; missing trailing values take the defaults).
 pub fn network_admittance(
     model: &Model,
-    id: ItemId,
+    id: NetworkId,
     values: &[Option<f64>],
 ) -> Result<Rational, NetError> {
-    let def = model.network(id).ok_or(NetError::Invalid)?;
+    let def = model.get(id);
     let bound = bind(&def.params, values)?;
     admittance(model, &def.body, &bound)
 }

@@ -271,8 +271,8 @@ impl SymbolicAdmittance {
 /// The symbolic admittance of a network item in its own parameters; `None`
 /// for nonlinear networks, netlists, and arguments that are not polynomials
 /// in the parameters.
-pub fn symbolic_admittance(model: &Model, id: ItemId) -> Option<SymbolicAdmittance> {
-    let def = model.network(id)?;
+pub fn symbolic_admittance(model: &Model, id: NetworkId) -> Option<SymbolicAdmittance> {
+    let def = model.get(id);
     let n = def.params.len();
     let params: Vec<MPoly> = (0..n).map(|i| MPoly::var(n, i)).collect();
     let (num, den) = sym(model, &def.body, &params, n)?;

@@ -6,7 +6,7 @@ use serde_json::Value;
 
 use super::{bind_design, Failure, Landing, Simulate};
 use crate::airframe::ModalBasis;
-use crate::model::{Flexibility, ItemDef, ItemId, Model, StudyDef};
+use crate::model::{AircraftId, Flexibility, LandingId, Model, StudyDef, StudyId};
 use crate::sim::output::{metrics_json, Metrics};
 use crate::sim::{prepare_def, study_basis, SimError, SimOptions};
 
@@ -17,7 +17,7 @@ use crate::sim::{prepare_def, study_basis, SimError, SimOptions};
 pub struct BasisCache(Vec<(BasisKey, (ModalBasis, Vec<String>))>);
 
 /// Aircraft, landing case (its mass configuration), flexibility, cut-off.
-type BasisKey = (ItemId, ItemId, Flexibility, Option<u64>);
+type BasisKey = (AircraftId, LandingId, Flexibility, Option<u64>);
 
 /// One study's simulator.
 struct StudySim<'m> {
@@ -79,13 +79,10 @@ impl Simulate for StudySim<'_> {
 /// The simulator for the study `id`: design values → `lgnc sim`'s metrics.
 pub fn simulator<'m>(
     model: &'m Model,
-    id: ItemId,
+    id: StudyId,
     cache: &mut BasisCache,
 ) -> Result<Box<dyn Simulate + 'm>, String> {
-    let item = model.item(id);
-    let ItemDef::Study(study) = &item.def else {
-        return Err(format!("`{}` is not a study", item.name));
-    };
+    let (item, study) = (model.item(id), model.get(id));
     let key: BasisKey = (
         study.aircraft.aircraft,
         study.case,

@@ -10,44 +10,33 @@
 //! a warning says so.
 
 use crate::airframe::{BasisPoint, ModalBasis};
-use crate::model::{AirframeDef, Flexibility, GearDef, ItemDef, ItemId, Model};
+use crate::model::{AircraftId, AirframeDef, Flexibility, GearDef, Model};
 
 use super::SimError;
 
 /// The basis of an aircraft's airframe with its gear attachment points, and warnings.
 pub fn aircraft_basis(
     model: &Model,
-    aircraft: ItemId,
+    aircraft: AircraftId,
     config: Option<&str>,
     cutoff_hz: f64,
     flexible: Flexibility,
 ) -> Result<(ModalBasis, Vec<String>), SimError> {
-    let ItemDef::Aircraft(ac) = &model.item(aircraft).def else {
-        return Err(SimError::Setup(format!(
-            "`{}` is not an aircraft",
-            model.item(aircraft).name
-        )));
-    };
-    let af_item = model.item(ac.airframe);
-    let ItemDef::Airframe(af) = &af_item.def else {
-        return Err(SimError::Setup(format!(
-            "`{}` is not an airframe",
-            af_item.name
-        )));
-    };
+    let ac = model.get(aircraft);
+    let (af_name, af) = (model.name(ac.airframe), model.get(ac.airframe));
     let Some(modal) = &af.modal else {
         // A stick model: the airframe module's modal analysis, whose points
         // are the stations and the gear attachments by gear name.
         let basis = crate::airframe::aircraft_basis(model, aircraft, config, cutoff_hz, flexible)
-            .map_err(|e| SimError::Setup(format!("airframe `{}`: {e}", af_item.name)))?;
+            .map_err(|e| SimError::Airframe {
+            airframe: af_name.to_string(),
+            error: e,
+        })?;
         return Ok((basis, Vec::new()));
     };
-    if !matches!(flexible, Flexibility::Rigid | Flexibility::Full) {
-        return Err(SimError::Setup(format!(
-            "airframe `{}` is in the modal form, whose modes carry no component labels: only `rigid` or `full` flexibility can be selected",
-            af_item.name
-        )));
-    }
+    // A modal-form airframe's modes carry no component labels: `check`
+    // (E0715) and the driver refuse the component levels, so only `Rigid`
+    // (no modes) differs from the rest here.
     let source = ModalBasis::from_modal_input(modal);
     let mut warnings = Vec::new();
     let mut basis = ModalBasis {
@@ -65,8 +54,7 @@ pub fn aircraft_basis(
             .or_else(|| source.point(&name.replace('.', "_")));
         if from.is_none() && !source.modes.is_empty() {
             warnings.push(format!(
-                "airframe `{}` has no modal point `{name}`: its mode shapes there are taken as zero",
-                af_item.name
+                "airframe `{af_name}` has no modal point `{name}`: its mode shapes there are taken as zero"
             ));
         }
         for (m, sm) in basis.modes.iter_mut().zip(&source.modes) {
@@ -77,12 +65,8 @@ pub fn aircraft_basis(
     for st in stations(af) {
         add(st.0, st.1, &mut warnings);
     }
-    for g in &ac.gears {
-        let item = model.item(*g);
-        let ItemDef::Gear(gd) = &item.def else {
-            continue;
-        };
-        for (name, at) in attachment_points(&item.name, gd) {
+    for &g in &ac.gears {
+        for (name, at) in attachment_points(model.name(g), model.get(g)) {
             add(name, at, &mut warnings);
         }
     }

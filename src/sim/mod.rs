@@ -27,8 +27,8 @@ use crate::model::Flexibility;
 /// Settings of one simulation; `None` takes the study's value, then the default.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SimOptions {
-    /// Landing case item name (overrides the study's).
-    pub case: Option<String>,
+    /// The landing case (overrides the study's); the driver resolves `--case`.
+    pub case: Option<crate::model::LandingId>,
     /// Relative and absolute tolerance (default 1e-3).
     pub tolerance: Option<f64>,
     /// Mode cut-off (Hz, default 100).
@@ -49,9 +49,20 @@ pub struct SimOptions {
 /// Why a simulation could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
-    /// The model cannot be simulated as given (exit 1).
+    /// The airframe's modal basis could not be formed: the stick model's
+    /// assembly or eigen-solution, or a modal-form airframe's mode file.
+    #[error("airframe `{airframe}`: {error}")]
+    Airframe {
+        airframe: String,
+        error: crate::airframe::AirframeError,
+    },
+    /// A gear could not be built at this design point (`check` built every
+    /// gear at the study's start point; another point may still fail).
     #[error("{0}")]
-    Setup(String),
+    Gear(crate::gear::GearError),
+    /// No static equilibrium of the airborne aircraft before touchdown.
+    #[error("{0}")]
+    Equilibrium(String),
     /// A study's `static_stroke` cannot be met (exit 1).
     #[error("{0}")]
     Preload(crate::gear::PreloadError),

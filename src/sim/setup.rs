@@ -14,7 +14,9 @@ use super::system::{rotation, Aircraft, GearSlot, StationSlot, G};
 use super::{SimError, SimOptions};
 use crate::airframe::ModalBasis;
 use crate::gear::GearPreload;
-use crate::model::{Flexibility, ItemDef, ItemId, LandingDef, Model, RoadDef, StudyDef};
+use crate::model::{
+    Flexibility, GearId, LandingDef, LandingId, Model, Net, RoadDef, StudyDef, StudyId,
+};
 use crate::tyre::TyreOptions;
 
 /// Everything a run needs.
@@ -37,12 +39,13 @@ pub struct Prepared {
 }
 
 /// Builds the system of a study.
-pub fn prepare(model: &Model, study: ItemId, o: &SimOptions) -> Result<Prepared, SimError> {
-    let item = model.item(study);
-    let ItemDef::Study(sd) = &item.def else {
-        return Err(SimError::Setup(format!("`{}` is not a study", item.name)));
-    };
-    prepare_def(model, sd, o, None)
+pub fn prepare(model: &Model, study: StudyId, o: &SimOptions) -> Result<Prepared, SimError> {
+    prepare_def(model, model.get(study), o, None)
+}
+
+/// The landing case a run uses: the options' (`--case`), else the study's.
+fn case_of(sd: &StudyDef, o: &SimOptions) -> LandingId {
+    o.case.unwrap_or(sd.case)
 }
 
 /// The airframe's modal basis for a study's settings, with warnings: the
@@ -54,16 +57,7 @@ pub fn study_basis(
 ) -> Result<(ModalBasis, Vec<String>), SimError> {
     let flexibility = o.flexibility.unwrap_or(sd.flexibility);
     let cutoff_hz = o.cutoff_hz.or(sd.cutoff_hz).unwrap_or(100.0);
-    let case_id = match &o.case {
-        Some(name) => model
-            .find(name)
-            .ok_or_else(|| SimError::Setup(format!("no landing case named `{name}`")))?,
-        None => sd.case,
-    };
-    let config = match &model.item(case_id).def {
-        ItemDef::Landing(c) => c.config.clone(),
-        _ => None,
-    };
+    let config = model.get(case_of(sd, o)).config.clone();
     aircraft_basis(
         model,
         sd.aircraft.aircraft,
@@ -81,50 +75,27 @@ pub fn prepare_def(
     o: &SimOptions,
     basis: Option<&(ModalBasis, Vec<String>)>,
 ) -> Result<Prepared, SimError> {
-    let setup = |m: String| SimError::Setup(m);
-    let case_id = match &o.case {
-        Some(name) => model
-            .find(name)
-            .ok_or_else(|| setup(format!("no landing case named `{name}`")))?,
-        None => sd.case,
-    };
-    let ItemDef::Landing(case) = &model.item(case_id).def else {
-        return Err(setup(format!(
-            "`{}` is not a landing case",
-            model.item(case_id).name
-        )));
-    };
+    let case_id = case_of(sd, o);
+    let case = model.get(case_id);
     let flexibility = o.flexibility.unwrap_or(sd.flexibility);
     let cutoff_hz = o.cutoff_hz.or(sd.cutoff_hz).unwrap_or(100.0);
     let tol = o.tolerance.or(sd.tolerance).unwrap_or(1e-3);
     let duration_s = o.duration_s.or(sd.duration_s).unwrap_or(0.7);
     let sample_hz = o.sample_hz.unwrap_or(1000.0);
-    if !(tol > 0.0 && tol < 1.0) {
-        return Err(setup(format!("tolerance {tol} is not between 0 and 1")));
-    }
-    if !(duration_s > 0.0 && duration_s.is_finite()) {
-        return Err(setup(format!("duration {duration_s} s is not positive")));
-    }
-    if !(sample_hz >= 1000.0 && sample_hz.is_finite()) {
-        return Err(setup(format!(
-            "sample rate {sample_hz} Hz is below 1000 Hz"
-        )));
-    }
-    if let Some(f) = o.attachment_factor.filter(|f| !(f.is_finite() && *f > 0.0)) {
-        return Err(setup(format!(
-            "attachment stiffness factor {f} is not positive"
-        )));
-    }
-    if cutoff_hz.is_nan() || cutoff_hz < 0.0 {
-        return Err(setup(format!("cut-off {cutoff_hz} Hz is negative")));
-    }
+    // The study's values are checked by `check` (E0203), the options by
+    // the driver (`driver::simulate::options`): both are in range here.
+    debug_assert!(tol > 0.0 && tol < 1.0, "tolerance {tol}");
+    debug_assert!(
+        duration_s > 0.0 && duration_s.is_finite(),
+        "duration {duration_s}"
+    );
+    debug_assert!(
+        sample_hz >= 1000.0 && sample_hz.is_finite(),
+        "sample rate {sample_hz}"
+    );
+    debug_assert!(cutoff_hz >= 0.0, "cut-off {cutoff_hz}");
     let ac_id = sd.aircraft.aircraft;
-    let ItemDef::Aircraft(ac) = &model.item(ac_id).def else {
-        return Err(setup(format!(
-            "`{}` is not an aircraft",
-            model.item(ac_id).name
-        )));
-    };
+    let ac = model.get(ac_id);
     // Borrowed when given: an optimisation reuses one basis for every point.
     let computed;
     let (basis, mut warnings) = match basis {
@@ -135,7 +106,7 @@ pub fn prepare_def(
             (&computed.0, computed.1.clone())
         }
     };
-    let overrides: BTreeMap<ItemId, &crate::model::Net> = sd
+    let overrides: BTreeMap<GearId, &Net> = sd
         .aircraft
         .overrides
         .iter()
@@ -145,13 +116,10 @@ pub fn prepare_def(
     // Per slot: whether the study's `static_stroke` applies to its gear.
     let mut preloaded = Vec::new();
     for (gid, role) in ac.gears.iter().zip(&ac.roles) {
-        let gi = model.item(*gid);
-        let ItemDef::Gear(gd) = &gi.def else {
-            return Err(setup(format!("`{}` is not a gear", gi.name)));
-        };
+        let gd = model.get(*gid);
         let net = overrides.get(gid).copied().unwrap_or(&gd.strut);
         for mut gear in
-            crate::gear::gears(model, &gi.name, gd, *role, net).map_err(|e| setup(e.to_string()))?
+            crate::gear::gears(model, model.name(*gid), gd, *role, net).map_err(SimError::Gear)?
         {
             gear.attachment_stiffness *= o.attachment_factor.unwrap_or(1.0);
             let pt = basis.point(&gear.name);
@@ -192,31 +160,29 @@ pub fn prepare_def(
     for p in &preloads {
         slots[p.index].gear.strut.preload_n = p.preload_n;
     }
-    let stations = match &model.item(ac.airframe).def {
-        ItemDef::Airframe(af) => af
-            .stations
-            .iter()
-            .map(|st| {
-                let pt = basis.point(&st.name);
-                StationSlot {
-                    name: st.name.clone(),
-                    rho0: sub(st.at_m, basis.cg_m),
-                    shape: basis
-                        .modes
-                        .iter()
-                        .map(|m| {
-                            let s = pt.map_or([0.0; 6], |i| m.shape[i]);
-                            [s[0], s[1], s[2]]
-                        })
-                        .collect(),
-                }
-            })
-            .collect(),
-        _ => Vec::new(),
-    };
-    let (road_z, road_mu) = match ac.road.map(|r| &model.item(r).def) {
-        Some(ItemDef::Road(RoadDef::Flat { z_m, mu })) => (*z_m, *mu),
-        Some(ItemDef::Road(RoadDef::File { data, .. })) => {
+    let stations = model
+        .get(ac.airframe)
+        .stations
+        .iter()
+        .map(|st| {
+            let pt = basis.point(&st.name);
+            StationSlot {
+                name: st.name.clone(),
+                rho0: sub(st.at_m, basis.cg_m),
+                shape: basis
+                    .modes
+                    .iter()
+                    .map(|m| {
+                        let s = pt.map_or([0.0; 6], |i| m.shape[i]);
+                        [s[0], s[1], s[2]]
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    let (road_z, road_mu) = match ac.road.map(|r| model.get(r)) {
+        Some(RoadDef::Flat { z_m, mu }) => (*z_m, *mu),
+        Some(RoadDef::File { data, .. }) => {
             let zs: Vec<f64> = data.nodes.iter().map(|n| n[2] + data.offset_m[2]).collect();
             let z = zs.iter().sum::<f64>() / zs.len().max(1) as f64;
             if zs.iter().any(|v| (v - z).abs() > 1e-6) {
@@ -227,7 +193,7 @@ pub fn prepare_def(
             }
             (z, data.elements.first().map_or(1.0, |e| e.1))
         }
-        _ => (0.0, 1.0),
+        None => (0.0, 1.0),
     };
     let modes: Vec<(f64, f64)> = basis
         .modes
@@ -293,7 +259,7 @@ pub fn prepare_def(
         sample_hz,
         warnings,
         case: case.clone(),
-        case_name: model.item(case_id).name.clone(),
+        case_name: model.name(case_id).to_string(),
         flexibility,
         cutoff_hz,
         stop_at_bottoming: o.stop_at_bottoming,
@@ -315,7 +281,7 @@ fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), SimError> {
     let mut residual = |a: &mut Aircraft, y: &[f64], out: &mut [f64]| -> Result<(), SimError> {
         set_lift_point(a, y);
         a.eval(y, &mut dy, None).map_err(|e| {
-            SimError::Setup(format!("no static equilibrium before touchdown: {}", e.0))
+            SimError::Equilibrium(format!("no static equilibrium before touchdown: {}", e.0))
         })?;
         for (o, r) in out.iter_mut().zip(&rows) {
             *o = dy[nq + r];
@@ -354,7 +320,7 @@ fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), SimError> {
                 }
             }
             lu = Some(super::dense::Lu::new(&jac, k).ok_or_else(|| {
-                SimError::Setup("the static equilibrium before touchdown is singular".into())
+                SimError::Equilibrium("the static equilibrium before touchdown is singular".into())
             })?);
         }
         let Some(lu) = lu.as_ref() else { break };
