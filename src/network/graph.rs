@@ -148,67 +148,14 @@ impl Graph {
                 elements.push((i, ground, C64::new(1.0, 0.0)));
             }
         }
-        let index = |i: usize| (i != ground).then_some(if i < ground { i } else { i - 1 });
-        let n = nodes.len() - 1;
-        let size = n + levers.len();
-        let zero = C64::new(0.0, 0.0);
-        let mut a = vec![vec![zero; size]; size];
-        let mut rhs = vec![zero; size];
-        for (i, j, y) in &elements {
-            let (i, j) = (index(*i), index(*j));
-            if let Some(i) = i {
-                a[i][i] += y;
-            }
-            if let Some(j) = j {
-                a[j][j] += y;
-            }
-            if let (Some(i), Some(j)) = (i, j) {
-                a[i][j] -= y;
-                a[j][i] -= y;
-            }
+        super::nodal::Nodal {
+            nodes: nodes.len(),
+            reference: ground,
+            input: at(&self.terminals[0]),
+            branches: elements,
+            levers: &levers,
         }
-        for (k, (r, [p0, p1, s0, s1])) in levers.iter().enumerate() {
-            let k = n + k;
-            for (node, c) in [(*p0, 1.0), (*p1, -1.0), (*s0, -r), (*s1, *r)] {
-                if let Some(i) = index(node) {
-                    a[i][k] += c;
-                    a[k][i] += c;
-                }
-            }
-        }
-        let input = index(at(&self.terminals[0]))?;
-        rhs[input] = C64::new(1.0, 0.0);
-        for col in 0..size {
-            let p = (col..size).max_by(|&x, &y| a[x][col].norm().total_cmp(&a[y][col].norm()))?;
-            if a[p][col].norm() == 0.0 {
-                return None;
-            }
-            a.swap(col, p);
-            rhs.swap(col, p);
-            let (top, rest) = a.split_at_mut(col + 1);
-            let pivot_row = &top[col];
-            for (k, row) in rest.iter_mut().enumerate() {
-                let f = row[col] / pivot_row[col];
-                if f.norm() == 0.0 {
-                    continue;
-                }
-                for (x, p) in row[col..].iter_mut().zip(&pivot_row[col..]) {
-                    *x -= f * p;
-                }
-                let t = f * rhs[col];
-                rhs[col + 1 + k] -= t;
-            }
-        }
-        let mut x = vec![zero; size];
-        for r in (0..size).rev() {
-            let mut acc = rhs[r];
-            for c in r + 1..size {
-                acc -= a[r][c] * x[c];
-            }
-            x[r] = acc / a[r][r];
-        }
-        let q = C64::new(1.0, 0.0) / x[input];
-        (q.re.is_finite() && q.im.is_finite()).then_some(q)
+        .admittance()
     }
 
     /// Frequencies (rad/s) where pairs of elements cross over: k/c, c/b and

@@ -11,6 +11,7 @@ mod netlist;
 mod symbolic;
 
 pub mod graph;
+pub mod nodal;
 
 pub use graph::{Edge as GraphEdge, Graph};
 pub use symbolic::{symbolic_admittance, MPoly, SPoly, SymbolicAdmittance};

@@ -34,76 +34,22 @@ pub fn eval(t: &Tree, s: C64) -> Option<C64> {
     })
 }
 
-/// A section's admittance by nodal analysis: node 1 is the reference, a unit
-/// force enters node 0, and each lever adds its force f (f through the
-/// primary pair, −r f through the secondary) and its velocity constraint.
+/// A section's admittance by nodal analysis: node 1 is the reference and
+/// a unit force enters node 0.
 fn section(sec: &super::Section, s: C64) -> Option<C64> {
-    let idx = |n: usize| -> Option<usize> {
-        match n {
-            1 => None,
-            0 => Some(0),
-            k => Some(k - 1),
-        }
-    };
-    let nv = sec.nodes - 1;
-    let size = nv + sec.levers.len();
-    let zero = C64::new(0.0, 0.0);
-    let mut a = vec![vec![zero; size + 1]; size];
-    for (t, i, j) in &sec.edges {
-        let y = eval(t, s)?;
-        let (i, j) = (idx(*i), idx(*j));
-        if let Some(i) = i {
-            a[i][i] += y;
-        }
-        if let Some(j) = j {
-            a[j][j] += y;
-        }
-        if let (Some(i), Some(j)) = (i, j) {
-            a[i][j] -= y;
-            a[j][i] -= y;
-        }
+    let branches = sec
+        .edges
+        .iter()
+        .map(|(t, i, j)| Some((*i, *j, eval(t, s)?)))
+        .collect::<Option<Vec<_>>>()?;
+    crate::network::nodal::Nodal {
+        nodes: sec.nodes,
+        reference: 1,
+        input: 0,
+        branches,
+        levers: &sec.levers,
     }
-    for (l, (r, [p1, p2, q1, q2])) in sec.levers.iter().enumerate() {
-        let row = nv + l;
-        for (node, kcl, volt) in [(p1, 1.0, 1.0), (p2, -1.0, -1.0), (q1, -r, -r), (q2, *r, *r)] {
-            if let Some(k) = idx(*node) {
-                a[k][row] += C64::new(kcl, 0.0);
-                a[row][k] += C64::new(volt, 0.0);
-            }
-        }
-    }
-    a[0][size] = C64::new(1.0, 0.0);
-    let x = solve_c(a)?;
-    Some(1.0 / x[0])
-}
-
-fn solve_c(mut a: Vec<Vec<C64>>) -> Option<Vec<C64>> {
-    let n = a.len();
-    for c in 0..n {
-        let p = (c..n).max_by(|&i, &j| a[i][c].norm().total_cmp(&a[j][c].norm()))?;
-        a.swap(c, p);
-        let d = a[c][c];
-        if d.norm() == 0.0 || !d.is_finite() {
-            return None;
-        }
-        let (top, rest) = a.split_at_mut(c + 1);
-        let pivot = &top[c];
-        for row in rest {
-            let f = row[c] / d;
-            for (x, p) in row[c..].iter_mut().zip(&pivot[c..]) {
-                *x -= f * p;
-            }
-        }
-    }
-    let mut x = vec![C64::new(0.0, 0.0); n];
-    for i in (0..n).rev() {
-        let mut s = a[i][n];
-        for k in i + 1..n {
-            s -= a[i][k] * x[k];
-        }
-        x[i] = s / a[i][i];
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
+    .admittance()
 }
 
 fn values(t: &Tree, out: &mut Vec<f64>) {
