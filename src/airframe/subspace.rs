@@ -39,7 +39,7 @@ fn sparse(a: &[f64], n: usize) -> Result<SparseColMat<usize, f64>, String> {
         .map(|(i, j)| Triplet::new(i, j, a[i * n + j]))
         .collect();
     SparseColMat::try_new_from_triplets(n, n, &triplets)
-        .map_err(|e| format!("sparse assembly: {e:?}"))
+        .map_err(|_| format!("the sparse {n} × {n} matrix could not be assembled"))
 }
 
 /// `out = m · x`.
@@ -85,7 +85,7 @@ pub fn solve_lowest(
         }
     }
     let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
-        .map_err(|e| format!("sparse assembly of K + σM: {e:?}"))?;
+        .map_err(|_| "the sparse matrix K + σM could not be assembled".to_string())?;
     let llt = a
         .sp_cholesky(Side::Lower)
         .map_err(|_| "K + σM is not positive definite: a DOF has neither stiffness nor mass, or a mass is negative".to_string())?;

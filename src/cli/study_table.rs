@@ -109,7 +109,8 @@ pub fn opt_text(reports: &[OptReport], studies: &Studies<'_>) -> String {
 pub fn sweep_text(reports: &[SweepReport], studies: &Studies<'_>) -> String {
     let mut out = String::new();
     for r in reports {
-        out.push_str(&format!("## {} — grid {:?}\n\n", r.name, r.shape));
+        let shape: Vec<String> = r.shape.iter().map(usize::to_string).collect();
+        out.push_str(&format!("## {} — grid {}\n\n", r.name, shape.join(" × ")));
         let heads: Vec<String> = r
             .variables
             .iter()

@@ -133,8 +133,12 @@ impl Lowerer {
             "E0001",
             "syntax error",
             self.span(pair),
-            format!("unexpected {rule:?}"),
+            format!(
+                "unexpected {}",
+                super::error::describe_rule(rule).unwrap_or("syntax")
+            ),
         )
+        .with_note("the parser accepted this but lgnc cannot read it: this is a bug in lgnc, please report it")
     }
 
     fn string_lit(&self, pair: Pair<'_, Rule>) -> StringLit {

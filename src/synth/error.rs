@@ -32,3 +32,23 @@ impl SynthError {
         )
     }
 }
+
+impl std::fmt::Display for SynthError {
+    /// The fact in words (the driver adds the target's location and a hint).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SynthError::Zero => f.write_str("the target is zero"),
+            SynthError::NotApplicable { method, reason } => write!(f, "{method}: {reason}"),
+            SynthError::NeedsLever => f.write_str("a Brune cycle needs a lever"),
+            SynthError::Numerical { step } => f.write_str(step),
+            SynthError::NonPositive { method } => write!(
+                f,
+                "{method} produced an element value that is not positive and finite"
+            ),
+            SynthError::Mismatch { error, tolerance } => write!(
+                f,
+                "the network differs from the target by {error:.3e} (tolerance {tolerance:.1e})"
+            ),
+        }
+    }
+}

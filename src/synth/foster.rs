@@ -48,7 +48,7 @@ pub fn foster(qn: &Rational, tol: &Tolerances) -> Result<Realisation, SynthError
 
 fn form(f: &Rational, side: Side, tol: &Tolerances) -> Result<Built, String> {
     let poles = func::axis_poles(f, tol);
-    let (mut parts, mut steps, rest) = axis_terms(f, side, &poles).map_err(|e| format!("{e:?}"))?;
+    let (mut parts, mut steps, rest) = axis_terms(f, side, &poles).map_err(|e| e.to_string())?;
     if !rest.num.is_zero() {
         let b = real_poles(&rest, side, tol)
             .ok_or_else(|| "poles off the axes or negative residues remain".to_string())?;
