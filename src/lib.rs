@@ -12,7 +12,8 @@
 //!
 //! Front-end stages report into a [`diag::Sink`] and keep going, so one run
 //! reports every error; [`diag`] renders them for terminals, JSON and editors.
-//! [`adams`] reads MSC Adams tyre and road property files.
+//! [`adams`] reads MSC Adams tyre and road property files; [`render`]
+//! writes every file a command produces.
 
 pub mod adams;
 pub mod airframe;
@@ -34,6 +35,7 @@ pub mod model;
 pub mod network;
 pub mod optimise;
 pub mod pr;
+pub mod render;
 pub mod resolve;
 pub mod sim;
 pub mod source;

@@ -16,10 +16,10 @@ impl Checker<'_> {
     fn property_file(&mut self, id: ItemId, lit: &ast::StringLit) -> Option<(FileId, PathBuf)> {
         let loaded = self.loaded_of(id);
         let path = loaded.dir.join(&lit.value);
-        let root = loaded.allowed_root.clone();
+        let roots = loaded.allowed_roots.clone();
         let stdlib = crate::resolve::stdlib_dir();
         if let Err(d) =
-            crate::resolve::check_inside(&path, Some(&root), stdlib.as_deref(), lit.span, "E0500")
+            crate::resolve::check_inside(&path, &roots, stdlib.as_deref(), lit.span, "E0500")
         {
             self.report(*d);
             return None;

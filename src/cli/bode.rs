@@ -198,12 +198,7 @@ fn execute(args: &BodeArgs, face: &mut Face) -> Result<(), u8> {
 }
 
 fn write(path: &Path, text: &str) -> Result<(), u8> {
-    crate::fmt::write_atomically(path, text).map_err(|e| {
-        fail(
-            EXIT_USAGE,
-            format!("cannot write `{}`: {e}", path.display()),
-        )
-    })
+    crate::render::write_file(path, text).map_err(|e| super::output::raise(e.to_failure()))
 }
 
 /// The parameters of a network or target.

@@ -109,8 +109,8 @@ fn execute(args: &ExportArgs, face: &mut Face) -> u8 {
     };
     match &args.output {
         Some(path) => {
-            if let Err(e) = crate::fmt::write_atomically(path, &text) {
-                return face.fail_unlocated(errors::unwritable(path, e));
+            if let Err(e) = crate::render::write_file(path, &text) {
+                return face.fail_unlocated(e.to_failure());
             }
         }
         None => out!("{text}"),

@@ -43,8 +43,8 @@ fn execute(args: &FmtArgs, face: &mut Face) -> u8 {
             Ok(formatted) if formatted != text => {
                 changed.push(path.clone());
                 if !args.check {
-                    if let Err(e) = crate::fmt::write_atomically(path, &formatted) {
-                        return face.fail_unlocated(errors::unwritable(path, e));
+                    if let Err(e) = crate::render::write_file(path, &formatted) {
+                        return face.fail_unlocated(e.to_failure());
                     }
                 }
             }

@@ -135,12 +135,7 @@ fn execute(args: &FrfArgs, face: &mut Face) -> Result<(), u8> {
         basis.modes.len()
     );
     let write = |path: &PathBuf, text: String| {
-        std::fs::write(path, text).map_err(|e| {
-            fail(
-                EXIT_USAGE,
-                format!("cannot write `{}`: {e}", path.display()),
-            )
-        })
+        crate::render::write_file(path, text).map_err(|e| super::output::raise(e.to_failure()))
     };
     if let Some(p) = &args.output {
         write(p, r.svg(&title))?;

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use super::{CompileArgs, Face, EXIT_OK};
 use crate::driver::errors::{self, Failure};
-use crate::fmt::write_atomically;
 use crate::optimise::{merge_lines, ShardLine};
+use crate::render::write_file;
 
 /// Arguments of `lgnc merge`.
 #[derive(Debug, clap::Args)]
@@ -49,7 +49,7 @@ fn execute(args: &MergeArgs) -> Result<(), Failure> {
         ));
     };
     match &args.output {
-        Some(p) => write_atomically(p, &text).map_err(|e| errors::unwritable(p, e)),
+        Some(p) => write_file(p, &text).map_err(|e| e.to_failure()),
         None => {
             out!("{text}");
             Ok(())

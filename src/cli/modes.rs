@@ -187,12 +187,7 @@ fn execute(args: &ModesArgs, face: &mut Face) -> Result<(), u8> {
             ));
         };
         let svg = airframe::svg::mode_shape(&a, mode, n);
-        std::fs::write(path, svg).map_err(|e| {
-            fail(
-                EXIT_USAGE,
-                format!("cannot write `{}`: {e}", path.display()),
-            )
-        })?;
+        crate::render::write_file(path, svg).map_err(|e| super::output::raise(e.to_failure()))?;
     }
     let convergence = if args.convergence {
         let mut fine = t.opts.clone();

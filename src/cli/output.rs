@@ -11,6 +11,10 @@
 //! with `--format json`, otherwise the text it would have printed, as a
 //! string. To that end the result is captured while the command runs
 //! (`out!`/`outln!` write through `write_out`).
+//!
+//! Every byte for stdout goes through [`write_stdout`]: once the reader
+//! has gone (`lgnc bode … | head -c 10`), the process exits 0 with nothing
+//! on stderr, as ripgrep does, instead of panicking in `println!`.
 
 use std::fmt::Arguments;
 use std::io::{IsTerminal, Write};
@@ -31,8 +35,41 @@ pub fn write_out(args: Arguments<'_>) {
         Some(buf) => {
             let _ = std::fmt::Write::write_fmt(buf, args);
         }
-        None => print!("{args}"),
+        None => {
+            drop(capture);
+            write_stdout(|out| out.write_fmt(args));
+        }
     }
+}
+
+/// Runs one write to stdout. A closed pipe (`EPIPE`) ends the process with
+/// exit 0 and nothing on stderr: the reader has what it wanted. Any other
+/// failure (`> /dev/full`) is E0759 on stderr and exit 2.
+pub fn write_stdout(write: impl FnOnce(&mut std::io::StdoutLock<'static>) -> std::io::Result<()>) {
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = write(&mut out) {
+        drop(out);
+        stdout_failed(&e);
+    }
+}
+
+/// Flushes stdout under the rules of [`write_stdout`].
+pub fn flush_stdout() {
+    write_stdout(|out| out.flush());
+}
+
+fn stdout_failed(e: &std::io::Error) -> ! {
+    if e.kind() != std::io::ErrorKind::BrokenPipe {
+        let d = crate::driver::errors::unwritable(std::path::Path::new("<stdout>"), e);
+        let text = render_human(
+            std::slice::from_ref(&*d.diagnostic),
+            &SourceMap::new(),
+            RenderStyle::Plain,
+        );
+        let _ = std::io::stderr().lock().write_all(text.as_bytes());
+        std::process::exit(i32::from(d.exit));
+    }
+    std::process::exit(i32::from(super::EXIT_OK))
 }
 
 /// Unlocated failures raised deep in a command (see [`raise`]), reported
@@ -146,12 +183,11 @@ impl Face {
                 if let Some(text) = captured.filter(|t| !t.is_empty()) {
                     doc["result"] = result_value(text, self.result_json);
                 }
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&doc).unwrap_or_else(|_| "{}".to_string())
-                );
+                let text = serde_json::to_string_pretty(&doc).unwrap_or_else(|_| "{}".to_string());
+                write_stdout(|out| writeln!(out, "{text}"));
             }
         }
+        flush_stdout();
         exit
     }
 }

@@ -14,9 +14,9 @@ use rayon::prelude::*;
 use super::study::{run_opt_study_with, EXIT_INTERRUPTED};
 use super::{CompileArgs, Face, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
 use crate::compile_paths;
-use crate::fmt::write_atomically;
 use crate::model::{ItemDef, StudyDef};
 use crate::optimise::{OptReport, PointReport, StudyProblem, SweepReport};
+use crate::render::write_file;
 
 /// The candidate layouts of Section 5.2 (study prefixes; the thesis writes L6-2).
 const LAYOUTS: [&str; 8] = ["L1", "L2", "L3", "L4", "L5", "L6", "L6_2", "L7"];
@@ -174,9 +174,7 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
             match crate::optimise::sweep_svg(&sweep, &space) {
                 Ok(svg) => {
                     let p = figures.join("fig-5-1-op-doe.svg");
-                    write_atomically(&p, &svg).map_err(|e| {
-                        fail(EXIT_USAGE, format!("cannot write `{}`: {e}", p.display()))
-                    })?;
+                    write_file(&p, &svg).map_err(|e| super::output::raise(e.to_failure()))?;
                     fig_note = "![Figure 5.1 recomputed](figures/fig-5-1-op-doe.svg)\n\n".into();
                 }
                 Err(m) => super::output::warn(format!("Figure 5.1 not drawn: {m}")),
@@ -196,12 +194,7 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
         &args.dir,
         &thesis_path,
     );
-    write_atomically(&args.output, &text).map_err(|e| {
-        fail(
-            EXIT_USAGE,
-            format!("cannot write `{}`: {e}", args.output.display()),
-        )
-    })?;
+    write_file(&args.output, &text).map_err(|e| super::output::raise(e.to_failure()))?;
     // The best points and their metrics; the histories (thousands of
     // simulations with their metrics, ~20 MB) stay out of the repository's
     // copy: `lgnc opt FILE --format json` prints them.
@@ -215,12 +208,7 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
     let json = serde_json::to_string_pretty(&serde_json::json!({ "studies": reports }))
         .unwrap_or_default();
     let json_path = args.output.with_extension("json");
-    write_atomically(&json_path, &json).map_err(|e| {
-        fail(
-            EXIT_USAGE,
-            format!("cannot write `{}`: {e}", json_path.display()),
-        )
-    })?;
+    write_file(&json_path, &json).map_err(|e| super::output::raise(e.to_failure()))?;
     eprintln!(
         "wrote {} and {} ({} studies, {elapsed:.1} s)",
         args.output.display(),
@@ -596,9 +584,9 @@ fn bode_figures(
         match crate::bode::plot::render_svg(&bode, title) {
             Ok(svg) => {
                 let p = figures.join(file);
-                match write_atomically(&p, &svg) {
+                match write_file(&p, &svg) {
                     Ok(()) => note.push_str(&format!("![{title}](figures/{file})\n\n")),
-                    Err(e) => super::output::warn(format!("cannot write `{}`: {e}", p.display())),
+                    Err(e) => super::output::warn(e.to_string()),
                 }
             }
             Err(m) => super::output::warn(format!("{title} not drawn: {m}")),

@@ -208,7 +208,7 @@ fn write_files(
         ))
     })?;
     files.extend(plots);
-    output::write_all(dir, &files).map_err(|e| errors::unwritable(dir, e))
+    crate::render::write::write_into_dir(dir, &files).map_err(|e| e.to_failure())
 }
 
 /// What a study with design variables, an objective or constraints adds to

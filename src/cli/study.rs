@@ -11,12 +11,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
 use crate::compile_paths;
-use crate::fmt::write_atomically;
 use crate::model::{ItemDef, ItemId, Method, Model, StudyDef};
 use crate::optimise::{
     aggregate_starts, full_factorial, latin_hypercube, multi_start, run_study, Evaluator,
     OptReport, PointReport, RunReport, Shard, ShardLine, StudyObjective, StudyProblem, SweepReport,
 };
+use crate::render::write_file;
 
 /// Exit code after Ctrl-C (128 + SIGINT), once the partial result is written.
 pub const EXIT_INTERRUPTED: u8 = 130;
@@ -453,8 +453,7 @@ fn write_outputs(
 ) -> Result<(), u8> {
     let emit = |text: String| -> Result<(), u8> {
         match &args.output {
-            Some(p) => write_atomically(p, &text)
-                .map_err(|e| fail(EXIT_USAGE, format!("cannot write `{}`: {e}", p.display()))),
+            Some(p) => write_file(p, &text).map_err(|e| super::output::raise(e.to_failure())),
             None => {
                 out!("{text}");
                 Ok(())
@@ -472,8 +471,7 @@ fn write_outputs(
     }
     if let Some(csv) = &args.csv {
         let text = super::study_table::sweeps_csv(sweeps);
-        write_atomically(csv, &text)
-            .map_err(|e| fail(EXIT_USAGE, format!("cannot write `{}`: {e}", csv.display())))?;
+        write_file(csv, &text).map_err(|e| super::output::raise(e.to_failure()))?;
     }
     if let Some(svg) = &args.plot {
         let Some(s) = sweeps.first().filter(|s| s.shape.len() == 2) else {
@@ -489,8 +487,7 @@ fn write_outputs(
             .ok_or_else(|| fail(EXIT_USAGE, "the plotted study vanished"))?;
         let text =
             crate::optimise::sweep_svg(s, &study.space).map_err(|m| fail(EXIT_NUMERIC, m))?;
-        write_atomically(svg, &text)
-            .map_err(|e| fail(EXIT_USAGE, format!("cannot write `{}`: {e}", svg.display())))?;
+        write_file(svg, &text).map_err(|e| super::output::raise(e.to_failure()))?;
     }
     let _ = model;
     let text = match (args.format, opts.is_empty()) {

@@ -12,6 +12,7 @@ use crate::algebra::Poly;
 use crate::driver::errors::{self, Failure};
 use crate::driver::{self, lookup, Want};
 use crate::model::ItemDef;
+use crate::render::write_file;
 use crate::synth::{self, Counts, ElementValue, Graph, Method, SynthParams};
 use crate::{compile_expr, compile_paths, pr, ExprMode, EXPR_ITEM};
 
@@ -223,8 +224,8 @@ fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
     ];
     let text = real.tree.to_lgn(&net_name, &doc);
     if let Some(path) = &args.output {
-        if let Err(e) = write_atomic(path, &text) {
-            return face.fail_unlocated(errors::unwritable(path, e));
+        if let Err(e) = write_file(path, &text) {
+            return face.fail_unlocated(e.to_failure());
         }
     }
     match args.format {
@@ -321,13 +322,4 @@ fn poly_text(p: &Poly) -> String {
     } else {
         terms.join(" + ").replace("+ -", "- ")
     }
-}
-
-/// Writes through a temporary file and a rename, so a failure never leaves half a file.
-fn write_atomic(path: &std::path::Path, text: &str) -> std::io::Result<()> {
-    let tmp = path.with_extension("lgn.tmp");
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
 }

@@ -52,11 +52,16 @@ codes! {
         "A `use` names a module that does not exist. `use std::x` reads `stdlib/x.lgn` (or \
          `stdlib/x/mod.lgn`); `use \"path.lgn\"` reads a file relative to the importing file.";
     "E0104", "import outside the project",
-        "Relative paths (imports, tyre and road files) may not leave the project root or the \
-         stdlib, so that a model cannot silently read arbitrary files. The project root is the \
-         nearest directory above the file that starts the compilation holding `lgnc.toml`, \
+        "Files a model names (`use` imports, tyre and road property files, a tyre's `from`) \
+         may not lie outside the project root, the allowed roots of `lgnc.toml` or the \
+         stdlib, so that a model cannot silently read arbitrary files. The test is made on \
+         the canonical path: a symbolic link inside the project that points out of it is \
+         refused too, and the note says where it leads. The project root is the nearest \
+         directory above the file that starts the compilation holding `lgnc.toml`, \
          `Cargo.toml` or `.git`, else that file's own directory. Move the file into the \
-         project, or add an `lgnc.toml` to a parent directory to widen the root.";
+         project, add an `lgnc.toml` to a parent directory to widen the root, or name the \
+         library's directory in the project's `lgnc.toml`:\n\n    [paths]\n    \
+         allowed_roots = [\"../libs\"]   # relative to the project root";
     "E0105", "cyclic definition",
         "A network (or constant) refers to itself, directly or through others, so it has no \
          finite definition. Break the cycle.";
@@ -255,8 +260,10 @@ codes! {
          denominator's by more than one (more than an inerter at high frequency), one with \
          non-finite coefficients, or nonlinear elements joined in series cannot be lowered.";
     "E0759", "cannot write file",
-        "An output file (`-o`, `--csv`, `--svg`, `--plot`, or a file `lgnc fmt` rewrites) \
-         could not be written. The message gives the operating system's reason. Exit code 2.";
+        "An output file (`-o`, `--csv`, `--svg`, `--plot`, a file `lgnc fmt` rewrites, or \
+         stdout) could not be written. The message gives the operating system's reason. \
+         Nothing is left half-written: a file is written to a temporary file beside it and \
+         renamed over it, and `lgnc sim -o DIR` writes all of its files or none. Exit code 2.";
     "E0760", "study cannot be simulated",
         "The simulator refused the study as given: an unknown landing case for `--case`, a \
          tolerance not between 0 and 1, a duration that is not positive, or a model problem \
@@ -293,6 +300,17 @@ codes! {
     "E0769", "language server stopped",
         "`lgnc lsp` lost its connection to the editor (stdin closed or an I/O error on \
          stdout) before the client sent `exit`. The message gives the reason. Exit code 2.";
+    "E0770", "output path is a directory",
+        "An output path (`-o`, `--csv`, `--svg`, `--plot`, a file of `lgnc sim -o DIR`) names \
+         a directory, or a symbolic link to one. lgnc writes files: it replaces a regular \
+         file (following symbolic links and keeping the file's permissions), writes through \
+         a FIFO or device such as /dev/null, and never replaces a directory. Name a file. \
+         Exit code 2.";
+    "E0771", "invalid lgnc.toml",
+        "The project's `lgnc.toml` is not valid TOML, or its `[paths]` table holds something \
+         other than `allowed_roots`, a list of strings: directories, relative to the project \
+         root, from which models may also read files.\n\n    [paths]\n    \
+         allowed_roots = [\"../libs\", \"/opt/gear-models\"]";
     "W0001", "unused design variable",
         "A `vary` statement declares a design variable that no override, constraint or \
          objective of the study uses, so varying it changes nothing. Remove it, or use it, \
@@ -320,6 +338,10 @@ codes! {
     "W0751", "run warning",
         "Something during a run that does not stop it: a strut that topped out, a PSD window \
          shortened to fit the record, a study that cannot be sliced into shards.";
+    "W0770", "allowed root not found",
+        "An entry of `allowed_roots` in `lgnc.toml` names no directory (relative entries \
+         start from the project root), so nothing can be read from it. Create the \
+         directory or remove the entry.";
 }
 
 /// The code's entry, if it exists.

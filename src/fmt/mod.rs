@@ -4,8 +4,6 @@
 
 mod expr;
 
-use std::path::Path;
-
 use crate::ast::*;
 use crate::diag::{render_human, RenderStyle, Sink};
 use crate::source::{SourceMap, Span};
@@ -38,24 +36,6 @@ pub fn format_in(
         return Err(sink.into_sorted());
     }
     Ok(format_file(&ast, text))
-}
-
-/// Writes `text` to `path` through a temporary file and a rename, so that the
-/// file is never left half-written.
-pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.lgnc-tmp-{}", std::process::id()));
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
 }
 
 /// Formats a parsed file whose source is `text`.

@@ -3,9 +3,12 @@
 //! and parses each file once.
 //!
 //! Invariant: every module is loaded at most once (import cycles are fine),
-//! and no relative import reaches outside the project root or the stdlib
-//! without an E0104 diagnostic.
+//! and no file named by a model (import, tyre, road) is read from outside
+//! the project root, the allowed roots of `lgnc.toml` or the stdlib without
+//! an E0104 diagnostic — judged on the canonical path, so a symbolic link
+//! cannot lead out.
 
+pub mod config;
 mod paths;
 
 use std::collections::HashMap;
@@ -29,9 +32,10 @@ pub struct Loaded {
     pub dir: PathBuf,
     /// Whether the file belongs to the stdlib.
     pub is_std: bool,
-    /// The directory that relative paths in this file may not leave (the
-    /// project root, or the stdlib for stdlib files).
-    pub allowed_root: PathBuf,
+    /// The directories that relative paths in this file may not leave: the
+    /// project root first, then the allowed roots of its `lgnc.toml` (for
+    /// stdlib files, the stdlib).
+    pub allowed_roots: Vec<PathBuf>,
     /// For each `use` item (by index in `ast.items`): the module it names, and
     /// the item named by the path's last segment when that is not a module.
     pub imports: Vec<Import>,
@@ -83,7 +87,8 @@ struct Loader<'a> {
     sources: &'a mut SourceMap,
     sink: &'a mut Sink,
     opts: LoadOptions,
-    root: PathBuf,
+    /// The project root and the extra roots of its `lgnc.toml`.
+    roots: Vec<PathBuf>,
     modules: Vec<Loaded>,
     /// Canonical paths of loaded modules, parallel to `modules`.
     keys: Vec<Option<PathBuf>>,
@@ -102,11 +107,13 @@ pub fn load(
         Some(RootSource::Text { path: Some(p), .. }) => project_root(p),
         _ => std::env::current_dir().unwrap_or_default(),
     });
+    let extra = config::allowed_roots(&root, sources, sink);
+    let allowed = std::iter::once(root).chain(extra).collect();
     let mut loader = Loader {
         sources,
         sink,
         opts,
-        root,
+        roots: allowed,
         modules: Vec::new(),
         keys: Vec::new(),
     };
@@ -158,10 +165,10 @@ impl Loader<'_> {
         let file = self.sources.add(name, path, text);
         let text = self.sources.file(file).text.clone();
         let ast = syntax::parse(file, &text, self.sink);
-        let allowed_root = if is_std {
-            self.opts.stdlib.clone().unwrap_or_default()
+        let allowed_roots = if is_std {
+            self.opts.stdlib.clone().into_iter().collect()
         } else {
-            self.root.clone()
+            self.roots.clone()
         };
         self.modules.push(Loaded {
             file,
@@ -169,7 +176,7 @@ impl Loader<'_> {
             ast,
             dir,
             is_std,
-            allowed_root,
+            allowed_roots,
             imports: Vec::new(),
         });
         self.keys.push(key);
@@ -191,7 +198,9 @@ impl Loader<'_> {
             }
         }
         let overlaid = key.as_ref().and_then(|k| self.opts.overlay.get(k)).cloned();
-        let text = match overlaid.map_or_else(|| std::fs::read_to_string(path), Ok) {
+        // Read what was checked: the canonical path, not the link.
+        let read_from = key.as_deref().unwrap_or(path);
+        let text = match overlaid.map_or_else(|| std::fs::read_to_string(read_from), Ok) {
             Ok(t) => t,
             Err(e) => {
                 let span = at.unwrap_or(Span::DETACHED);
@@ -251,20 +260,16 @@ impl Loader<'_> {
         let dir = self.modules[from].dir.clone();
         let is_std = self.modules[from].is_std;
         let path = dir.join(&lit.value);
-        let allowed = if is_std {
-            self.opts.stdlib.clone()
-        } else {
-            Some(self.root.clone())
-        };
-        if !self.inside(&path, allowed.as_deref(), lit.span) {
+        let allowed = self.modules[from].allowed_roots.clone();
+        if !self.inside(&path, &allowed, lit.span) {
             return None;
         }
         self.load_path(&path, is_std, None, Some(lit.span))
     }
 
-    /// Checks that `path` lies under `root` (or the stdlib), reporting E0104.
-    fn inside(&mut self, path: &Path, root: Option<&Path>, span: Span) -> bool {
-        match check_inside(path, root, self.opts.stdlib.as_deref(), span, "E0103") {
+    /// Checks that `path` lies under `roots` (or the stdlib), reporting E0104.
+    fn inside(&mut self, path: &Path, roots: &[PathBuf], span: Span) -> bool {
+        match check_inside(path, roots, self.opts.stdlib.as_deref(), span, "E0103") {
             Ok(()) => true,
             Err(d) => {
                 self.sink.push(*d);
@@ -374,44 +379,74 @@ fn module_file(std_dir: &Path, segs: &[&str]) -> Option<PathBuf> {
     m.is_file().then_some(m)
 }
 
-/// Checks that `path` lies under `root` or the stdlib (E0104 otherwise) and
-/// that it exists (E0103, or E0500 with `missing_code = "E0500"`). The check is
-/// lexical first, so that nothing outside the roots is probed.
+/// Checks that `path` lies under one of `roots` (the project root first,
+/// then the allowed roots of `lgnc.toml`) or the stdlib (E0104 otherwise)
+/// and that it exists (E0103, or E0500 with `missing_code = "E0500"`).
+///
+/// A path that exists is judged by its canonical form against the canonical
+/// roots, so that a symbolic link inside the project cannot lead out of it;
+/// a path that does not exist, by its lexical form.
 pub fn check_inside(
     path: &Path,
-    root: Option<&Path>,
+    roots: &[PathBuf],
     stdlib: Option<&Path>,
     span: Span,
     missing_code: &'static str,
 ) -> Result<(), Box<Diagnostic>> {
-    let lexical = lexical_absolute(path);
-    let roots: Vec<PathBuf> = root
-        .into_iter()
+    let lexical_roots: Vec<PathBuf> = roots
+        .iter()
+        .map(PathBuf::as_path)
         .chain(stdlib)
         .map(lexical_absolute)
         .collect();
-    let canon_roots: Vec<PathBuf> = roots.iter().filter_map(|r| r.canonicalize().ok()).collect();
-    let inside = |p: &Path| roots.iter().chain(&canon_roots).any(|r| p.starts_with(r));
-    if !inside(&lexical) && !path.canonicalize().is_ok_and(|c| inside(&c)) {
-        let mut d = Diagnostic::error(
-            "E0104",
-            "import outside the project",
-            span,
-            "this path leads outside the project root",
-        );
-        if let Some(r) = root {
-            let shown = display_name(r);
-            let shown = if shown.is_empty() {
-                ".".to_string()
-            } else {
-                shown
+    let canon_roots: Vec<PathBuf> = lexical_roots
+        .iter()
+        .filter_map(|r| r.canonicalize().ok())
+        .collect();
+    let lexical = lexical_absolute(path);
+    let canonical = path.canonicalize().ok();
+    let inside = match &canonical {
+        Some(c) => canon_roots.iter().any(|r| c.starts_with(r)),
+        None => lexical_roots
+            .iter()
+            .chain(&canon_roots)
+            .any(|r| lexical.starts_with(r)),
+    };
+    if !inside {
+        let through_link = lexical_roots
+            .iter()
+            .chain(&canon_roots)
+            .any(|r| lexical.starts_with(r));
+        let label = if through_link {
+            "this path leads outside the project root through a symbolic link"
+        } else {
+            "this path leads outside the project root"
+        };
+        let mut d = Diagnostic::error("E0104", "import outside the project", span, label);
+        if let (true, Some(c)) = (through_link, &canonical) {
+            d = d.with_note(format!("it resolves to `{}`", c.display()));
+        }
+        if let Some((root, extra)) = roots.split_first() {
+            let shown = |p: &Path| {
+                let s = display_name(p);
+                if s.is_empty() {
+                    ".".to_string()
+                } else {
+                    s
+                }
             };
-            d = d.with_note(format!(
-                "files may be read only under the project root `{shown}` and the stdlib"
-            ));
+            let mut note = format!(
+                "files may be read only under the project root `{}`",
+                shown(root)
+            );
+            for r in extra {
+                note.push_str(&format!(", `{}`", shown(r)));
+            }
+            note.push_str(" and the stdlib");
+            d = d.with_note(note);
         }
         return Err(Box::new(d.with_hint(
-            "move the file into the project, or compile from a file in a parent directory",
+            "move the file into the project, or name its directory in `allowed_roots` under `[paths]` in the project's lgnc.toml",
         )));
     }
     if !path.is_file() {

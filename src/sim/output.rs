@@ -3,8 +3,6 @@
 //! temporary name in the directory and renamed, so an error leaves no
 //! half-written file.
 
-use std::path::Path;
-
 use plotters::prelude::*;
 use serde_json::{json, Value};
 
@@ -228,27 +226,6 @@ pub fn plots(r: &SimResult) -> Result<Vec<(String, String)>, String> {
             )?,
         ),
     ])
-}
-
-/// Writes files into `dir` (created if needed), each via a temporary name.
-pub fn write_all(dir: &Path, files: &[(String, String)]) -> std::io::Result<()> {
-    std::fs::create_dir_all(dir)?;
-    let mut temps = Vec::new();
-    for (name, text) in files {
-        let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-        if let Err(e) = std::fs::write(&tmp, text) {
-            for t in &temps {
-                let _ = std::fs::remove_file(t);
-            }
-            let _ = std::fs::remove_file(&tmp);
-            return Err(e);
-        }
-        temps.push(tmp);
-    }
-    for ((name, _), tmp) in files.iter().zip(&temps) {
-        std::fs::rename(tmp, dir.join(name))?;
-    }
-    Ok(())
 }
 
 /// The landing metrics a study's objective and constraints read, typed (SI;

@@ -1,0 +1,11 @@
+//! The output layer beside the driver: what lgnc puts on disk.
+//!
+//! [`write`] is the one way every command writes a file (`-o`, `--csv`,
+//! `--plot`, `--svg`, `fmt`, `report`, `export`, `merge`, `sim -o DIR`):
+//! bytes and a path → the file in place, or a [`write::WriteError`] naming
+//! the path, with nothing half-written and no temporary file left behind.
+//! Numeric modules produce text; they never import this module.
+
+pub mod write;
+
+pub use write::{write_file, write_files, WriteError};
