@@ -79,12 +79,25 @@ pub fn allowed_roots(root: &Path, sources: &mut SourceMap, sink: &mut Sink) -> V
                     "W0770",
                     "allowed root not found",
                     span,
-                    format!("no directory `{}`", dir.display()),
+                    format!("no directory `{}`", entry.get_ref()),
                 )
-                .with_note("allowed roots are relative to the directory holding lgnc.toml")
+                .with_note(format!(
+                    "allowed roots are relative to the project root `{}`, the directory holding lgnc.toml",
+                    shown(root)
+                ))
                 .with_hint("create the directory or remove the entry"),
             );
         }
     }
     out
+}
+
+/// A directory as diagnostics show it (`.` for the current one).
+fn shown(dir: &Path) -> String {
+    let s = super::display_name(dir);
+    if s.is_empty() {
+        ".".to_string()
+    } else {
+        s
+    }
 }
