@@ -112,12 +112,13 @@ fn output_onto_a_fifo_is_written_through() {
         a.push(s(&fifo));
         let (code, _, err) = lgnc_in(Path::new(ROOT), &a);
         assert_eq!(code, 0, "{args:?}: {err}");
-        let text = reader.join().expect("reader");
-        assert!(text.len() > 20, "{args:?} wrote {text:?}");
+        // Before joining: a replaced FIFO would leave the reader blocked.
         let ft = fs::symlink_metadata(&fifo)
             .expect("still there")
             .file_type();
         assert!(ft.is_fifo(), "{args:?} replaced the FIFO");
+        let text = reader.join().expect("reader");
+        assert!(text.len() > 20, "{args:?} wrote {text:?}");
         no_temporaries(&d);
         fs::remove_file(&fifo).expect("remove fifo");
     }
