@@ -278,7 +278,7 @@ fn closed_pipe(args: &[&str], keep: usize) -> (i32, String) {
 
 #[test]
 fn a_closed_pipe_on_a_large_json_output_is_a_quiet_exit_0() {
-    // About 1.5 MB of JSON: far more than a pipe holds.
+    // About 2.9 MB of JSON: far more than a pipe holds (64 KiB).
     let args = [
         "bode",
         "examples/layouts.lgn",
