@@ -46,7 +46,18 @@ fn basis(
     cutoff: f64,
     flex: Flexibility,
 ) -> Result<airframe::ModalBasis, airframe::AirframeError> {
-    let c = lgnc::compile_text("brought.lgn", text, None);
+    basis_in(None, text, cutoff, flex)
+}
+
+/// As [`basis`], for a model saved at `path` (its directory is then the
+/// project root, which the modal file must lie under).
+fn basis_in(
+    path: Option<std::path::PathBuf>,
+    text: String,
+    cutoff: f64,
+    flex: Flexibility,
+) -> Result<airframe::ModalBasis, airframe::AirframeError> {
+    let c = lgnc::compile_text("brought.lgn", text, path);
     assert!(!c.has_errors(), "{:?}", c.diagnostics);
     let id = c.model.find("brought").expect("airframe");
     airframe::modal_basis(&c.model, id, None, cutoff, flex)
@@ -88,7 +99,8 @@ fn modes_from_a_json_file() {
     )
     .expect("write");
     let p = path.to_str().expect("path").replace('\\', "/");
-    let b = basis(source(Some(&p)), 100.0, Flexibility::Full).expect("basis");
+    let model = Some(dir.join("brought.lgn"));
+    let b = basis_in(model.clone(), source(Some(&p)), 100.0, Flexibility::Full).expect("basis");
     assert_eq!(b.modes.len(), 2);
     assert_eq!(b.modes[0].frequency_hz, 1.99, "sorted by frequency");
     assert_eq!(b.modes[0].damping, 0.05);
@@ -100,17 +112,27 @@ fn modes_from_a_json_file() {
         r#"{ "modes": [ { "frequency_hz": 2, "shape": [[0, 0, 1]] } ] }"#,
     )
     .expect("write");
-    let e = basis(source(Some(&p)), 100.0, Flexibility::Full).expect_err("bad shape");
+    let e =
+        basis_in(model.clone(), source(Some(&p)), 100.0, Flexibility::Full).expect_err("bad shape");
     assert!(
         e.to_string().contains("1 shape entries for 2 points"),
         "{e}"
     );
-    let e = basis(
-        source(Some("/nonexistent/modes.json")),
-        100.0,
-        Flexibility::Full,
-    )
-    .expect_err("missing");
-    assert!(e.to_string().contains("cannot read"), "{e}");
+    // The file lies outside the project root (E0104), or is missing (E0500):
+    // both refused by `check`, at the string.
+    let missing = dir.join("none.json");
+    for (file, code) in [
+        ("/nonexistent/modes.json", "E0104"),
+        (missing.to_str().expect("path"), "E0500"),
+    ] {
+        let c = lgnc::compile_text("brought.lgn", source(Some(file)), model.clone());
+        let d = c
+            .diagnostics
+            .iter()
+            .find(|d| d.is_error())
+            .expect("an error");
+        assert_eq!(d.code, code, "{file}: {:?}", c.diagnostics);
+        assert!(!d.primary.span.is_detached(), "located");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -4,8 +4,9 @@
 //! - every output goes through one safe writer: a FIFO is written through,
 //!   a symbolic link's target is replaced (link and permissions kept), a
 //!   directory is E0770 with exit 2, and no temporary file survives;
-//! - no file named by a model is read through a symbolic link that leaves
-//!   the project root (E0104 at the path), unless `lgnc.toml` allows the
+//! - no file named by a model (`use`, tyre, road, a tyre's `from`, a modal
+//!   airframe's `file`) is read through a symbolic link that leaves the
+//!   project root (E0104 at the path), unless `lgnc.toml` allows the
 //!   directory;
 //! - a closed stdout ends the command with exit 0 and nothing on stderr;
 //! - `sim -o DIR` writes all of its files or none.
@@ -423,6 +424,8 @@ fn project(name: &str, config: &str) -> PathBuf {
     symlink("../../outside/lib.lgn", proj.join("sub/link.lgn")).expect("link");
     symlink(outside.join("mlg.tir"), proj.join("sub/t.tir")).expect("link");
     symlink("../../outside/flat.rdf", proj.join("sub/r.rdf")).expect("link");
+    fs::write(outside.join("modes.json"), "{ \"modes\": [] }\n").expect("modes");
+    symlink("../../outside/modes.json", proj.join("sub/modes.json")).expect("link");
     symlink("../outside", proj.join("libs")).expect("link to a directory");
     if Path::new("/etc/passwd").exists() {
         symlink("/etc/passwd", proj.join("sub/passwd.lgn")).expect("link");
@@ -441,6 +444,13 @@ const REFERENCES: &[(&str, &str, &str)] = &[
         "from.lgn",
         "tyre t {\n    from = \"sub/t.tir\";\n}\n",
         "\"sub/t.tir\"",
+    ),
+    // A modal airframe's file is relative to the working directory (the
+    // project here).
+    (
+        "modal.lgn",
+        "airframe a {\n    modal {\n        mass = 1000 kg;\n        cg = (0 m, 0 m, 0 m);\n        inertia = (1 kg*m^2, 1 kg*m^2, 1 kg*m^2);\n        file = \"sub/modes.json\";\n    }\n}\n",
+        "\"sub/modes.json\"",
     ),
 ];
 

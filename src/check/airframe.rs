@@ -482,6 +482,32 @@ impl Checker<'_> {
         })
     }
 
+    /// The JSON file of a modal airframe, read relative to the working
+    /// directory (docs/airframe.md) and confined, like every file a model
+    /// names, to the project root and its allowed roots (E0104; E0500 when
+    /// it is missing). The canonical path is what the airframe then reads.
+    fn modal_file(
+        &mut self,
+        module: ModuleId,
+        text: &str,
+        span: crate::source::Span,
+    ) -> Option<std::path::PathBuf> {
+        let path = std::path::PathBuf::from(text);
+        let roots = self.loaded[module.0 as usize].allowed_roots.clone();
+        let stdlib = crate::resolve::stdlib_dir();
+        if let Err(d) =
+            crate::resolve::check_inside(&path, &roots, stdlib.as_deref(), span, "E0500")
+        {
+            let mut d = *d;
+            if d.code == "E0500" {
+                d.hint = Some("a modal file is read relative to the working directory".into());
+            }
+            self.report(d);
+            return None;
+        }
+        Some(path.canonicalize().unwrap_or(path))
+    }
+
     fn modal(&mut self, m: &ast::SubBlock, module: ModuleId) -> Option<ModalAirframe> {
         let mut f = Fields::new(&m.body, "`modal`".to_string(), m.kind.span);
         let mass = f.require(self, "mass", "58740 kg").and_then(|x| {
@@ -514,7 +540,8 @@ impl Checker<'_> {
         let file = match f.take(self, "file") {
             Some(x) => self
                 .string_value(&x.value, "`file`")
-                .map(|s| Some(std::path::PathBuf::from(s))),
+                .and_then(|s| self.modal_file(module, &s, x.value.span))
+                .map(Some),
             None => Some(None),
         };
         let mut points: Vec<(String, [f64; 3])> = Vec::new();

@@ -52,8 +52,8 @@ codes! {
         "A `use` names a module that does not exist. `use std::x` reads `stdlib/x.lgn` (or \
          `stdlib/x/mod.lgn`); `use \"path.lgn\"` reads a file relative to the importing file.";
     "E0104", "import outside the project",
-        "Files a model names (`use` imports, tyre and road property files, a tyre's `from`) \
-         may not lie outside the project root, the allowed roots of `lgnc.toml` or the \
+        "Files a model names (`use` imports, tyre and road property files, a tyre's `from`, \
+         a modal airframe's `file`) may not lie outside the project root, the allowed roots of `lgnc.toml` or the \
          stdlib, so that a model cannot silently read arbitrary files. The test is made on \
          the canonical path: a symbolic link inside the project that points out of it is \
          refused too, and the note says where it leads. The project root is the nearest \
