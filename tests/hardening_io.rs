@@ -249,23 +249,29 @@ fn output_onto_a_directory_is_a_usage_error_naming_it() {
 
 // ---- item 6: a closed pipe ----------------------------------------------
 
-/// Runs lgnc with stdout a pipe whose reader reads `keep` bytes (none: the
-/// reader has gone before lgnc writes) and then goes; (exit code, stderr).
+/// Runs lgnc with stdout a pipe whose reader reads `keep` bytes and then
+/// goes, or (`keep == 0`) has gone before lgnc starts; (exit code, stderr).
 fn closed_pipe(args: &[&str], keep: usize) -> (i32, String) {
-    let mut child = Command::new(LGNC)
-        .args(args)
+    let mut cmd = Command::new(LGNC);
+    cmd.args(args)
         .current_dir(ROOT)
         .env("NO_COLOR", "1")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("lgnc runs");
-    let mut stdout = child.stdout.take().expect("stdout");
-    if keep > 0 {
+        .stderr(Stdio::piped());
+    if keep == 0 {
+        // No reader at all: the first write fails, however small the output.
+        let (r, w) = std::io::pipe().expect("a pipe");
+        drop(r);
+        cmd.stdout(w);
+    } else {
+        cmd.stdout(Stdio::piped());
+    }
+    let mut child = cmd.spawn().expect("lgnc runs");
+    drop(cmd);
+    if let Some(mut stdout) = child.stdout.take() {
         let mut buf = vec![0u8; keep];
         stdout.read_exact(&mut buf).expect("first bytes");
+        // The reader goes here.
     }
-    drop(stdout);
     let mut err = String::new();
     child
         .stderr
