@@ -238,7 +238,24 @@ impl<'m> Elaborator<'m> {
     /// The admittance of a network whose parameters all have values.
     fn admittance(&mut self, id: NetworkId, n: &NetworkDef) {
         match crate::network::network_admittance(self.model, id, &[]) {
-            Ok(q) if q.num.is_finite() && q.den.is_finite() => {}
+            // `lower` takes the cancelled form to a state space (its poles
+            // and residues): finite coefficients can still overflow there.
+            Ok(q) if q.num.is_finite() && q.den.is_finite() => {
+                if crate::lower::state_space(&q.cancel()).is_err() {
+                    self.push(
+                        "E0701",
+                        n.body.span,
+                        Diagnostic::error(
+                            "E0701",
+                            "admittance is not finite",
+                            n.body.span,
+                            "the state space of this network overflows f64",
+                        )
+                        .with_note("each element value and the admittance's coefficients are finite, but its poles or residues are not")
+                        .with_hint("scale the element values to the magnitudes of a real strut"),
+                    );
+                }
+            }
             Ok(_) => self.push(
                 "E0701",
                 n.body.span,
