@@ -80,8 +80,20 @@ pub struct Analysis {
     pub breakdown: Vec<(String, f64)>,
 }
 
-/// Runs the modal analysis of a stick-model airframe.
-pub fn analyse(def: &AirframeDef, opts: &Options) -> Result<Analysis, AirframeError> {
+/// The stick model meshed and loaded: everything short of the stiffness
+/// assembly and the eigen-solution.
+struct Loaded {
+    mesh: Mesh,
+    loading: Loading,
+    mass_kg: f64,
+    cg: V3,
+    inertia: M3,
+}
+
+/// Meshes the airframe and distributes the configuration's masses: the
+/// model refusals of an analysis (an unknown configuration, a section or
+/// mass distribution that cannot be built, no mass), without its cost.
+fn load(def: &AirframeDef, opts: &Options) -> Result<Loaded, AirframeError> {
     let config = match &opts.config {
         None => None,
         Some(name) => Some(
@@ -109,17 +121,42 @@ pub fn analyse(def: &AirframeDef, opts: &Options) -> Result<Analysis, AirframeEr
             .masses
             .retain(|m| !opts.extra.iter().any(|e| e.name == m.group));
     }
+    mesh.structure.masses = loading.masses.clone();
+    let (mass_kg, cg, inertia) = mesh.structure.mass_properties();
+    if mass_kg <= 0.0 {
+        return Err(AirframeError::NoMass);
+    }
+    Ok(Loaded {
+        mesh,
+        loading,
+        mass_kg,
+        cg,
+        inertia,
+    })
+}
+
+/// Whether [`analyse`] can build the model with these options: `check`
+/// runs this for every study's airframe and landing case, so that what
+/// remains at run time is the eigen-solution.
+pub fn check(def: &AirframeDef, opts: &Options) -> Result<(), AirframeError> {
+    load(def, opts).map(|_| ())
+}
+
+/// Runs the modal analysis of a stick-model airframe.
+pub fn analyse(def: &AirframeDef, opts: &Options) -> Result<Analysis, AirframeError> {
+    let Loaded {
+        mut mesh,
+        loading,
+        mass_kg,
+        cg,
+        inertia,
+    } = load(def, opts)?;
     let mut breakdown: Vec<(String, f64)> = Vec::new();
     for m in &loading.masses {
         match breakdown.iter_mut().find(|(g, _)| *g == m.group) {
             Some(e) => e.1 += m.mass,
             None => breakdown.push((m.group.clone(), m.mass)),
         }
-    }
-    mesh.structure.masses = loading.masses.clone();
-    let (mass_kg, cg, inertia) = mesh.structure.mass_properties();
-    if mass_kg <= 0.0 {
-        return Err(AirframeError::NoMass);
     }
     stiffen(&mut mesh, opts.flexibility, loading.junction);
     let s = &mesh.structure;

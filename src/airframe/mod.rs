@@ -158,15 +158,43 @@ pub fn aircraft_basis(
         }
         return Ok(b);
     }
-    let opts = Options {
+    let opts = aircraft_options(&gears, config, cutoff_hz, flexible);
+    let mut points = stations(def);
+    points.extend(gears.iter().map(|(n, g)| (n.clone(), g.at, false)));
+    Ok(analyse(def, &opts)?.basis(&points))
+}
+
+/// Whether [`aircraft_basis`] can build the aircraft's stick model in
+/// `config` (everything short of the eigen-solution, [`analysis::check`]);
+/// `Ok` for a modal-form airframe, which has no stick model.
+pub fn check_aircraft(
+    model: &Model,
+    aircraft: AircraftId,
+    config: Option<&str>,
+    flexible: Flexibility,
+) -> Result<(), AirframeError> {
+    let def = model.get(model.get(aircraft).airframe);
+    if def.modal.is_some() {
+        return Ok(());
+    }
+    let gears = gear_points(model, aircraft);
+    analysis::check(def, &aircraft_options(&gears, config, 0.0, flexible))
+}
+
+/// The stick-model options of an aircraft: its gears count towards the
+/// configuration's mass and are left out of the modal model.
+fn aircraft_options(
+    gears: &[(String, ExtraMass)],
+    config: Option<&str>,
+    cutoff_hz: f64,
+    flexible: Flexibility,
+) -> Options {
+    Options {
         config: config.map(str::to_string),
         cutoff_hz,
         flexibility: flexible,
         extra: gears.iter().map(|g| g.1.clone()).collect(),
         omit_extra: true,
         ..Options::default()
-    };
-    let mut points = stations(def);
-    points.extend(gears.iter().map(|(n, g)| (n.clone(), g.at, false)));
-    Ok(analyse(def, &opts)?.basis(&points))
+    }
 }

@@ -206,6 +206,12 @@ codes! {
          with the linear part. A nonlinear element in series (`orifice(...) -- \
          gas_spring(...)`) makes the network dynamic in a way neither form covers. Put the \
          elements in parallel, as `std::struts::oleo` does.";
+    "E0717", "airframe cannot be built",
+        "A study's stick-model airframe cannot be meshed or loaded in its landing case's mass \
+         configuration: a beam section that is not positive, a configuration whose fuel and \
+         payload cannot make up its mass with the gear on board, or no mass at all. `check` \
+         builds every study's stick model short of its eigen-solution, so that only the \
+         eigen-solution can fail at run time. The note gives the reason.";
     "E0730", "unknown gear role",
         "A gear's `role` is one of `main`, `nose` or `tail`, written as a bare word. The role \
          decides what a landing aggregates: the peak force (summed), the stroke efficiency \

@@ -543,8 +543,32 @@ impl<'m> Elaborator<'m> {
         self.mass_config(item, sd, ac.1);
         self.modal_flexibility(item, sd, ac.1);
         if self.diags.iter().filter(|d| d.is_error()).count() == before {
+            self.stick_model(item, sd);
             self.gears(item, sd, &ac.0);
         }
+    }
+
+    /// The study's stick-model airframe builds in its case's configuration
+    /// (E0717): what is left at run time is the eigen-solution.
+    fn stick_model(&mut self, item: &Item, sd: &StudyDef) {
+        let config = self.model.get(sd.case).config.as_deref();
+        let aircraft = sd.aircraft.aircraft;
+        let Err(e) = crate::airframe::check_aircraft(self.model, aircraft, config, sd.flexibility)
+        else {
+            return;
+        };
+        let airframe = self.model.item(self.model.get(aircraft).airframe);
+        let span = airframe.name_span;
+        let d = Diagnostic::error(
+            "E0717",
+            "airframe cannot be built",
+            span,
+            format!("the stick model of `{}` cannot be assembled", airframe.name),
+        )
+        .with_secondary(item.name_span, format!("study `{}` uses it", item.name))
+        .with_note(e.to_string())
+        .with_hint("`lgnc modes` on the aircraft shows the same failure with the configuration");
+        self.push("E0717", span, d);
     }
 
     /// The aircraft's gears and airframe.
