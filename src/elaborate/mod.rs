@@ -32,8 +32,9 @@ use std::collections::HashSet;
 
 use crate::diag::{Diagnostic, Sink};
 use crate::model::{
-    AirframeDef, DesignVar, EdgeKind, Expr, ExprKind, GearId, GearRole, Item, ItemDef, ItemId,
-    Model, Net, NetKind, NetworkDef, NetworkId, ParamDef, StudyDef, StudyId, TargetDef, Var,
+    AircraftId, AirframeDef, DesignVar, EdgeKind, Expr, ExprKind, GearId, GearRole, Item, ItemDef,
+    ItemId, Model, Net, NetKind, NetworkDef, NetworkId, ParamDef, StudyDef, StudyId, TargetDef,
+    Var,
 };
 use crate::network::NetError;
 use crate::source::Span;
@@ -180,6 +181,10 @@ struct Elaborator<'m> {
     /// (code, primary span) of what was reported, so that a value reached by
     /// several paths is reported once.
     seen: HashSet<(&'static str, Span)>,
+    /// Stick models already built, by aircraft and mass configuration (the
+    /// studies of a file share them; the flexibility and struts do not
+    /// change the masses), with the failure if any.
+    built: Vec<(AircraftId, Option<&'m str>, Option<String>)>,
 }
 
 impl<'m> Elaborator<'m> {
@@ -188,6 +193,7 @@ impl<'m> Elaborator<'m> {
             model,
             diags: Vec::new(),
             seen: HashSet::new(),
+            built: Vec::new(),
         }
     }
 
@@ -551,10 +557,20 @@ impl<'m> Elaborator<'m> {
     /// The study's stick-model airframe builds in its case's configuration
     /// (E0717): what is left at run time is the eigen-solution.
     fn stick_model(&mut self, item: &Item, sd: &StudyDef) {
-        let config = self.model.get(sd.case).config.as_deref();
+        let model: &'m Model = self.model;
+        let config = model.get(sd.case).config.as_deref();
         let aircraft = sd.aircraft.aircraft;
-        let Err(e) = crate::airframe::check_aircraft(self.model, aircraft, config, sd.flexibility)
-        else {
+        let known = self.built.iter().find(|b| b.0 == aircraft && b.1 == config);
+        let failure = match known {
+            Some(b) => b.2.clone(),
+            None => {
+                let r = crate::airframe::check_aircraft(model, aircraft, config, sd.flexibility);
+                let failure = r.err().map(|e| e.to_string());
+                self.built.push((aircraft, config, failure.clone()));
+                failure
+            }
+        };
+        let Some(e) = failure else {
             return;
         };
         let airframe = self.model.item(self.model.get(aircraft).airframe);
@@ -566,7 +582,7 @@ impl<'m> Elaborator<'m> {
             format!("the stick model of `{}` cannot be assembled", airframe.name),
         )
         .with_secondary(item.name_span, format!("study `{}` uses it", item.name))
-        .with_note(e.to_string())
+        .with_note(e)
         .with_hint("`lgnc modes` on the aircraft shows the same failure with the configuration");
         self.push("E0717", span, d);
     }
