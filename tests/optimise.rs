@@ -433,3 +433,66 @@ fn a_graded_infeasible_start_leads_both_searches_to_the_feasible_optimum() {
         .iter()
         .all(|rec| rec.outcome.cost().is_none() == (rec.x[0] < 0.7)));
 }
+
+/// Rosenbrock that stops (as Ctrl-C does) after `limit` simulations.
+struct Stopping {
+    done: std::sync::atomic::AtomicUsize,
+    limit: usize,
+}
+
+impl lgnc::optimise::Objective for Stopping {
+    fn evaluate(&self, x: &[f64]) -> Outcome {
+        self.try_evaluate(x).expect("not stopped")
+    }
+
+    fn try_evaluate(&self, x: &[f64]) -> Option<Outcome> {
+        use std::sync::atomic::Ordering;
+        (self.done.fetch_add(1, Ordering::SeqCst) < self.limit).then(|| rosenbrock(x))
+    }
+
+    fn stopped(&self) -> bool {
+        self.done.load(std::sync::atomic::Ordering::SeqCst) >= self.limit
+    }
+}
+
+#[test]
+fn an_interrupted_search_stops_and_records_only_what_it_simulated() {
+    let space = Space::new(vec![var("x", -2.0, 2.0), var("y", -2.0, 2.0)]);
+    for limit in [1, 7, 40] {
+        let f = Stopping {
+            done: Default::default(),
+            limit,
+        };
+        let mut ev = Evaluator::new(&space, &f);
+        let r = pattern_search(
+            &mut ev,
+            &[0.2, 0.3],
+            &PatternOptions::default(),
+            &extreme_barrier,
+        );
+        assert_eq!(r.stop, lgnc::optimise::Stop::Interrupted, "limit {limit}");
+        assert!(ev.history.len() <= limit, "{} recorded", ev.history.len());
+        assert!(
+            ev.history
+                .iter()
+                .all(|rec| matches!(rec.outcome, Outcome::Feasible { .. })),
+            "no never-simulated point in the history"
+        );
+        // The search ends at once: a few batch calls past the stop, no more.
+        let calls = f.done.load(std::sync::atomic::Ordering::SeqCst);
+        assert!(calls <= limit + 8, "limit {limit}: {calls} calls");
+        let f = Stopping {
+            done: Default::default(),
+            limit,
+        };
+        let mut ev = Evaluator::new(&space, &f);
+        let r = nelder_mead(
+            &mut ev,
+            &[0.2, 0.3],
+            &NelderMeadOptions::default(),
+            &extreme_barrier,
+        );
+        assert_eq!(r.stop, lgnc::optimise::Stop::Interrupted, "limit {limit}");
+        assert!(ev.history.len() <= limit);
+    }
+}

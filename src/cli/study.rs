@@ -404,26 +404,33 @@ fn sweep(
     bar.set_length(range.len() as u64);
     let mut ev = Evaluator::new(&problem.space, objective);
     let outcomes = ev.eval_batch(&grid[range.clone()]);
-    let points: Vec<PointReport> = grid[range.clone()]
+    // Points the run stopped before simulating (Ctrl-C) are left out; each
+    // point keeps its index in the whole grid.
+    let (indices, points): (Vec<usize>, Vec<PointReport>) = grid[range.clone()]
         .iter()
         .zip(outcomes)
-        .map(|(u, outcome)| {
+        .enumerate()
+        .filter(|(_, (u, _))| !ev.skipped(u))
+        .map(|(i, (u, outcome))| {
             let rec = crate::optimise::Record {
                 x: problem.space.to_physical(u),
                 outcome,
             };
-            PointReport::new(&problem.space, &rec, objective)
+            (
+                range.start + i,
+                PointReport::new(&problem.space, &rec, objective),
+            )
         })
-        .collect();
+        .unzip();
     let vars = var_names(study);
-    let lines = points
+    let lines = indices
         .iter()
-        .enumerate()
-        .map(|(i, p)| ShardLine::Point {
+        .zip(&points)
+        .map(|(&index, p)| ShardLine::Point {
             study: name.to_string(),
             variables: vars.clone(),
             shape: shape.clone(),
-            index: range.start + i,
+            index,
             total: grid.len(),
             point: p.clone(),
         })

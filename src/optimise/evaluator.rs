@@ -46,8 +46,20 @@ impl<'a> Evaluator<'a> {
         self.history.len()
     }
 
+    /// The budget is spent, or the run was stopped.
     pub fn exhausted(&self) -> bool {
-        self.history.len() >= self.max_evaluations
+        self.history.len() >= self.max_evaluations || self.stopped()
+    }
+
+    /// Whether the run was stopped (Ctrl-C): no new point is simulated.
+    pub fn stopped(&self) -> bool {
+        self.objective.stopped()
+    }
+
+    /// Whether `u` was left out because the run stopped before simulating it
+    /// (inside the space, not evaluated): it belongs in no report.
+    pub fn skipped(&self, u: &[f64]) -> bool {
+        self.space.admits(u).is_ok() && !self.cache.contains_key(&Self::key(u))
     }
 
     fn key(u: &[f64]) -> Vec<i64> {
@@ -91,13 +103,17 @@ impl<'a> Evaluator<'a> {
             }
         }
         let objective = self.objective;
-        let results: Vec<Outcome> = todo
+        let results: Vec<Option<Outcome>> = todo
             .par_iter()
-            .map(|(_, _, x)| objective.evaluate(x))
+            .map(|(_, _, x)| objective.try_evaluate(x))
             .collect();
+        // A point the objective did not simulate (the run stopped) is
+        // neither cached nor recorded.
         for ((_, key, x), outcome) in todo.into_iter().zip(results) {
-            self.cache.insert(key, outcome.clone());
-            self.history.push(Record { x, outcome });
+            if let Some(outcome) = outcome {
+                self.cache.insert(key, outcome.clone());
+                self.history.push(Record { x, outcome });
+            }
         }
         us.iter()
             .zip(out)
@@ -108,7 +124,12 @@ impl<'a> Evaluator<'a> {
                         .get(&Self::key(u))
                         .cloned()
                         .unwrap_or_else(|| Outcome::Infeasible {
-                            reason: "evaluation limit reached".into(),
+                            reason: if self.stopped() {
+                                "interrupted"
+                            } else {
+                                "evaluation limit reached"
+                            }
+                            .into(),
                             shortfall: None,
                         })
                 }

@@ -92,6 +92,18 @@ impl Outcome {
 /// What an optimiser minimises: called with physical (not normalised) values.
 pub trait Objective: Sync {
     fn evaluate(&self, x: &[f64]) -> Outcome;
+
+    /// The outcome at `x`, or `None` when the run has been stopped (Ctrl-C)
+    /// and `x` was not simulated: such a point is neither cached nor in the
+    /// history, and the searches end.
+    fn try_evaluate(&self, x: &[f64]) -> Option<Outcome> {
+        Some(self.evaluate(x))
+    }
+
+    /// Whether the run has been stopped: no new point will be simulated.
+    fn stopped(&self) -> bool {
+        false
+    }
 }
 
 impl<F: Fn(&[f64]) -> Outcome + Sync> Objective for F {
@@ -125,6 +137,8 @@ pub enum Stop {
     MaxEvaluations,
     /// No feasible point was ever found.
     NoFeasiblePoint,
+    /// The run was stopped (Ctrl-C) before the search ended.
+    Interrupted,
 }
 
 impl Stop {
@@ -135,6 +149,7 @@ impl Stop {
             Stop::MaxIterations => "iteration limit reached",
             Stop::MaxEvaluations => "evaluation limit reached",
             Stop::NoFeasiblePoint => "no feasible point found",
+            Stop::Interrupted => "interrupted",
         }
     }
 }

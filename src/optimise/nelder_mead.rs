@@ -90,6 +90,9 @@ pub fn nelder_mead(
         if iterations >= max_iter {
             break Stop::MaxIterations;
         }
+        if ev.stopped() {
+            break Stop::Interrupted;
+        }
         if ev.evaluations() >= max_evals {
             break Stop::MaxEvaluations;
         }

@@ -98,12 +98,27 @@ impl<'a> StudyObjective<'a> {
 
 impl Objective for StudyObjective<'_> {
     fn evaluate(&self, x: &[f64]) -> Outcome {
-        if self.interrupted.load(Ordering::Relaxed) {
-            return Outcome::Infeasible {
-                reason: "interrupted".into(),
-                shortfall: None,
-            };
+        self.try_evaluate(x).unwrap_or_else(|| Outcome::Infeasible {
+            reason: "interrupted".into(),
+            shortfall: None,
+        })
+    }
+
+    fn stopped(&self) -> bool {
+        self.interrupted.load(Ordering::Relaxed)
+    }
+
+    fn try_evaluate(&self, x: &[f64]) -> Option<Outcome> {
+        if self.stopped() {
+            return None;
         }
+        Some(self.simulate(x))
+    }
+}
+
+impl StudyObjective<'_> {
+    /// One simulation and its cost and constraints.
+    fn simulate(&self, x: &[f64]) -> Outcome {
         let result = self.sim.simulate(x);
         self.simulations.fetch_add(1, Ordering::Relaxed);
         (self.on_done)();

@@ -77,6 +77,9 @@ pub fn pattern_search(
         if iterations >= max_iter {
             break Stop::MaxIterations;
         }
+        if ev.stopped() {
+            break Stop::Interrupted;
+        }
         if ev.evaluations() >= max_evals {
             break Stop::MaxEvaluations;
         }
