@@ -317,6 +317,57 @@ pub struct Expr {
     pub span: Span,
 }
 
+impl Expr {
+    /// How deeply the tree nests (1 for a leaf; a flat chain adds one level
+    /// whatever its length). Iterative, so it is safe on any tree.
+    pub fn depth<'s>(&'s self) -> usize {
+        let mut deepest = 0;
+        let mut stack: Vec<(&'s Expr, usize)> = vec![(self, 1)];
+        while let Some((e, d)) = stack.pop() {
+            deepest = deepest.max(d);
+            let mut push = |x: &'s Expr| stack.push((x, d + 1));
+            match &e.kind {
+                ExprKind::Unary(_, x) | ExprKind::Paren(x) => push(x),
+                ExprKind::Chain(first, rest) => {
+                    push(first);
+                    rest.iter().for_each(|(_, x)| push(x));
+                }
+                ExprKind::Compare(xs, _) | ExprKind::Tuple(xs) => xs.iter().for_each(push),
+                ExprKind::Call(_, args) => args.iter().for_each(|a| a.value.exprs(&mut push)),
+                ExprKind::List(values) => values.iter().for_each(|v| v.exprs(&mut push)),
+                ExprKind::Quantity(..)
+                | ExprKind::Imaginary(..)
+                | ExprKind::Bool(_)
+                | ExprKind::Str(_)
+                | ExprKind::Path(_) => {}
+            }
+        }
+        deepest
+    }
+
+    /// The span of the first `n + 1` operands of a chain `first, rest`: the
+    /// part a left-grouping operator `rest[n - 1]` joins.
+    pub fn chain_prefix_span(first: &Expr, rest: &[(BinOp, Expr)], n: usize) -> Span {
+        match n {
+            0 => first.span,
+            n => first.span.join(rest[n - 1].1.span),
+        }
+    }
+}
+
+impl Value {
+    /// Calls `f` on each expression of the value (the value, its `at`, its overrides).
+    pub fn exprs<'a>(&'a self, f: &mut impl FnMut(&'a Expr)) {
+        f(&self.expr);
+        if let Some((_, e)) = &self.at {
+            f(e);
+        }
+        for o in &self.with {
+            f(&o.value);
+        }
+    }
+}
+
 /// A number as written, with its value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Number {
@@ -362,6 +413,11 @@ pub enum BinOp {
 }
 
 impl BinOp {
+    /// Whether the operator groups from the right (`^`).
+    pub fn right_assoc(self) -> bool {
+        self == BinOp::Pow
+    }
+
     /// The operator as written.
     pub fn symbol(self) -> &'static str {
         match self {
@@ -411,7 +467,12 @@ pub enum ExprKind {
     /// `spring(k)`, `L6_2(c1 = 411 N*s/m)`.
     Call(Ident, Vec<Arg>),
     Unary(UnOp, Box<Expr>),
-    Binary(BinOp, Box<Expr>, Box<Expr>),
+    /// Operands joined by infix operators of one precedence level:
+    /// `a + b - c`, `k1 || k2 || k3`, `a ^ b ^ c`. A whole flat chain is one
+    /// node, so that no pass recurses once per operand. `+ - * / || --`
+    /// group from the left (`(a + b) - c`), `^` from the right
+    /// (`a ^ (b ^ c)`); `||` and `--` never share a chain (E0004).
+    Chain(Box<Expr>, Vec<(BinOp, Expr)>),
     /// `a <= b <= c`: operands and the operators between them.
     Compare(Vec<Expr>, Vec<CmpOp>),
     Paren(Box<Expr>),

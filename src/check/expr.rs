@@ -10,6 +10,7 @@ use crate::ast;
 use crate::diag::{did_you_mean, Diagnostic};
 use crate::model::*;
 use crate::source::Span;
+use crate::syntax;
 use crate::units::{self, kind_by_name, lookup_unit, Dim};
 
 /// What names an expression may use besides module items.
@@ -213,7 +214,7 @@ impl Checker<'_> {
                     },
                 })
             }
-            ast::ExprKind::Binary(op, a, b) => self.binary(*op, a, b, span, scope),
+            ast::ExprKind::Chain(first, rest) => self.chain(first, rest, span, scope),
             ast::ExprKind::Path(segs) => self.name(segs, scope),
             ast::ExprKind::Call(callee, args) => self.call(callee, args, span, scope),
             ast::ExprKind::Compare(..) => {
@@ -353,21 +354,25 @@ impl Checker<'_> {
             || self.model.module(scope.module).lookup(name).is_some()
     }
 
-    fn binary(
+    /// A chain of infix operators, folded without recursion over its
+    /// operands: left to right for `+ - * /`, right to left for `^`.
+    fn chain(
         &mut self,
-        op: ast::BinOp,
-        a: &ast::Expr,
-        b: &ast::Expr,
+        first: &ast::Expr,
+        rest: &[(ast::BinOp, ast::Expr)],
         span: Span,
         scope: &Scope<'_>,
     ) -> Option<Expr> {
-        if matches!(op, ast::BinOp::Parallel | ast::BinOp::Series) {
+        let Some(&(last_op, _)) = rest.last() else {
+            return self.expr(first, scope);
+        };
+        if matches!(last_op, ast::BinOp::Parallel | ast::BinOp::Series) {
             self.report(
                 Diagnostic::error(
                     "E0122",
                     "invalid value",
                     span,
-                    format!("`{}` joins networks, not quantities", op.symbol()),
+                    format!("`{}` joins networks, not quantities", last_op.symbol()),
                 )
                 .with_hint(
                     "a network is expected only where a network belongs, e.g. `strut = ...`",
@@ -375,20 +380,51 @@ impl Checker<'_> {
             );
             return None;
         }
-        let x = self.expr(a, scope);
-        let y = self.expr(b, scope);
-        let (x, y) = (x?, y?);
-        let (kind, dim) = match op {
+        if last_op == ast::BinOp::Pow {
+            return self.power_chain(first, rest, scope);
+        }
+        let mut acc = self.expr(first, scope);
+        // Whether the operands so far are only `s` and unit-less numbers, and
+        // whether `s` is among them, kept as the chain grows rather than
+        // recomputed over the whole prefix (`unify` asks at every `+`).
+        let mut acc_pure = acc.as_ref().map_or((false, false), pure_s_parts);
+        for (i, (op, b)) in rest.iter().enumerate() {
+            let y = self.expr(b, scope);
+            let y_pure = y.as_ref().map_or((false, false), pure_s_parts);
+            let at = ast::Expr::chain_prefix_span(first, rest, i + 1);
+            let pure = |(w, s): (bool, bool)| w && s;
+            acc = match (acc, y) {
+                (Some(x), Some(y)) => {
+                    self.arith(*op, x, y, at, (pure(acc_pure), pure(y_pure)))
+                }
+                _ => None,
+            };
+            acc_pure = (acc_pure.0 && y_pure.0, acc_pure.1 || y_pure.1);
+        }
+        acc
+    }
+
+    /// `x op y` for `+ - * /` at `span`, with its dimension; `pure` says
+    /// whether each side is made only of `s` and unit-less numbers.
+    fn arith(
+        &mut self,
+        op: ast::BinOp,
+        x: Expr,
+        y: Expr,
+        span: Span,
+        pure: (bool, bool),
+    ) -> Option<Expr> {
+        let (aop, dim) = match op {
             ast::BinOp::Add | ast::BinOp::Sub => {
-                let dim = self.unify(op.symbol(), &x, &y)?;
+                let dim = self.unify_pure(op.symbol(), &x, &y, pure)?;
                 let aop = if op == ast::BinOp::Add {
                     ArithOp::Add
                 } else {
                     ArithOp::Sub
                 };
-                (ExprKind::Binary(aop, Box::new(x), Box::new(y)), dim)
+                (aop, dim)
             }
-            ast::BinOp::Mul | ast::BinOp::Div => {
+            _ => {
                 let dim = match (x.dim, y.dim) {
                     (None, None) => None,
                     (a, b) => {
@@ -417,14 +453,60 @@ impl Checker<'_> {
                 } else {
                     ArithOp::Div
                 };
-                (ExprKind::Binary(aop, Box::new(x), Box::new(y)), dim)
-            }
-            _ => {
-                let dim = self.power_dim(&x, &y)?;
-                (ExprKind::Pow(Box::new(x), Box::new(y)), dim)
+                (aop, dim)
             }
         };
-        Some(Expr { kind, dim, span })
+        Some(Expr::arith(x, aop, y, dim, span))
+    }
+
+    /// `a ^ b ^ … ^ z`, grouped from the right. A power of constants whose
+    /// exponent is itself a power is folded to its value, so that a tower
+    /// of numbers is one number; a tower of variables deeper than
+    /// [`syntax::MAX_EXPR_DEPTH`] is refused (E0790).
+    fn power_chain(
+        &mut self,
+        first: &ast::Expr,
+        rest: &[(ast::BinOp, ast::Expr)],
+        scope: &Scope<'_>,
+    ) -> Option<Expr> {
+        let operands: Vec<Option<Expr>> = std::iter::once(first)
+            .chain(rest.iter().map(|(_, x)| x))
+            .map(|x| self.expr(x, scope))
+            .collect();
+        let last_span = rest.last().map_or(first.span, |(_, x)| x.span);
+        let mut iter = operands.into_iter().rev();
+        let mut acc = iter.next().flatten();
+        // `a ^ b` keeps its form; in a longer chain every exponent is itself
+        // a power, so a power of two numbers is folded to its value.
+        let fold = rest.len() >= 2;
+        let mut tower = 0usize;
+        for x in iter {
+            acc = match (x, acc) {
+                (Some(x), Some(y)) => {
+                    let span = x.span.join(last_span);
+                    let dim = self.power_dim(&x, &y)?;
+                    match (&x.kind, &y.kind) {
+                        (ExprKind::Number(a), ExprKind::Number(b)) if fold => {
+                            Some(Expr::number(a.powf(*b), dim, span))
+                        }
+                        _ => {
+                            tower += 1;
+                            if tower > syntax::MAX_EXPR_DEPTH {
+                                self.report(syntax::too_deep(span, tower));
+                                return None;
+                            }
+                            Some(Expr {
+                                kind: ExprKind::Pow(Box::new(x), Box::new(y)),
+                                dim,
+                                span,
+                            })
+                        }
+                    }
+                }
+                _ => None,
+            };
+        }
+        acc
     }
 
     /// The dimension of `x ^ y`.
@@ -476,10 +558,21 @@ impl Checker<'_> {
 
     /// The common dimension of two operands of `+`, `-` or a comparison.
     pub fn unify(&mut self, op: &str, x: &Expr, y: &Expr) -> Option<Option<Dim>> {
+        self.unify_pure(op, x, y, (is_pure_s(x), is_pure_s(y)))
+    }
+
+    /// [`Self::unify`] with [`is_pure_s`] of each side already known.
+    fn unify_pure(
+        &mut self,
+        op: &str,
+        x: &Expr,
+        y: &Expr,
+        pure: (bool, bool),
+    ) -> Option<Option<Dim>> {
         // `s^2 + s + 1` has implicit unit-less coefficients: a side made only of
         // `s` and unit-less numbers adapts like a number without unit.
         let time_power = |d: Option<Dim>| d.is_none_or(|d| d.m == 0 && d.l == 0);
-        match (is_pure_s(x), is_pure_s(y)) {
+        match pure {
             (true, true) => return Some(x.dim),
             (true, false) if time_power(y.dim) => return Some(y.dim.or(x.dim)),
             (false, true) if time_power(x.dim) => return Some(x.dim.or(y.dim)),
@@ -730,6 +823,13 @@ impl Checker<'_> {
 
 /// Whether an expression is built only from `s` and numbers without units.
 pub(crate) fn is_pure_s(e: &Expr) -> bool {
+    let (only, seen_s) = pure_s_parts(e);
+    only && seen_s
+}
+
+/// Whether `e` is built only from `s` and numbers without units, and whether
+/// it mentions `s`: the two halves of [`is_pure_s`].
+fn pure_s_parts(e: &Expr) -> (bool, bool) {
     fn walk(e: &Expr, seen_s: &mut bool) -> bool {
         match &e.kind {
             ExprKind::Var(Var::S) => {
@@ -738,11 +838,14 @@ pub(crate) fn is_pure_s(e: &Expr) -> bool {
             }
             ExprKind::Number(_) => e.dim.is_none(),
             ExprKind::Neg(a) => walk(a, seen_s),
-            ExprKind::Binary(_, a, b) => walk(a, seen_s) && walk(b, seen_s),
+            ExprKind::Chain(first, rest) => {
+                walk(first, seen_s) && rest.iter().all(|(_, x)| walk(x, seen_s))
+            }
             ExprKind::Pow(a, b) => walk(a, seen_s) && b.dim.is_none_or(|d| d.is_one()),
             _ => false,
         }
     }
     let mut seen_s = false;
-    walk(e, &mut seen_s) && seen_s
+    let only = walk(e, &mut seen_s);
+    (only, seen_s)
 }

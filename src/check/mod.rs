@@ -294,6 +294,90 @@ impl Checker<'_> {
         }
     }
 
+    /// Evaluates, deepest first, the constants that constant `id` names
+    /// (and the ones they name), with an explicit stack: a chain of
+    /// definitions written in reverse order (`const c0 = c1 + 1; const c1 =
+    /// c2 + 1; …`) is then evaluated one link at a time instead of by a
+    /// recursion as deep as the chain. A cycle is left to the evaluation
+    /// itself, which reports it (E0105): the walk stops at the constant
+    /// that closes it.
+    fn consts_it_needs_first(&mut self, id: ItemId) {
+        // (constant, whether its dependencies have been pushed already)
+        let mut stack = vec![(id, false)];
+        let mut expanded: std::collections::HashSet<ItemId> = Default::default();
+        while let Some((c, deps_pushed)) = stack.pop() {
+            if deps_pushed {
+                if c != id {
+                    self.const_value(c);
+                }
+                continue;
+            }
+            if (c != id && self.consts.contains_key(&c)) || !expanded.insert(c) {
+                continue;
+            }
+            stack.push((c, true));
+            let deps = self.const_refs(c);
+            if deps.iter().any(|d| expanded.contains(d) && !self.consts.contains_key(d)) {
+                // A cycle (or a constant reached twice on one path): evaluate
+                // nothing more ahead of time, so that the evaluation meets
+                // the cycle where it always did.
+                return;
+            }
+            stack.extend(deps.into_iter().rev().map(|d| (d, false)));
+        }
+    }
+
+    /// The constants constant `id`'s value names, in source order.
+    fn const_refs(&self, id: ItemId) -> Vec<ItemId> {
+        let ast::ItemKind::Const(c) = &self.ast(id).kind else {
+            return Vec::new();
+        };
+        let module = self.model.module(self.model.item(id).module);
+        let mut paths: Vec<&ast::Ident> = Vec::new();
+        let mut todo: Vec<&ast::Expr> = Vec::new();
+        c.value.exprs(&mut |e| todo.push(e));
+        while let Some(e) = todo.pop() {
+            match &e.kind {
+                ast::ExprKind::Path(segs) if segs.len() == 1 => paths.push(&segs[0]),
+                ast::ExprKind::Unary(_, x) | ast::ExprKind::Paren(x) => todo.push(x),
+                ast::ExprKind::Chain(first, rest) => {
+                    todo.push(first);
+                    todo.extend(rest.iter().map(|(_, x)| x));
+                }
+                ast::ExprKind::Compare(xs, _) | ast::ExprKind::Tuple(xs) => todo.extend(xs),
+                ast::ExprKind::Call(_, args) => {
+                    for a in args {
+                        a.value.exprs(&mut |x| todo.push(x));
+                    }
+                }
+                ast::ExprKind::List(values) => {
+                    for v in values {
+                        v.exprs(&mut |x| todo.push(x));
+                    }
+                }
+                _ => {}
+            }
+        }
+        paths.sort_by_key(|p| p.span.start);
+        let mut out: Vec<ItemId> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        for p in paths {
+            if let Some(dep) = module.lookup(&p.name) {
+                if self.ast_kind_is_const(dep) == Some(true) && seen.insert(dep) {
+                    out.push(dep);
+                }
+            }
+        }
+        out
+    }
+
+    /// Whether item `id` is a constant (`None` when it has no syntax here).
+    fn ast_kind_is_const(&self, id: ItemId) -> Option<bool> {
+        let (m, i) = *self.origin.get(id.0 as usize)?;
+        let item = self.loaded.get(m)?.ast.items.get(i)?;
+        Some(matches!(item.kind, ast::ItemKind::Const(_)))
+    }
+
     /// The value of a constant, evaluated once; cycles are reported.
     pub fn const_value(&mut self, id: ItemId) -> Option<(f64, Option<Dim>)> {
         match self.consts.get(&id).copied() {
@@ -314,6 +398,10 @@ impl Checker<'_> {
                 return None;
             }
             None => {}
+        }
+        self.consts_it_needs_first(id);
+        if let Some(ConstState::Done(v, d)) = self.consts.get(&id).copied() {
+            return Some((v, d));
         }
         self.consts.insert(id, ConstState::Pending);
         let ast::ItemKind::Const(c) = self.ast(id).kind.clone() else {

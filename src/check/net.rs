@@ -75,31 +75,26 @@ impl Checker<'_> {
         let span = e.span;
         match &e.kind {
             ast::ExprKind::Paren(inner) => self.net(inner, scope).map(|n| Net { span, ..n }),
-            ast::ExprKind::Binary(op @ (ast::BinOp::Parallel | ast::BinOp::Series), a, b) => {
-                let mut parts = Vec::new();
+            ast::ExprKind::Chain(first, rest)
+                if rest
+                    .first()
+                    .is_some_and(|(op, _)| matches!(op, ast::BinOp::Parallel | ast::BinOp::Series)) =>
+            {
+                // The parser puts one operator in a network chain (E0004
+                // otherwise); a bracketed part stays one part.
+                let parallel = rest[0].0 == ast::BinOp::Parallel;
+                let mut parts = Vec::with_capacity(rest.len() + 1);
                 let mut ok = true;
-                for side in [a, b] {
+                for side in std::iter::once(&**first).chain(rest.iter().map(|(_, x)| x)) {
                     match self.net(side, scope) {
-                        Some(n) => match (n.kind, op) {
-                            (NetKind::Parallel(v), ast::BinOp::Parallel)
-                                if !matches!(side.kind, ast::ExprKind::Paren(_)) =>
-                            {
-                                parts.extend(v)
-                            }
-                            (NetKind::Series(v), ast::BinOp::Series)
-                                if !matches!(side.kind, ast::ExprKind::Paren(_)) =>
-                            {
-                                parts.extend(v)
-                            }
-                            (kind, _) => parts.push(Net { kind, span: n.span }),
-                        },
+                        Some(n) => parts.push(n),
                         None => ok = false,
                     }
                 }
                 if !ok {
                     return None;
                 }
-                let kind = if *op == ast::BinOp::Parallel {
+                let kind = if parallel {
                     NetKind::Parallel(parts)
                 } else {
                     NetKind::Series(parts)

@@ -116,9 +116,9 @@ impl Checker<'_> {
                 self.rational_only(base)
             }
             ExprKind::Neg(a) => self.rational_only(a),
-            ExprKind::Binary(_, a, b) => {
-                self.rational_only(a)?;
-                self.rational_only(b)
+            ExprKind::Chain(first, rest) => {
+                self.rational_only(first)?;
+                rest.iter().try_for_each(|(_, x)| self.rational_only(x))
             }
             _ => Some(()),
         }
@@ -236,20 +236,27 @@ impl Checker<'_> {
                 };
                 Some((neg(re), neg(im)))
             }
-            ast::ExprKind::Binary(op @ (ast::BinOp::Add | ast::BinOp::Sub), a, b) => {
-                let (ar, ai) = self.complex(a, scope)?;
-                let (br, bi) = self.complex(b, scope)?;
-                let aop = if *op == ast::BinOp::Add {
-                    ArithOp::Add
-                } else {
-                    ArithOp::Sub
-                };
-                let join = |x: Expr, y: Expr| Expr {
-                    dim: x.dim.or(y.dim),
-                    span: e.span,
-                    kind: ExprKind::Binary(aop, Box::new(x), Box::new(y)),
-                };
-                Some((join(ar, br), join(ai, bi)))
+            ast::ExprKind::Chain(first, rest)
+                if rest
+                    .iter()
+                    .all(|(op, _)| matches!(op, ast::BinOp::Add | ast::BinOp::Sub)) =>
+            {
+                let (mut re, mut im) = self.complex(first, scope)?;
+                for (i, (op, b)) in rest.iter().enumerate() {
+                    let (br, bi) = self.complex(b, scope)?;
+                    let aop = if *op == ast::BinOp::Add {
+                        ArithOp::Add
+                    } else {
+                        ArithOp::Sub
+                    };
+                    let span = ast::Expr::chain_prefix_span(first, rest, i + 1);
+                    let join = |x: Expr, y: Expr| {
+                        let dim = x.dim.or(y.dim);
+                        Expr::arith(x, aop, y, dim, span)
+                    };
+                    (re, im) = (join(re, br), join(im, bi));
+                }
+                Some((re, im))
             }
             _ => {
                 let re = self.expr(e, scope)?;
@@ -266,7 +273,9 @@ fn has_free_number(e: &Expr) -> bool {
         ExprKind::Number(_) => e.dim.is_none(),
         ExprKind::Neg(a) => has_free_number(a),
         ExprKind::Pow(a, _) => has_free_number(a),
-        ExprKind::Binary(_, a, b) => has_free_number(a) || has_free_number(b),
+        ExprKind::Chain(first, rest) => {
+            has_free_number(first) || rest.iter().any(|(_, x)| has_free_number(x))
+        }
         ExprKind::Call(_, args) => args.iter().any(has_free_number),
         _ => false,
     }

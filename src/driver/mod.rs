@@ -248,7 +248,9 @@ fn looks_like_network(e: &ast::Expr) -> bool {
         match &e.kind {
             ast::ExprKind::Path(p) => p.len() == 1 && p[0].name == "s",
             ast::ExprKind::Paren(a) | ast::ExprKind::Unary(_, a) => mentions_s(a),
-            ast::ExprKind::Binary(_, a, b) => mentions_s(a) || mentions_s(b),
+            ast::ExprKind::Chain(first, rest) => {
+                mentions_s(first) || rest.iter().any(|(_, x)| mentions_s(x))
+            }
             ast::ExprKind::Call(_, args) => args.iter().any(|a| mentions_s(&a.value.expr)),
             _ => false,
         }
@@ -256,7 +258,9 @@ fn looks_like_network(e: &ast::Expr) -> bool {
     // Networks are calls (not of functions such as exp), names, `||` and `--`,
     // and never mention the Laplace variable `s`.
     let shaped = match &e.kind {
-        ast::ExprKind::Binary(ast::BinOp::Parallel | ast::BinOp::Series, _, _) => true,
+        ast::ExprKind::Chain(_, rest) => rest
+            .first()
+            .is_some_and(|(op, _)| matches!(op, ast::BinOp::Parallel | ast::BinOp::Series)),
         ast::ExprKind::Call(c, _) => model::Func::by_name(&c.name).is_none(),
         ast::ExprKind::Path(p) => p.len() == 1,
         ast::ExprKind::Paren(inner) => looks_like_network(inner),

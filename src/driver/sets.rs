@@ -164,19 +164,7 @@ pub fn parse_sets(
 /// The SI value and dimension of a constant `--set` expression (numbers with
 /// units, `pi`, `+ - * / ^` and parentheses).
 pub fn constant_value(e: &ast::Expr) -> Result<(f64, Option<crate::units::Dim>), String> {
-    use crate::units::{resolve_factors, Dim};
-    fn both(
-        a: Option<Dim>,
-        b: Option<Dim>,
-        f: impl Fn(Dim, Dim) -> Option<Dim>,
-    ) -> Result<Option<Dim>, String> {
-        Ok(match (a, b) {
-            (None, None) => None,
-            (a, b) => Some(
-                f(a.unwrap_or(Dim::ONE), b.unwrap_or(Dim::ONE)).ok_or("unit power out of range")?,
-            ),
-        })
-    }
+    use crate::units::resolve_factors;
     match &e.kind {
         ast::ExprKind::Quantity(n, None) => Ok((n.value, None)),
         ast::ExprKind::Quantity(n, Some(u)) => {
@@ -193,35 +181,75 @@ pub fn constant_value(e: &ast::Expr) -> Result<(f64, Option<crate::units::Dim>),
         }
         ast::ExprKind::Paren(x) | ast::ExprKind::Unary(ast::UnOp::Pos, x) => constant_value(x),
         ast::ExprKind::Unary(ast::UnOp::Neg, x) => constant_value(x).map(|(v, d)| (-v, d)),
-        ast::ExprKind::Binary(op, a, b) => {
-            let ((x, dx), (y, dy)) = (constant_value(a)?, constant_value(b)?);
-            match op {
-                ast::BinOp::Add | ast::BinOp::Sub => {
-                    if let (Some(p), Some(q)) = (dx, dy) {
-                        if p != q {
-                            return Err("adds quantities of different dimensions".into());
-                        }
-                    }
-                    let v = if *op == ast::BinOp::Add { x + y } else { x - y };
-                    Ok((v, dx.or(dy)))
+        ast::ExprKind::Chain(first, rest) => {
+            // Folded without recursion over the operands: from the left,
+            // or from the right for `^`.
+            if rest.first().is_some_and(|(op, _)| op.right_assoc()) {
+                let mut values = vec![constant_value(first)?];
+                for (_, x) in rest {
+                    values.push(constant_value(x)?);
                 }
-                ast::BinOp::Mul => Ok((x * y, both(dx, dy, |p, q| p.times(q))?)),
-                ast::BinOp::Div => Ok((x / y, both(dx, dy, |p, q| p.per(q))?)),
-                ast::BinOp::Pow => {
-                    let d = match dx {
-                        Some(d) if !d.is_one() => Some(
-                            d.powi(y as i32)
-                                .filter(|_| y.fract() == 0.0)
-                                .ok_or("a dimensioned value needs an integer power")?,
-                        ),
-                        d => d,
-                    };
-                    Ok((x.powf(y), d))
+                let mut acc = values.pop().ok_or("empty expression")?;
+                while let Some(x) = values.pop() {
+                    acc = combine(ast::BinOp::Pow, x, acc)?;
                 }
-                _ => Err("networks are not values".into()),
+                Ok(acc)
+            } else {
+                let mut acc = constant_value(first)?;
+                for (op, x) in rest {
+                    acc = combine(*op, acc, constant_value(x)?)?;
+                }
+                Ok(acc)
             }
         }
         _ => Err("expected a number with an optional unit".into()),
+    }
+}
+
+/// Combines two optional dimensions with `f` (a missing one is dimensionless).
+fn both(
+    a: Option<Dim>,
+    b: Option<Dim>,
+    f: impl Fn(Dim, Dim) -> Option<Dim>,
+) -> Result<Option<Dim>, String> {
+    Ok(match (a, b) {
+        (None, None) => None,
+        (a, b) => Some(
+            f(a.unwrap_or(Dim::ONE), b.unwrap_or(Dim::ONE)).ok_or("unit power out of range")?,
+        ),
+    })
+}
+
+/// `x op y` of two constant values with their dimensions.
+fn combine(
+    op: ast::BinOp,
+    (x, dx): (f64, Option<Dim>),
+    (y, dy): (f64, Option<Dim>),
+) -> Result<(f64, Option<Dim>), String> {
+    match op {
+        ast::BinOp::Add | ast::BinOp::Sub => {
+            if let (Some(p), Some(q)) = (dx, dy) {
+                if p != q {
+                    return Err("adds quantities of different dimensions".into());
+                }
+            }
+            let v = if op == ast::BinOp::Add { x + y } else { x - y };
+            Ok((v, dx.or(dy)))
+        }
+        ast::BinOp::Mul => Ok((x * y, both(dx, dy, |p, q| p.times(q))?)),
+        ast::BinOp::Div => Ok((x / y, both(dx, dy, |p, q| p.per(q))?)),
+        ast::BinOp::Pow => {
+            let d = match dx {
+                Some(d) if !d.is_one() => Some(
+                    d.powi(y as i32)
+                        .filter(|_| y.fract() == 0.0)
+                        .ok_or("a dimensioned value needs an integer power")?,
+                ),
+                d => d,
+            };
+            Ok((x.powf(y), d))
+        }
+        _ => Err("networks are not values".into()),
     }
 }
 

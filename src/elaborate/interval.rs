@@ -189,14 +189,18 @@ pub fn eval(e: &Expr, env: &dyn IntervalEnv) -> Interval {
         ExprKind::Param(i) => env.param(*i),
         ExprKind::Var(v) => env.var(v),
         ExprKind::Neg(a) => eval(a, env).neg(),
-        ExprKind::Binary(op, a, b) => {
-            let (a, b) = (eval(a, env), eval(b, env));
-            match op {
-                ArithOp::Add => a.add(b),
-                ArithOp::Sub => a.add(b.neg()),
-                ArithOp::Mul => a.mul(b),
-                ArithOp::Div => a.div(b),
+        ExprKind::Chain(first, rest) => {
+            let mut acc = eval(first, env);
+            for (op, x) in rest {
+                let b = eval(x, env);
+                acc = match op {
+                    ArithOp::Add => acc.add(b),
+                    ArithOp::Sub => acc.add(b.neg()),
+                    ArithOp::Mul => acc.mul(b),
+                    ArithOp::Div => acc.div(b),
+                };
             }
+            acc
         }
         ExprKind::Pow(a, b) => eval(a, env).pow(eval(b, env)),
         ExprKind::Call(f, args) => {
@@ -234,7 +238,7 @@ mod tests {
 
     fn bin(op: ArithOp, a: Expr, b: Expr) -> Expr {
         Expr {
-            kind: ExprKind::Binary(op, Box::new(a), Box::new(b)),
+            kind: ExprKind::Chain(Box::new(a), vec![(op, b)]),
             dim: None,
             span: Span::DETACHED,
         }

@@ -29,19 +29,33 @@ pub fn expr(e: &Expr) -> String {
             let sign = if *op == UnOp::Neg { "-" } else { "+" };
             format!("{sign}{}", expr(x))
         }
-        ExprKind::Binary(op, a, b) => {
-            if *op == BinOp::Pow {
-                // `(2 m)^2`: without parentheses `2 m^2` would read as the unit m².
-                let base = match &a.kind {
-                    ExprKind::Quantity(_, Some(_)) | ExprKind::Imaginary(..) => {
-                        format!("({})", expr(a))
+        ExprKind::Chain(first, rest) => {
+            // One pass over the operands, so that a long chain costs neither
+            // stack nor quadratic copying.
+            let mut s = String::new();
+            let mut prev = &**first;
+            for (op, x) in rest {
+                if *op == BinOp::Pow {
+                    // `(2 m)^2`: without parentheses `2 m^2` would read as the unit m².
+                    match &prev.kind {
+                        ExprKind::Quantity(_, Some(_)) | ExprKind::Imaginary(..) => {
+                            s.push('(');
+                            s.push_str(&expr(prev));
+                            s.push(')');
+                        }
+                        _ => s.push_str(&expr(prev)),
                     }
-                    _ => expr(a),
-                };
-                format!("{base}^{}", expr(b))
-            } else {
-                format!("{} {} {}", expr(a), op.symbol(), expr(b))
+                    s.push('^');
+                } else {
+                    s.push_str(&expr(prev));
+                    s.push(' ');
+                    s.push_str(op.symbol());
+                    s.push(' ');
+                }
+                prev = x;
             }
+            s.push_str(&expr(prev));
+            s
         }
         ExprKind::Compare(ops, cmps) => {
             let mut s = expr(&ops[0]);

@@ -22,6 +22,18 @@ pub enum ArithOp {
     Div,
 }
 
+impl ArithOp {
+    /// `a op b` in `f64`.
+    pub fn apply(self, a: f64, b: f64) -> f64 {
+        match self {
+            ArithOp::Add => a + b,
+            ArithOp::Sub => a - b,
+            ArithOp::Mul => a * b,
+            ArithOp::Div => a / b,
+        }
+    }
+}
+
 /// Built-in functions of one or two arguments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Func {
@@ -197,7 +209,9 @@ pub enum ExprKind {
     Param(usize),
     Var(Var),
     Neg(Box<Expr>),
-    Binary(ArithOp, Box<Expr>, Box<Expr>),
+    /// `first op₁ x₁ op₂ x₂ …`, grouped from the left: `((first op₁ x₁) op₂ x₂)`.
+    /// One node for a whole chain, so that no pass recurses once per operand.
+    Chain(Box<Expr>, Vec<(ArithOp, Expr)>),
     /// `base ^ exponent`; the exponent is dimensionless (an integer constant
     /// when the base has a dimension).
     Pow(Box<Expr>, Box<Expr>),
@@ -230,6 +244,26 @@ impl Expr {
         }
     }
 
+    /// `lhs op rhs` with dimension `dim` at `span`, continuing `lhs` when it
+    /// is a chain already (a chain groups from the left, so this is exact).
+    pub fn arith(lhs: Expr, op: ArithOp, rhs: Expr, dim: Option<Dim>, span: Span) -> Expr {
+        let kind = match lhs.kind {
+            ExprKind::Chain(first, mut rest) => {
+                rest.push((op, rhs));
+                ExprKind::Chain(first, rest)
+            }
+            kind => ExprKind::Chain(
+                Box::new(Expr {
+                    kind,
+                    dim: lhs.dim,
+                    span: lhs.span,
+                }),
+                vec![(op, rhs)],
+            ),
+        };
+        Expr { kind, dim, span }
+    }
+
     /// Evaluates with the given environment; `None` when a variable is unbound.
     pub fn eval(&self, env: &dyn Env) -> Option<f64> {
         Some(match &self.kind {
@@ -237,14 +271,12 @@ impl Expr {
             ExprKind::Param(i) => env.param(*i)?,
             ExprKind::Var(v) => env.var(v)?,
             ExprKind::Neg(e) => -e.eval(env)?,
-            ExprKind::Binary(op, a, b) => {
-                let (a, b) = (a.eval(env)?, b.eval(env)?);
-                match op {
-                    ArithOp::Add => a + b,
-                    ArithOp::Sub => a - b,
-                    ArithOp::Mul => a * b,
-                    ArithOp::Div => a / b,
+            ExprKind::Chain(first, rest) => {
+                let mut acc = first.eval(env)?;
+                for (op, x) in rest {
+                    acc = op.apply(acc, x.eval(env)?);
                 }
+                acc
             }
             ExprKind::Pow(a, b) => a.eval(env)?.powf(b.eval(env)?),
             ExprKind::Call(f, args) => {
@@ -270,7 +302,10 @@ impl Expr {
         }
         match &self.kind {
             ExprKind::Neg(e) => e.uses(pred),
-            ExprKind::Binary(_, a, b) | ExprKind::Pow(a, b) => a.uses(pred) || b.uses(pred),
+            ExprKind::Chain(first, rest) => {
+                first.uses(pred) || rest.iter().any(|(_, x)| x.uses(pred))
+            }
+            ExprKind::Pow(a, b) => a.uses(pred) || b.uses(pred),
             ExprKind::Call(_, args) => args.iter().any(|a| a.uses(pred)),
             _ => false,
         }

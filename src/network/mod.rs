@@ -189,14 +189,46 @@ fn rational_of(e: &Expr, env: &Values<'_>) -> Result<Rational, NetError> {
     Ok(match &e.kind {
         ExprKind::Var(Var::S) => Rational::poly(Poly::s()),
         ExprKind::Neg(a) => rational_of(a, env)?.neg(),
-        ExprKind::Binary(op, a, b) => {
-            let (x, y) = (rational_of(a, env)?, rational_of(b, env)?);
-            match op {
-                ArithOp::Add => x.add(&y),
-                ArithOp::Sub => x.sub(&y),
-                ArithOp::Mul => x.mul(&y),
-                ArithOp::Div => x.div(&y).ok_or(NetError::Singular { span: e.span })?,
+        ExprKind::Chain(first, rest) => {
+            // Folded from the left as the chain groups. The part before the
+            // first operand in `s` is one number, evaluated as such.
+            let uses_s = |x: &Expr| x.uses(&|k| matches!(k, ExprKind::Var(Var::S)));
+            let prefix_span = |i: usize| first.span.join(rest[i].1.span);
+            let (mut acc, start) = match rest.iter().position(|(_, x)| uses_s(x)) {
+                Some(j) if j > 0 && !uses_s(first) => {
+                    let mut v = first.eval(env);
+                    for (op, x) in &rest[..j] {
+                        v = v.and_then(|v| Some(op.apply(v, x.eval(env)?)));
+                    }
+                    let v = match v {
+                        Some(v) if v.is_finite() => v,
+                        Some(_) => {
+                            return Err(NetError::NotFinite {
+                                span: prefix_span(j - 1),
+                            })
+                        }
+                        None => {
+                            return Err(NetError::Unbound {
+                                name: "a parameter".into(),
+                            })
+                        }
+                    };
+                    (Rational::constant(v), j)
+                }
+                _ => (rational_of(first, env)?, 0),
+            };
+            for (i, (op, x)) in rest.iter().enumerate().skip(start) {
+                let y = rational_of(x, env)?;
+                acc = match op {
+                    ArithOp::Add => acc.add(&y),
+                    ArithOp::Sub => acc.sub(&y),
+                    ArithOp::Mul => acc.mul(&y),
+                    ArithOp::Div => acc.div(&y).ok_or(NetError::Singular {
+                        span: prefix_span(i),
+                    })?,
+                };
             }
+            acc
         }
         ExprKind::Pow(a, n) => {
             let n = value(n, env)?;

@@ -289,11 +289,22 @@ fn poly_of(e: &Expr, params: &[MPoly], n: usize) -> Option<MPoly> {
         ExprKind::Number(v) => MPoly::constant(n, *v),
         ExprKind::Param(i) => params.get(*i)?.clone(),
         ExprKind::Neg(a) => poly_of(a, params, n)?.mul(&MPoly::constant(n, -1.0)),
-        ExprKind::Binary(ArithOp::Add, a, b) => poly_of(a, params, n)?.add(&poly_of(b, params, n)?),
-        ExprKind::Binary(ArithOp::Sub, a, b) => {
-            poly_of(a, params, n)?.add(&poly_of(b, params, n)?.mul(&MPoly::constant(n, -1.0)))
+        ExprKind::Chain(first, rest) => {
+            // Folded from the left as the chain groups; a quotient is a
+            // polynomial only as the constant it evaluates to.
+            let mut acc = poly_of(first, params, n);
+            let mut value = first.constant();
+            for (op, x) in rest {
+                value = value.and_then(|v| Some(op.apply(v, x.constant()?)));
+                acc = Some(match op {
+                    ArithOp::Add => acc?.add(&poly_of(x, params, n)?),
+                    ArithOp::Sub => acc?.add(&poly_of(x, params, n)?.mul(&MPoly::constant(n, -1.0))),
+                    ArithOp::Mul => acc?.mul(&poly_of(x, params, n)?),
+                    ArithOp::Div => MPoly::constant(n, value.filter(|v| v.is_finite())?),
+                });
+            }
+            acc?
         }
-        ExprKind::Binary(ArithOp::Mul, a, b) => poly_of(a, params, n)?.mul(&poly_of(b, params, n)?),
         _ => MPoly::constant(n, e.constant().filter(|v| v.is_finite())?),
     })
 }

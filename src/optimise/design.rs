@@ -69,7 +69,10 @@ fn bind_expr(expr: &Expr, x: &[f64]) -> Expr {
             None => expr.kind.clone(),
         },
         ExprKind::Neg(a) => ExprKind::Neg(b(a)),
-        ExprKind::Binary(op, l, r) => ExprKind::Binary(*op, b(l), b(r)),
+        ExprKind::Chain(first, rest) => ExprKind::Chain(
+            b(first),
+            rest.iter().map(|(op, r)| (*op, bind_expr(r, x))).collect(),
+        ),
         ExprKind::Pow(l, r) => ExprKind::Pow(b(l), b(r)),
         ExprKind::Call(f, args) => {
             ExprKind::Call(*f, args.iter().map(|a| bind_expr(a, x)).collect())

@@ -151,11 +151,20 @@ fn affine(e: &Expr) -> bool {
         ExprKind::Number(_) => true,
         ExprKind::Var(Var::Design(_)) => true,
         ExprKind::Neg(a) => affine(a),
-        ExprKind::Binary(ArithOp::Add | ArithOp::Sub, a, b) => affine(a) && affine(b),
-        ExprKind::Binary(ArithOp::Mul, a, b) => {
-            (constant(a) && affine(b)) || (affine(a) && constant(b))
+        ExprKind::Chain(first, rest) => {
+            // Folded from the left: `prefix op x` for each operand in turn.
+            let (mut aff, mut cons) = (affine(first), constant(first));
+            for (op, x) in rest {
+                let (ax, cx) = (affine(x), constant(x));
+                aff = match op {
+                    ArithOp::Add | ArithOp::Sub => aff && ax,
+                    ArithOp::Mul => (cons && ax) || (aff && cx),
+                    ArithOp::Div => aff && cx,
+                };
+                cons = cons && cx;
+            }
+            aff
         }
-        ExprKind::Binary(ArithOp::Div, a, b) => affine(a) && constant(b),
         _ => constant(e),
     }
 }

@@ -1,11 +1,8 @@
 //! pest pairs → [`ast`] nodes. The only code that touches `Pair<Rule>`.
 
-use std::sync::OnceLock;
-
 use pest::iterators::Pair;
-use pest::pratt_parser::{Assoc, Op, PrattParser};
 
-use super::Rule;
+use super::{too_deep, Rule, MAX_EXPR_DEPTH};
 use crate::ast::*;
 use crate::diag::Diagnostic;
 use crate::source::{FileId, Span};
@@ -18,20 +15,68 @@ pub struct Lowerer {
     pub offset: usize,
 }
 
-fn pratt() -> &'static PrattParser<Rule> {
-    static PRATT: OnceLock<PrattParser<Rule>> = OnceLock::new();
-    PRATT.get_or_init(|| {
-        PrattParser::new()
-            .op(Op::infix(Rule::op_le, Assoc::Left)
-                | Op::infix(Rule::op_lt, Assoc::Left)
-                | Op::infix(Rule::op_ge, Assoc::Left)
-                | Op::infix(Rule::op_gt, Assoc::Left))
-            .op(Op::infix(Rule::op_par, Assoc::Left) | Op::infix(Rule::op_ser, Assoc::Left))
-            .op(Op::infix(Rule::op_add, Assoc::Left) | Op::infix(Rule::op_sub, Assoc::Left))
-            .op(Op::infix(Rule::op_mul, Assoc::Left) | Op::infix(Rule::op_div, Assoc::Left))
-            .op(Op::prefix(Rule::op_neg) | Op::prefix(Rule::op_pos))
-            .op(Op::infix(Rule::op_pow, Assoc::Right))
+/// Binding strength of an operator, loosest first; `^` groups from the
+/// right, the others from the left, and prefix `-`/`+` bind looser than `^`
+/// (`-a^2` is `-(a^2)`) and tighter than `*` (`-a * b` is `(-a) * b`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Level {
+    Compare,
+    Network,
+    Sum,
+    Product,
+    Prefix,
+    Power,
+}
+
+fn level(rule: Rule) -> Option<Level> {
+    Some(match rule {
+        Rule::op_le | Rule::op_lt | Rule::op_ge | Rule::op_gt => Level::Compare,
+        Rule::op_par | Rule::op_ser => Level::Network,
+        Rule::op_add | Rule::op_sub => Level::Sum,
+        Rule::op_mul | Rule::op_div => Level::Product,
+        Rule::op_pow => Level::Power,
+        _ => return None,
     })
+}
+
+fn bin_op(rule: Rule) -> BinOp {
+    match rule {
+        Rule::op_par => BinOp::Parallel,
+        Rule::op_ser => BinOp::Series,
+        Rule::op_add => BinOp::Add,
+        Rule::op_sub => BinOp::Sub,
+        Rule::op_mul => BinOp::Mul,
+        Rule::op_div => BinOp::Div,
+        _ => BinOp::Pow,
+    }
+}
+
+fn bin_level(op: BinOp) -> Level {
+    match op {
+        BinOp::Parallel | BinOp::Series => Level::Network,
+        BinOp::Add | BinOp::Sub => Level::Sum,
+        BinOp::Mul | BinOp::Div => Level::Product,
+        BinOp::Pow => Level::Power,
+    }
+}
+
+/// An operator waiting for its right operand in [`Lowerer::expr`].
+struct Pending {
+    rule: Rule,
+    level: Level,
+    span: Span,
+}
+
+/// Merges the results of two operands: both values, or every error.
+fn both(a: Res<Expr>, b: Res<Expr>) -> Res<(Expr, Expr)> {
+    match (a, b) {
+        (Ok(a), Ok(b)) => Ok((a, b)),
+        (Err(mut a), Err(b)) => {
+            a.extend(b);
+            Err(a)
+        }
+        (Err(a), _) | (_, Err(a)) => Err(a),
+    }
 }
 
 /// Collects errors from several fallible steps, so that one item reports them all.
@@ -614,40 +659,101 @@ impl Lowerer {
         errs.finish(out)
     }
 
-    /// An expression (Pratt-ordered).
+    /// An expression: operator precedence by an explicit operator stack
+    /// (shunting-yard), not recursion, so that a chain of any length or a
+    /// run of prefix operators costs no stack; refused with E0790 when the
+    /// resulting tree nests deeper than [`MAX_EXPR_DEPTH`].
     pub fn expr(&self, pair: Pair<'_, Rule>) -> Res<Expr> {
-        pratt()
-            .map_primary(|p| self.primary(p))
-            .map_prefix(|op, rhs| {
-                let rhs = rhs?;
-                let span = self.span(&op).join(rhs.span);
-                let op = if op.as_rule() == Rule::op_neg {
+        let whole = self.span(&pair);
+        let mut operands: Vec<Res<Expr>> = Vec::new();
+        let mut ops: Vec<Pending> = Vec::new();
+        for p in pair.into_inner() {
+            let rule = p.as_rule();
+            if matches!(rule, Rule::op_neg | Rule::op_pos) {
+                ops.push(Pending {
+                    rule,
+                    level: Level::Prefix,
+                    span: self.span(&p),
+                });
+            } else if let Some(lvl) = level(rule) {
+                while let Some(top) = ops.last() {
+                    if top.level > lvl || (top.level == lvl && lvl != Level::Power) {
+                        self.reduce(&mut operands, &mut ops);
+                    } else {
+                        break;
+                    }
+                }
+                ops.push(Pending {
+                    rule,
+                    level: lvl,
+                    span: self.span(&p),
+                });
+            } else {
+                operands.push(self.primary(p));
+            }
+        }
+        while !ops.is_empty() {
+            self.reduce(&mut operands, &mut ops);
+        }
+        let e = operands.pop().unwrap_or_else(|| Err(vec![]))?;
+        let depth = e.depth();
+        if depth > MAX_EXPR_DEPTH {
+            return Err(vec![too_deep(whole, depth)]);
+        }
+        Ok(e)
+    }
+
+    /// Applies the operator on top of `ops` to the operands it takes.
+    fn reduce(&self, operands: &mut Vec<Res<Expr>>, ops: &mut Vec<Pending>) {
+        let Some(op) = ops.pop() else { return };
+        if op.level == Level::Prefix {
+            let rhs = operands.pop().unwrap_or_else(|| Err(vec![]));
+            operands.push(rhs.map(|rhs| {
+                let un = if op.rule == Rule::op_neg {
                     UnOp::Neg
                 } else {
                     UnOp::Pos
                 };
-                Ok(Expr {
-                    kind: ExprKind::Unary(op, Box::new(rhs)),
+                Expr {
+                    span: op.span.join(rhs.span),
+                    kind: ExprKind::Unary(un, Box::new(rhs)),
+                }
+            }));
+            return;
+        }
+        if op.level == Level::Power {
+            // A run of `^` on top of the stack groups from the right: take
+            // it whole, with its operands, as one chain.
+            let mut count = 1;
+            while ops.last().is_some_and(|t| t.level == Level::Power) {
+                ops.pop();
+                count += 1;
+            }
+            let at = operands.len().saturating_sub(count + 1);
+            let mut taken = operands.split_off(at).into_iter();
+            let mut errs = Errors::default();
+            let first = taken.next().and_then(|f| errs.take(f));
+            let rest: Vec<(BinOp, Expr)> = taken
+                .filter_map(|x| errs.take(x))
+                .map(|x| (BinOp::Pow, x))
+                .collect();
+            operands.push(errs.finish(first).map(|first| {
+                let span = Expr::chain_prefix_span(&first, &rest, rest.len());
+                Expr {
+                    kind: ExprKind::Chain(Box::new(first), rest),
                     span,
-                })
-            })
-            .map_infix(|lhs, op, rhs| {
-                let (lhs, rhs) = match (lhs, rhs) {
-                    (Ok(l), Ok(r)) => (l, r),
-                    (Err(mut a), Err(b)) => {
-                        a.extend(b);
-                        return Err(a);
-                    }
-                    (Err(a), _) | (_, Err(a)) => return Err(a),
-                };
-                self.infix(lhs, &op, rhs)
-            })
-            .parse(pair.into_inner())
+                }
+            }));
+            return;
+        }
+        let rhs = operands.pop().unwrap_or_else(|| Err(vec![]));
+        let lhs = operands.pop().unwrap_or_else(|| Err(vec![]));
+        operands.push(both(lhs, rhs).and_then(|(lhs, rhs)| self.infix(lhs, op, rhs)));
     }
 
-    fn infix(&self, lhs: Expr, op: &Pair<'_, Rule>, rhs: Expr) -> Res<Expr> {
+    fn infix(&self, lhs: Expr, op: Pending, rhs: Expr) -> Res<Expr> {
         let span = lhs.span.join(rhs.span);
-        let cmp = match op.as_rule() {
+        let cmp = match op.rule {
             Rule::op_le => Some(CmpOp::Le),
             Rule::op_lt => Some(CmpOp::Lt),
             Rule::op_ge => Some(CmpOp::Ge),
@@ -674,43 +780,40 @@ impl Lowerer {
             };
             return Ok(Expr { kind, span });
         }
-        let bin = match op.as_rule() {
-            Rule::op_par => BinOp::Parallel,
-            Rule::op_ser => BinOp::Series,
-            Rule::op_add => BinOp::Add,
-            Rule::op_sub => BinOp::Sub,
-            Rule::op_mul => BinOp::Mul,
-            Rule::op_div => BinOp::Div,
-            _ => BinOp::Pow,
-        };
-        if matches!(bin, BinOp::Parallel | BinOp::Series) {
-            let other = if bin == BinOp::Parallel {
-                BinOp::Series
-            } else {
-                BinOp::Parallel
-            };
-            for side in [&lhs, &rhs] {
-                if let ExprKind::Binary(o, _, _) = &side.kind {
-                    if *o == other {
-                        return Err(vec![Diagnostic::error(
-                            "E0004",
-                            "mixed series and parallel without parentheses",
-                            self.span(op),
-                            format!("`{}` here", bin.symbol()),
-                        )
-                        .with_secondary(side.span, format!("joined with `{}`", other.symbol()))
-                        .with_note(
-                            "`||` and `--` have the same precedence, so the grouping is ambiguous",
-                        )
-                        .with_hint("add parentheses, e.g. `a || (b -- c)`")]);
-                    }
+        let bin = bin_op(op.rule);
+        // A left-grouping operator continues the chain on its left when that
+        // chain is of its own level (`a + b` then `- c`); a bracketed chain
+        // is a `Paren`, so it is never continued.
+        let Expr { kind, span: lspan } = lhs;
+        match kind {
+            ExprKind::Chain(first, mut rest)
+                if rest.first().is_some_and(|(o, _)| bin_level(*o) == bin_level(bin)) =>
+            {
+                if let Some(&(other, _)) = rest.first().filter(|(o, _)| *o != bin && bin_level(bin) == Level::Network) {
+                    return Err(vec![Diagnostic::error(
+                        "E0004",
+                        "mixed series and parallel without parentheses",
+                        op.span,
+                        format!("`{}` here", bin.symbol()),
+                    )
+                    .with_secondary(lspan, format!("joined with `{}`", other.symbol()))
+                    .with_note("`||` and `--` have the same precedence, so the grouping is ambiguous")
+                    .with_hint("add parentheses, e.g. `a || (b -- c)`")]);
                 }
+                rest.push((bin, rhs));
+                Ok(Expr {
+                    kind: ExprKind::Chain(first, rest),
+                    span,
+                })
             }
+            kind => Ok(Expr {
+                kind: ExprKind::Chain(
+                    Box::new(Expr { kind, span: lspan }),
+                    vec![(bin, rhs)],
+                ),
+                span,
+            }),
         }
-        Ok(Expr {
-            kind: ExprKind::Binary(bin, Box::new(lhs), Box::new(rhs)),
-            span,
-        })
     }
 
     fn primary(&self, pair: Pair<'_, Rule>) -> Res<Expr> {

@@ -28,6 +28,26 @@ pub struct LgnParser;
 /// Deepest bracket nesting accepted before parsing.
 pub const MAX_NESTING: usize = 64;
 
+/// Deepest nesting of one expression tree (unary operators, operators
+/// inside brackets, a power whose exponent holds a unary minus); a flat
+/// chain such as `1 + 1 + … + 1` is one level whatever its length.
+pub const MAX_EXPR_DEPTH: usize = 512;
+
+/// E0790 at `span`: an expression nesting `depth` levels, deeper than
+/// [`MAX_EXPR_DEPTH`].
+pub fn too_deep(span: Span, depth: usize) -> Diagnostic {
+    Diagnostic::error(
+        "E0790",
+        "expression nests too deeply",
+        span,
+        "this expression nests too deeply",
+    )
+    .with_note(format!(
+        "it nests {depth} levels deep; an expression may nest at most {MAX_EXPR_DEPTH} levels (a flat chain such as `a + b + c` is one level, however long)"
+    ))
+    .with_hint("remove repeated signs (`- -x` is `x`), or split the expression into named constants")
+}
+
 /// Largest source accepted (bytes); larger files are refused with a diagnostic.
 pub const MAX_SOURCE_BYTES: usize = 16 << 20;
 
