@@ -293,6 +293,19 @@ codes! {
     "E0769", "language server stopped",
         "`lgnc lsp` lost its connection to the editor (stdin closed or an I/O error on \
          stdout) before the client sent `exit`. The message gives the reason. Exit code 2.";
+    "E0790", "expression nests too deeply",
+        "An expression may nest at most 512 levels deep: unary signs (`- - - x`), operators \
+         inside brackets, a power whose exponent holds a sign or a variable (`a ^ -b ^ -c`). \
+         A flat chain of one operator (`1 + 1 + ... + 1`, `k1 || k2 || ... || kn`, \
+         `a ^ b ^ ... ^ z`) is one level however long, so long expressions are accepted; only \
+         deep nesting is refused, so that no input can exhaust the stack. Remove repeated \
+         signs (`- -x` is `x`), or split the expression into named constants.";
+    "E0791", "network too large to expand",
+        "A network is expanded into its elements for `lgnc export` (the flattened netlist) and \
+         for the force law of a nonlinear network. Named networks are expanded at every use, so \
+         a network built by reusing shared ones (`N1 = N0 -- N0; N2 = N1 -- N1; ...`) has 2^n \
+         elements. More than 1 000 000 elements is refused before expanding. `lgnc admittance`, \
+         `lgnc lower` and `lgnc check` analyse each named network once and need no expansion.";
     "W0001", "unused design variable",
         "A `vary` statement declares a design variable that no override, constraint or \
          objective of the study uses, so varying it changes nothing. Remove it, or use it, \

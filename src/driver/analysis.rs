@@ -132,5 +132,17 @@ pub fn net_failure(model: &Model, b: &Bound<'_>, e: &NetError) -> Failure {
             item.name_span,
             "its definition has errors",
         )),
+        NetError::TooLarge { elements, limit } => Failure::input(
+            Diagnostic::error(
+                "E0791",
+                format!("`{name}` is too large to expand"),
+                item.name_span,
+                format!("`{name}` is defined here"),
+            )
+            .with_note(format!(
+                "expanding every use of its named networks gives {elements} elements; the limit is {limit}"
+            ))
+            .with_hint("a network that reuses a named network many times is analysed without expanding it by `lgnc admittance` and `lgnc lower`"),
+        ),
     }
 }

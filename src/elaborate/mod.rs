@@ -171,7 +171,17 @@ struct Elaborator<'m> {
     /// (code, primary span) of what was reported, so that a value reached by
     /// several paths is reported once.
     seen: HashSet<(&'static str, Span)>,
+    /// Instances already checked: (network, design variables, bindings).
+    /// Checking one again with the same bindings can only repeat what was
+    /// reported, so a shared network is walked once per distinct use and
+    /// elaboration stays linear in the DAG of instances.
+    walked: HashSet<InstanceKey>,
 }
+
+/// What the diagnostics of an instance's body depend on: the network, the
+/// design variables in scope (by address: one study's list) and, for each
+/// parameter, its interval, where it is written, and how it varies.
+type InstanceKey = (ItemId, usize, Vec<(Option<(u64, u64, bool)>, Span, Option<usize>, bool)>);
 
 impl<'m> Elaborator<'m> {
     fn new(model: &'m Model) -> Elaborator<'m> {
@@ -179,6 +189,7 @@ impl<'m> Elaborator<'m> {
             model,
             diags: Vec::new(),
             seen: HashSet::new(),
+            walked: HashSet::new(),
         }
     }
 
@@ -210,6 +221,25 @@ impl<'m> Elaborator<'m> {
     /// A network with nonlinear elements has a simulation form only as a
     /// force law: its nonlinear elements in parallel with the rest.
     fn force_law(&mut self, n: &NetworkDef) {
+        // The force law lists every element: a nonlinear network built by
+        // reusing named networks is refused before it is expanded.
+        let elements = crate::network::element_count(self.model, &n.body);
+        if elements > crate::network::MAX_ELEMENTS {
+            let span = n.body.span;
+            let d = Diagnostic::error(
+                "E0791",
+                "network too large to expand",
+                span,
+                format!("this network expands to {elements} elements"),
+            )
+            .with_note(format!(
+                "a nonlinear network is simulated by its force law, which lists every element of every use of its named networks; the limit is {}",
+                crate::network::MAX_ELEMENTS
+            ))
+            .with_hint("reuse fewer copies of the named networks, or scale one element instead of repeating it");
+            self.push("E0791", span, d);
+            return;
+        }
         let values: Vec<f64> = n.params.iter().filter_map(|p| p.default).collect();
         if crate::lower::force_law(self.model, &n.body, &values).is_some() {
             return;
@@ -354,6 +384,20 @@ impl<'m> Elaborator<'m> {
             .zip(args)
             .map(|(p, a)| bind(p, a, sc))
             .collect();
+        let key: InstanceKey = (
+            network,
+            sc.vars.as_ptr() as usize,
+            bindings
+                .iter()
+                .map(|b| {
+                    let v = b.value.map(|i| (i.lo.to_bits(), i.hi.to_bits(), i.maybe_non_finite));
+                    (v, b.origin, b.direct, b.varies)
+                })
+                .collect(),
+        );
+        if !self.walked.insert(key) {
+            return;
+        }
         self.net(
             &def.body,
             &Scope {

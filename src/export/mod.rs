@@ -23,11 +23,21 @@ use crate::network::{self, NetError};
 
 pub use crate::network::graph::{Edge, Graph};
 
+pub use crate::network::{element_count, MAX_ELEMENTS};
+
 /// Flattens a network item with its parameters bound to `values` (SI, in
-/// parameter order; missing values take the defaults).
+/// parameter order; missing values take the defaults); refused with
+/// [`NetError::TooLarge`] when it would have more than [`MAX_ELEMENTS`].
 pub fn flatten(model: &Model, id: ItemId, values: &[Option<f64>]) -> Result<Graph, NetError> {
     let def = model.network(id).ok_or(NetError::Invalid)?;
     let bound = network::bind(&def.params, values)?;
+    let elements = element_count(model, &def.body);
+    if elements > MAX_ELEMENTS {
+        return Err(NetError::TooLarge {
+            elements,
+            limit: MAX_ELEMENTS,
+        });
+    }
     let mut b = Builder {
         model,
         edges: Vec::new(),

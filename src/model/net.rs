@@ -52,17 +52,35 @@ pub enum NetKind {
 
 impl Net {
     /// Whether the network contains a nonlinear element (orifice, gas spring).
+    /// Each named network is looked into once, however often it is used.
     pub fn is_nonlinear(&self, model: &super::Model) -> bool {
+        self.nonlinear_in(model, &mut std::collections::HashMap::new())
+    }
+
+    fn nonlinear_in(
+        &self,
+        model: &super::Model,
+        seen: &mut std::collections::HashMap<ItemId, bool>,
+    ) -> bool {
         match &self.kind {
             NetKind::Orifice(_) | NetKind::GasSpring { .. } => true,
             NetKind::Spring(_) | NetKind::Damper(_) | NetKind::Inerter(_) => false,
-            NetKind::Lever { inner, .. } => inner.is_nonlinear(model),
-            NetKind::Series(v) | NetKind::Parallel(v) => v.iter().any(|n| n.is_nonlinear(model)),
-            NetKind::Instance { network, .. } => model
-                .network(*network)
-                .is_some_and(|n| n.body.is_nonlinear(model)),
+            NetKind::Lever { inner, .. } => inner.nonlinear_in(model, seen),
+            NetKind::Series(v) | NetKind::Parallel(v) => {
+                v.iter().any(|n| n.nonlinear_in(model, seen))
+            }
+            NetKind::Instance { network, .. } => {
+                if let Some(&known) = seen.get(network) {
+                    return known;
+                }
+                let known = model
+                    .network(*network)
+                    .is_some_and(|n| n.body.nonlinear_in(model, seen));
+                seen.insert(*network, known);
+                known
+            }
             NetKind::Netlist(nl) => nl.edges.iter().any(|e| match &e.kind {
-                EdgeKind::Element(n, _, _) => n.is_nonlinear(model),
+                EdgeKind::Element(n, _, _) => n.nonlinear_in(model, seen),
                 EdgeKind::Lever { .. } => false,
             }),
         }

@@ -15,6 +15,8 @@ pub mod graph;
 pub use graph::{Edge as GraphEdge, Graph};
 pub use symbolic::{symbolic_admittance, MPoly, SPoly, SymbolicAdmittance};
 
+use std::collections::HashMap;
+
 use crate::algebra::{Poly, Rational};
 use crate::model::*;
 use crate::source::Span;
@@ -32,6 +34,9 @@ pub enum NetError {
     Singular { span: Span },
     /// An item that is not a valid network (it had errors).
     Invalid,
+    /// Flattening would give more elements than the limit (named networks
+    /// are expanded at every use, so shared ones multiply).
+    TooLarge { elements: u64, limit: u64 },
 }
 
 impl std::fmt::Display for NetError {
@@ -47,6 +52,10 @@ impl std::fmt::Display for NetError {
                 f.write_str("the terminals are not connected, or the node equations are singular")
             }
             NetError::Invalid => f.write_str("the network's definition has errors"),
+            NetError::TooLarge { elements, limit } => write!(
+                f,
+                "expanding it gives {elements} elements, more than the limit of {limit}"
+            ),
         }
     }
 }
@@ -84,6 +93,26 @@ pub fn network_admittance(
     admittance(model, &def.body, &bound)
 }
 
+/// Results already computed for named networks at given argument values
+/// (as bits), so that a network used many times is analysed once: the
+/// instances of a model form a DAG, and `N1 = N0 -- N0; N2 = N1 -- N1; …`
+/// has 2^n leaves but n + 1 distinct (network, arguments) pairs.
+struct Memo<T> {
+    done: HashMap<(ItemId, Vec<u64>), T>,
+}
+
+impl<T: Clone> Memo<T> {
+    fn new() -> Memo<T> {
+        Memo {
+            done: HashMap::new(),
+        }
+    }
+
+    fn key(id: ItemId, values: &[f64]) -> (ItemId, Vec<u64>) {
+        (id, values.iter().map(|v| v.to_bits()).collect())
+    }
+}
+
 /// Binds values (or defaults) to parameters.
 pub fn bind(params: &[ParamDef], values: &[Option<f64>]) -> Result<Vec<f64>, NetError> {
     params
@@ -102,8 +131,18 @@ pub fn bind(params: &[ParamDef], values: &[Option<f64>]) -> Result<Vec<f64>, Net
         .collect()
 }
 
-/// The admittance of a network expression whose parameters have `values`.
+/// The admittance of a network expression whose parameters have `values`;
+/// each named network is analysed once per distinct argument values.
 pub fn admittance(model: &Model, net: &Net, values: &[f64]) -> Result<Rational, NetError> {
+    admittance_in(model, net, values, &mut Memo::new())
+}
+
+fn admittance_in(
+    model: &Model,
+    net: &Net,
+    values: &[f64],
+    memo: &mut Memo<Result<Rational, NetError>>,
+) -> Result<Rational, NetError> {
     let env = Values(values);
     Ok(match &net.kind {
         NetKind::Spring(k) => Rational::new(Poly::constant(value(k, &env)?), Poly::s()),
@@ -114,13 +153,13 @@ pub fn admittance(model: &Model, net: &Net, values: &[f64]) -> Result<Rational, 
         }
         NetKind::Lever { ratio, inner } => {
             let n = value(ratio, &env)?;
-            let q = admittance(model, inner, values)?;
+            let q = admittance_in(model, inner, values, memo)?;
             Rational::new(q.num.scale(n * n), q.den)
         }
         NetKind::Parallel(parts) => {
             let mut q = Rational::constant(0.0);
             for p in parts {
-                q = q.add(&admittance(model, p, values)?);
+                q = q.add(&admittance_in(model, p, values, memo)?);
             }
             q
         }
@@ -128,7 +167,7 @@ pub fn admittance(model: &Model, net: &Net, values: &[f64]) -> Result<Rational, 
             // Impedances add; any open element (Q = 0) opens the chain.
             let mut z = Rational::constant(0.0);
             for p in parts {
-                let q = admittance(model, p, values)?;
+                let q = admittance_in(model, p, values, memo)?;
                 match q.inv() {
                     Some(zi) => z = z.add(&zi),
                     None => return Ok(Rational::constant(0.0)),
@@ -141,10 +180,61 @@ pub fn admittance(model: &Model, net: &Net, values: &[f64]) -> Result<Rational, 
                 .iter()
                 .map(|a| value(a, &env).map(Some))
                 .collect::<Result<_, _>>()?;
-            network_admittance(model, *network, &vals)?
+            let def = model.network(*network).ok_or(NetError::Invalid)?;
+            let bound = bind(&def.params, &vals)?;
+            let key = Memo::<Result<Rational, NetError>>::key(*network, &bound);
+            if let Some(done) = memo.done.get(&key) {
+                return done.clone();
+            }
+            let q = admittance_in(model, &def.body, &bound, memo);
+            memo.done.insert(key, q.clone());
+            q?
         }
         NetKind::Netlist(nl) => netlist::admittance(model, nl, values, net.span)?,
     })
+}
+
+/// The most elements a network may have where it must be expanded (the
+/// flattened netlist of `lgnc export`, the force law of a nonlinear
+/// network). Named networks are expanded at every use, so a network built by doubling a shared one
+/// (`N1 = N0 -- N0; N2 = N1 -- N1; …`) has 2^n elements; past this
+/// (far above any real strut) flattening is refused before it starts.
+pub const MAX_ELEMENTS: u64 = 1_000_000;
+
+/// How many edges flattening `net` gives (saturating), each named network
+/// counted once and its count reused at every use: linear in the model.
+pub fn element_count(model: &Model, net: &Net) -> u64 {
+    count_in(model, net, &mut HashMap::new())
+}
+
+fn count_in(model: &Model, net: &Net, counted: &mut HashMap<ItemId, u64>) -> u64 {
+    match &net.kind {
+        NetKind::Spring(_)
+        | NetKind::Damper(_)
+        | NetKind::Inerter(_)
+        | NetKind::Orifice(_)
+        | NetKind::GasSpring { .. } => 1,
+        NetKind::Lever { inner, .. } => 1u64.saturating_add(count_in(model, inner, counted)),
+        NetKind::Series(parts) | NetKind::Parallel(parts) => parts
+            .iter()
+            .fold(0u64, |n, p| n.saturating_add(count_in(model, p, counted))),
+        NetKind::Instance { network, .. } => {
+            if let Some(&n) = counted.get(network) {
+                return n;
+            }
+            let n = model
+                .network(*network)
+                .map_or(0, |d| count_in(model, &d.body, counted));
+            counted.insert(*network, n);
+            n
+        }
+        NetKind::Netlist(nl) => nl.edges.iter().fold(0u64, |n, e| {
+            n.saturating_add(match &e.kind {
+                EdgeKind::Element(inner, _, _) => count_in(model, inner, counted),
+                EdgeKind::Lever { .. } => 1,
+            })
+        }),
+    }
 }
 
 /// The rational function of a target with its parameters bound to `values`.
@@ -259,6 +349,15 @@ impl std::fmt::Display for ActiveElement {
 /// negative or not finite (a lever ratio or gas-spring stroke also when
 /// zero), if any. Parameters without a value are skipped.
 pub fn active_element(model: &Model, net: &Net, values: &[f64]) -> Option<ActiveElement> {
+    active_in(model, net, values, &mut Memo::new())
+}
+
+fn active_in(
+    model: &Model,
+    net: &Net,
+    values: &[f64],
+    memo: &mut Memo<Option<ActiveElement>>,
+) -> Option<ActiveElement> {
     let env = Values(values);
     let check = |element: &'static str, e: &Expr, positive: bool| {
         let v = e.eval(&env)?;
@@ -274,18 +373,25 @@ pub fn active_element(model: &Model, net: &Net, values: &[f64]) -> Option<Active
             .or_else(|| check("gas spring", gamma, false))
             .or_else(|| check("gas spring", stroke, true)),
         NetKind::Lever { ratio, inner } => {
-            check("lever", ratio, true).or_else(|| active_element(model, inner, values))
+            check("lever", ratio, true).or_else(|| active_in(model, inner, values, memo))
         }
         NetKind::Series(parts) | NetKind::Parallel(parts) => {
-            parts.iter().find_map(|p| active_element(model, p, values))
+            parts.iter().find_map(|p| active_in(model, p, values, memo))
         }
         NetKind::Instance { network, args } => {
             let def = model.network(*network)?;
             let vals: Option<Vec<f64>> = args.iter().map(|a| a.eval(&env)).collect();
-            active_element(model, &def.body, &vals?)
+            let vals = vals?;
+            let key = Memo::<Option<ActiveElement>>::key(*network, &vals);
+            if let Some(done) = memo.done.get(&key) {
+                return done.clone();
+            }
+            let found = active_in(model, &def.body, &vals, memo);
+            memo.done.insert(key, found.clone());
+            found
         }
         NetKind::Netlist(nl) => nl.edges.iter().find_map(|e| match &e.kind {
-            EdgeKind::Element(n, _, _) => active_element(model, n, values),
+            EdgeKind::Element(n, _, _) => active_in(model, n, values, memo),
             EdgeKind::Lever { ratio, .. } => check("lever", ratio, true),
         }),
     }

@@ -275,7 +275,7 @@ pub fn symbolic_admittance(model: &Model, id: ItemId) -> Option<SymbolicAdmittan
     let def = model.network(id)?;
     let n = def.params.len();
     let params: Vec<MPoly> = (0..n).map(|i| MPoly::var(n, i)).collect();
-    let (num, den) = sym(model, &def.body, &params, n)?;
+    let (num, den) = sym(model, &def.body, &params, n, &mut Work::default())?;
     Some(reduce(SymbolicAdmittance {
         names: def.params.iter().map(|p| p.name.clone()).collect(),
         num,
@@ -309,7 +309,42 @@ fn poly_of(e: &Expr, params: &[MPoly], n: usize) -> Option<MPoly> {
     })
 }
 
-fn sym(model: &Model, net: &Net, params: &[MPoly], n: usize) -> Option<(SPoly, SPoly)> {
+/// The most network nodes the symbolic form visits, and the highest power
+/// of s it keeps: past either it is not formed (`None`), so that a hover or
+/// `lgnc admittance` on a huge shared network answers at once; the numeric
+/// admittance is still given.
+const MAX_VISITS: usize = 100_000;
+const MAX_DEGREE: usize = 64;
+
+/// The symbolic forms of instances already formed, and the work done.
+#[derive(Default)]
+struct Work {
+    instances: Vec<((ItemId, Vec<MPoly>), Option<(SPoly, SPoly)>)>,
+    visits: usize,
+}
+
+fn sym(
+    model: &Model,
+    net: &Net,
+    params: &[MPoly],
+    n: usize,
+    work: &mut Work,
+) -> Option<(SPoly, SPoly)> {
+    work.visits += 1;
+    if work.visits > MAX_VISITS {
+        return None;
+    }
+    let q = sym_node(model, net, params, n, work)?;
+    (q.0 .0.len() <= MAX_DEGREE + 1 && q.1 .0.len() <= MAX_DEGREE + 1).then_some(q)
+}
+
+fn sym_node(
+    model: &Model,
+    net: &Net,
+    params: &[MPoly],
+    n: usize,
+    work: &mut Work,
+) -> Option<(SPoly, SPoly)> {
     let one = || SPoly(vec![MPoly::constant(n, 1.0)]);
     let s = || SPoly(vec![MPoly::default(), MPoly::constant(n, 1.0)]);
     Some(match &net.kind {
@@ -321,13 +356,13 @@ fn sym(model: &Model, net: &Net, params: &[MPoly], n: usize) -> Option<(SPoly, S
         ),
         NetKind::Lever { ratio, inner } => {
             let r = poly_of(ratio, params, n)?;
-            let (a, b) = sym(model, inner, params, n)?;
+            let (a, b) = sym(model, inner, params, n, work)?;
             (a.scale(&r.mul(&r)), b)
         }
         NetKind::Parallel(parts) => {
             let mut acc: Option<(SPoly, SPoly)> = None;
             for p in parts {
-                let (n2, d2) = sym(model, p, params, n)?;
+                let (n2, d2) = sym(model, p, params, n, work)?;
                 acc = Some(match acc {
                     None => (n2, d2),
                     Some((n1, d1)) if d1 == d2 => (n1.add(&n2), d1),
@@ -340,7 +375,7 @@ fn sym(model: &Model, net: &Net, params: &[MPoly], n: usize) -> Option<(SPoly, S
         NetKind::Series(parts) => {
             let mut acc: Option<(SPoly, SPoly)> = None;
             for p in parts {
-                let (n2, d2) = sym(model, p, params, n)?;
+                let (n2, d2) = sym(model, p, params, n, work)?;
                 acc = Some(match acc {
                     None => (n2, d2),
                     Some((n1, d1)) => (n1.mul(&n2), n1.mul(&d2).add(&n2.mul(&d1))),
@@ -355,7 +390,13 @@ fn sym(model: &Model, net: &Net, params: &[MPoly], n: usize) -> Option<(SPoly, S
                 .iter()
                 .map(|a| poly_of(a, params, n))
                 .collect::<Option<_>>()?;
-            sym(model, &def.body, &inner, n)?
+            let key = (*network, inner);
+            if let Some((_, done)) = work.instances.iter().find(|(k, _)| *k == key) {
+                return done.clone();
+            }
+            let q = sym(model, &def.body, &key.1, n, work);
+            work.instances.push((key, q.clone()));
+            q?
         }
         NetKind::Orifice(_) | NetKind::GasSpring { .. } | NetKind::Netlist(_) => return None,
     })
