@@ -298,31 +298,41 @@ impl Checker<'_> {
     /// (and the ones they name), with an explicit stack: a chain of
     /// definitions written in reverse order (`const c0 = c1 + 1; const c1 =
     /// c2 + 1; …`) is then evaluated one link at a time instead of by a
-    /// recursion as deep as the chain. A cycle is left to the evaluation
-    /// itself, which reports it (E0105): the walk stops at the constant
-    /// that closes it.
+    /// recursion as deep as the chain. A cycle is reported (E0105) at the
+    /// constant the walk meets again, as the evaluation in source order
+    /// would meet it; that constant's own value is still checked, for its
+    /// other errors.
     fn consts_it_needs_first(&mut self, id: ItemId) {
         // (constant, whether its dependencies have been pushed already)
         let mut stack = vec![(id, false)];
         let mut expanded: std::collections::HashSet<ItemId> = Default::default();
+        let mut finished: std::collections::HashSet<ItemId> = Default::default();
         while let Some((c, deps_pushed)) = stack.pop() {
             if deps_pushed {
-                if c != id {
+                finished.insert(c);
+                if c == id {
+                    continue;
+                }
+                if matches!(self.consts.get(&c), Some(ConstState::Failed)) {
+                    // Closed a cycle: checked for its other errors, still failed.
+                    self.const_body(c);
+                } else {
                     self.const_value(c);
                 }
                 continue;
             }
-            if (c != id && self.consts.contains_key(&c)) || !expanded.insert(c) {
+            if c != id && self.consts.contains_key(&c) {
+                continue;
+            }
+            if !expanded.insert(c) {
+                if !finished.contains(&c) {
+                    // `c` is on the current path: a cycle closes here.
+                    self.cyclic(c);
+                }
                 continue;
             }
             stack.push((c, true));
             let deps = self.const_refs(c);
-            if deps.iter().any(|d| expanded.contains(d) && !self.consts.contains_key(d)) {
-                // A cycle (or a constant reached twice on one path): evaluate
-                // nothing more ahead of time, so that the evaluation meets
-                // the cycle where it always did.
-                return;
-            }
             stack.extend(deps.into_iter().rev().map(|d| (d, false)));
         }
     }
@@ -384,26 +394,56 @@ impl Checker<'_> {
             Some(ConstState::Done(v, d)) => return Some((v, d)),
             Some(ConstState::Failed) => return None,
             Some(ConstState::Pending) => {
-                let item = self.model.item(id);
-                self.sink.push(
-                    Diagnostic::error(
-                        "E0105",
-                        "cyclic definition",
-                        item.name_span,
-                        format!("`{}` depends on itself", item.name),
-                    )
-                    .with_hint("a constant cannot be defined in terms of itself"),
-                );
-                self.consts.insert(id, ConstState::Failed);
+                self.cyclic(id);
                 return None;
             }
             None => {}
         }
         self.consts_it_needs_first(id);
-        if let Some(ConstState::Done(v, d)) = self.consts.get(&id).copied() {
-            return Some((v, d));
+        match self.consts.get(&id).copied() {
+            Some(ConstState::Done(v, d)) => return Some((v, d)),
+            Some(ConstState::Failed) => {
+                // A cycle through `id` itself: its value is still checked.
+                self.const_body(id);
+                return None;
+            }
+            _ => {}
         }
         self.consts.insert(id, ConstState::Pending);
+        let result = self.const_body(id);
+        if matches!(self.consts.get(&id), Some(ConstState::Failed)) {
+            return None;
+        }
+        match result {
+            Some((v, d)) => {
+                self.consts.insert(id, ConstState::Done(v, d));
+                self.model.items[id.0 as usize].def = ItemDef::Const(ConstDef { value: v, dim: d });
+                Some((v, d))
+            }
+            None => {
+                self.consts.insert(id, ConstState::Failed);
+                None
+            }
+        }
+    }
+
+    /// E0105 at constant `id`, which depends on itself; it is marked failed.
+    fn cyclic(&mut self, id: ItemId) {
+        let item = self.model.item(id);
+        self.sink.push(
+            Diagnostic::error(
+                "E0105",
+                "cyclic definition",
+                item.name_span,
+                format!("`{}` depends on itself", item.name),
+            )
+            .with_hint("a constant cannot be defined in terms of itself"),
+        );
+        self.consts.insert(id, ConstState::Failed);
+    }
+
+    /// Checks the value of constant `id` (its state is managed by the caller).
+    fn const_body(&mut self, id: ItemId) -> Option<(f64, Option<Dim>)> {
         let ast::ItemKind::Const(c) = self.ast(id).kind.clone() else {
             return None;
         };
@@ -429,20 +469,7 @@ impl Checker<'_> {
             let v = self.constant(&e)?;
             Some((v, dim))
         });
-        if matches!(self.consts.get(&id), Some(ConstState::Failed)) {
-            return None;
-        }
-        match result {
-            Some((v, d)) => {
-                self.consts.insert(id, ConstState::Done(v, d));
-                self.model.items[id.0 as usize].def = ItemDef::Const(ConstDef { value: v, dim: d });
-                Some((v, d))
-            }
-            None => {
-                self.consts.insert(id, ConstState::Failed);
-                None
-            }
-        }
+        result
     }
 
     fn find_network_cycles(&mut self) {
