@@ -28,7 +28,9 @@ const TERMS: usize = 100_000;
 const CAP: Duration = Duration::from_secs(90);
 
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("hardening_deep").join(name);
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("hardening_deep")
+        .join(name);
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("scratch dir");
     d
@@ -127,7 +129,8 @@ fn flat_arithmetic_chains_of_1e5_terms() {
         let mut expr = String::from(first);
         expr.push_str(&format!(" {op} "));
         expr.push_str(&chain("1", op, TERMS - 1));
-        let text = format!("const x = {expr};\nnetwork n = spring(x * 1 N/m) || damper(1 N*s/m);\n");
+        let text =
+            format!("const x = {expr};\nnetwork n = spring(x * 1 N/m) || damper(1 N*s/m);\n");
         through_the_pipeline(&dir, &text, "n");
     }
 }
@@ -162,8 +165,12 @@ fn flat_network_chains_of_1e5_springs() {
 fn reverse_constant_chain_of_1e4() {
     let dir = scratch("reverse");
     let n = 10_000;
-    let mut text: String = (0..n).map(|i| format!("const c{i} = c{} + 1;\n", i + 1)).collect();
-    text.push_str(&format!("const c{n} = 1;\nnetwork s = spring(c0 * 1 N/m);\n"));
+    let mut text: String = (0..n)
+        .map(|i| format!("const c{i} = c{} + 1;\n", i + 1))
+        .collect();
+    text.push_str(&format!(
+        "const c{n} = 1;\nnetwork s = spring(c0 * 1 N/m);\n"
+    ));
     std::fs::write(dir.join("rev.lgn"), &text).expect("write");
     let (code, _, err, _) = run(&dir, &["check", "rev.lgn"]);
     assert_eq!(code, 0, "{}", head(&err));
@@ -174,7 +181,9 @@ fn reverse_constant_chain_of_1e4() {
 
     // The same chain closing a cycle: one E0105, at the constant the
     // evaluation meets again, and no deep recursion.
-    let mut cyclic: String = (0..n).map(|i| format!("const c{i} = c{} + 1;\n", i + 1)).collect();
+    let mut cyclic: String = (0..n)
+        .map(|i| format!("const c{i} = c{} + 1;\n", i + 1))
+        .collect();
     cyclic.push_str(&format!("const c{n} = c0 + 1;\n"));
     std::fs::write(dir.join("cycle.lgn"), &cyclic).expect("write");
     let (code, out, err, _) = run(&dir, &["check", "--message-format", "json", "cycle.lgn"]);
@@ -194,7 +203,10 @@ fn reverse_constant_chain_of_1e4() {
 fn nesting_past_the_limit_is_refused_and_within_it_accepted() {
     let dir = scratch("nesting");
     // 500 signs nest 501 levels: accepted (the limit is 512).
-    let ok = format!("const x = {}1;\nnetwork n = spring(x * 1 N/m);\n", "-".repeat(500));
+    let ok = format!(
+        "const x = {}1;\nnetwork n = spring(x * 1 N/m);\n",
+        "-".repeat(500)
+    );
     std::fs::write(dir.join("ok.lgn"), ok).expect("write");
     let (code, _, err, _) = run(&dir, &["check", "ok.lgn"]);
     assert_eq!(code, 0, "{}", head(&err));
@@ -207,12 +219,20 @@ fn nesting_past_the_limit_is_refused_and_within_it_accepted() {
     ] {
         let text = format!("const x = {expr};\n");
         std::fs::write(dir.join("deep.lgn"), text).expect("write");
-        for cmd in [&["check", "--message-format", "json", "deep.lgn"][..], &["fmt", "deep.lgn"]] {
+        for cmd in [
+            &["check", "--message-format", "json", "deep.lgn"][..],
+            &["fmt", "deep.lgn"],
+        ] {
             let (code, out, err, _) = run(&dir, cmd);
             assert_eq!(code, 1, "{tag} {cmd:?}: {}", head(&err));
             if cmd[0] == "check" {
                 let v: Value = serde_json::from_str(&out).expect("JSON");
-                assert_eq!(v["diagnostics"][0]["code"], "E0790", "{tag}: {}", head(&out));
+                assert_eq!(
+                    v["diagnostics"][0]["code"],
+                    "E0790",
+                    "{tag}: {}",
+                    head(&out)
+                );
             }
         }
     }
@@ -251,7 +271,15 @@ fn a_shared_network_of_2e40_leaves() {
     for to in ["json", "spice"] {
         let (code, out, err, t) = run(
             &dir,
-            &["export", "dag.lgn", "N40", "--to", to, "--message-format", "json"],
+            &[
+                "export",
+                "dag.lgn",
+                "N40",
+                "--to",
+                to,
+                "--message-format",
+                "json",
+            ],
         );
         assert_eq!(code, 1, "export --to {to}: {}", head(&err));
         assert!(t < quick, "export took {t:?}");
@@ -272,8 +300,9 @@ fn a_shared_network_of_2e40_leaves() {
 #[test]
 fn a_nonlinear_shared_network_is_refused_at_check() {
     let dir = scratch("shared-nonlinear");
-    let mut text =
-        String::from("network N0 = orifice(1 N*s^2/m^2) || gas_spring(F0 = 1 N, gamma = 1.4, stroke = 1 m);\n");
+    let mut text = String::from(
+        "network N0 = orifice(1 N*s^2/m^2) || gas_spring(F0 = 1 N, gamma = 1.4, stroke = 1 m);\n",
+    );
     for i in 1..=40 {
         text.push_str(&format!("network N{i} = N{} || N{};\n", i - 1, i - 1));
     }
@@ -288,7 +317,74 @@ fn a_nonlinear_shared_network_is_refused_at_check() {
         .iter()
         .map(|d| d["code"].as_str().unwrap_or(""))
         .collect();
-    assert!(codes.iter().all(|c| *c == "E0791") && !codes.is_empty(), "{codes:?}");
+    assert!(
+        codes.iter().all(|c| *c == "E0791") && !codes.is_empty(),
+        "{codes:?}"
+    );
+}
+
+#[test]
+fn deep_chains_of_named_networks_stop_at_the_nesting_limit() {
+    let dir = scratch("network-chain");
+    // 256 levels: accepted, analysed.
+    let mut ok = String::from("network N0 = spring(1 N/m);\n");
+    for i in 1..256 {
+        ok.push_str(&format!("network N{i} = N{} -- spring(1 N/m);\n", i - 1));
+    }
+    std::fs::write(dir.join("ok.lgn"), ok).expect("write");
+    let (code, _, err, _) = run(&dir, &["check", "ok.lgn"]);
+    assert_eq!(code, 0, "{}", head(&err));
+    let (code, out, err, _) = run(&dir, &["admittance", "ok.lgn", "N255", "--format", "json"]);
+    assert_eq!(code, 0, "{}", head(&err));
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(v["numerator"], json!([1.0 / 256.0]), "{v}");
+    // 10⁴ levels, written in either order: one E0792, no deep recursion.
+    let n = 10_000;
+    let forward: String = std::iter::once("network N0 = spring(1 N/m);\n".to_string())
+        .chain((1..=n).map(|i| format!("network N{i} = N{} -- spring(1 N/m);\n", i - 1)))
+        .collect();
+    let reverse: String = (0..n)
+        .map(|i| format!("network N{i} = N{} -- spring(1 N/m);\n", i + 1))
+        .chain(std::iter::once(format!("network N{n} = spring(1 N/m);\n")))
+        .collect();
+    for (tag, text) in [("forward", forward), ("reverse", reverse)] {
+        std::fs::write(dir.join("deep.lgn"), text).expect("write");
+        let (code, out, err, _) = run(&dir, &["check", "--message-format", "json", "deep.lgn"]);
+        assert_eq!(code, 1, "{tag}: {}", head(&err));
+        let v: Value = serde_json::from_str(&out).expect("JSON");
+        let codes: Vec<&str> = v["diagnostics"]
+            .as_array()
+            .expect("list")
+            .iter()
+            .map(|d| d["code"].as_str().unwrap_or(""))
+            .collect();
+        assert_eq!(codes, ["E0792"], "{tag}: {}", head(&out));
+        let (code, _, err, _) = run(&dir, &["admittance", "deep.lgn", "N0"]);
+        assert_eq!(code, 1, "{tag}: {}", head(&err));
+    }
+}
+
+#[test]
+fn a_tower_of_variable_powers_is_refused_at_check() {
+    let dir = scratch("tower");
+    // Exponents that are parameters cannot be folded: 600 powers nest.
+    let text = format!(
+        "network n(x: dimensionless = 1) = spring(({}) * 1 N/m);\n",
+        chain("x", "^", 600)
+    );
+    std::fs::write(dir.join("tower.lgn"), text).expect("write");
+    let (code, out, err, _) = run(&dir, &["check", "--message-format", "json", "tower.lgn"]);
+    assert_eq!(code, 1, "{}", head(&err));
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(v["diagnostics"][0]["code"], "E0790", "{}", head(&out));
+    // 500 of them are fine.
+    let text = format!(
+        "network n(x: dimensionless = 1) = spring(({}) * 1 N/m);\n",
+        chain("x", "^", 500)
+    );
+    std::fs::write(dir.join("tower.lgn"), text).expect("write");
+    let (code, _, err, _) = run(&dir, &["admittance", "tower.lgn", "n"]);
+    assert_eq!(code, 0, "{}", head(&err));
 }
 
 /// A minimal JSON-RPC client of `lgnc lsp` (framing as in `tests/lsp.rs`).
@@ -378,7 +474,10 @@ impl Drop for Lsp {
 fn hover_on_a_shared_network_and_a_long_chain_answers_promptly() {
     let dir = scratch("lsp");
     let mut text = shared(40);
-    text.push_str(&format!("network P = {};\n", chain("spring(1 N/m)", "||", TERMS)));
+    text.push_str(&format!(
+        "network P = {};\n",
+        chain("spring(1 N/m)", "||", TERMS)
+    ));
     text.push_str(&format!("const x = {};\n", chain("1", "+", TERMS)));
     let file = dir.join("dag.lgn");
     std::fs::write(&file, &text).expect("write");
@@ -391,14 +490,33 @@ fn hover_on_a_shared_network_and_a_long_chain_answers_promptly() {
     c.send(json!({"jsonrpc": "2.0", "method": "textDocument/didOpen",
         "params": {"textDocument": {"uri": uri, "languageId": "lgn", "version": 1, "text": text}}}));
     let lines: Vec<&str> = text.lines().collect();
-    let n39 = lines.iter().position(|l| l.starts_with("network N39 ")).expect("N39");
-    let n40 = lines.iter().position(|l| l.starts_with("network N40 ")).expect("N40");
-    let p = lines.iter().position(|l| l.starts_with("network P ")).expect("P");
-    let x = lines.iter().position(|l| l.starts_with("const x ")).expect("x");
-    for (id, (line, ch)) in [(2, (n39, 9)), (3, (n40, 9)), (4, (p, 9)), (5, (x, 7)), (6, (n40, 16))]
-    {
-        c.send(json!({"jsonrpc": "2.0", "id": id, "method": "textDocument/hover",
-            "params": {"textDocument": {"uri": uri}, "position": {"line": line, "character": ch}}}));
+    let n39 = lines
+        .iter()
+        .position(|l| l.starts_with("network N39 "))
+        .expect("N39");
+    let n40 = lines
+        .iter()
+        .position(|l| l.starts_with("network N40 "))
+        .expect("N40");
+    let p = lines
+        .iter()
+        .position(|l| l.starts_with("network P "))
+        .expect("P");
+    let x = lines
+        .iter()
+        .position(|l| l.starts_with("const x "))
+        .expect("x");
+    for (id, (line, ch)) in [
+        (2, (n39, 9)),
+        (3, (n40, 9)),
+        (4, (p, 9)),
+        (5, (x, 7)),
+        (6, (n40, 16)),
+    ] {
+        c.send(
+            json!({"jsonrpc": "2.0", "id": id, "method": "textDocument/hover",
+            "params": {"textDocument": {"uri": uri}, "position": {"line": line, "character": ch}}}),
+        );
         let r = c.response(id, Duration::from_secs(30));
         assert!(r.get("error").is_none(), "{r}");
         if id == 2 {

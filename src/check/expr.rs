@@ -394,9 +394,7 @@ impl Checker<'_> {
             let at = ast::Expr::chain_prefix_span(first, rest, i + 1);
             let pure = |(w, s): (bool, bool)| w && s;
             acc = match (acc, y) {
-                (Some(x), Some(y)) => {
-                    self.arith(*op, x, y, at, (pure(acc_pure), pure(y_pure)))
-                }
+                (Some(x), Some(y)) => self.arith(*op, x, y, at, (pure(acc_pure), pure(y_pure))),
                 _ => None,
             };
             acc_pure = (acc_pure.0 && y_pure.0, acc_pure.1 || y_pure.1);

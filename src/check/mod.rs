@@ -24,6 +24,10 @@ use crate::resolve::Loaded;
 use crate::source::{SourceMap, Span};
 use crate::units::Dim;
 
+/// Deepest chain of named networks using one another (`N0` uses `N1`,
+/// which uses `N2`, …) before E0792.
+pub const MAX_NETWORK_NESTING: usize = 256;
+
 pub(crate) use expr::{Ctx, Scope};
 
 /// A network on the cycle-search stack: index, its dependencies, next dependency.
@@ -534,6 +538,77 @@ impl Checker<'_> {
         // A cyclic network has no finite admittance: its definition is invalid.
         for i in cyclic {
             self.model.items[i].def = ItemDef::Invalid(ItemKindName::Network);
+        }
+        self.limit_network_nesting();
+    }
+
+    /// E0792 for a named network that uses others nested more than
+    /// [`MAX_NETWORK_NESTING`] deep (`N0` uses `N1`, which uses `N2`, …);
+    /// it and every network using it become invalid, so that no later stage
+    /// recurses along such a chain. Depths are found in one post-order walk
+    /// with an explicit stack (the model is a DAG once cycles are removed).
+    fn limit_network_nesting(&mut self) {
+        let n = self.model.items.len();
+        let mut depth: Vec<usize> = vec![0; n];
+        let mut visiting = vec![false; n];
+        let mut over: Vec<usize> = Vec::new();
+        for start in 0..n {
+            if depth[start] != 0 || self.model.network(ItemId(start as u32)).is_none() {
+                continue;
+            }
+            // (network, its dependencies, whether they were pushed)
+            let mut stack = vec![(start, false)];
+            while let Some((node, pushed)) = stack.pop() {
+                let deps = self.instance_deps(ItemId(node as u32));
+                if pushed {
+                    let below = deps
+                        .iter()
+                        .map(|(d, _)| depth[d.0 as usize])
+                        .max()
+                        .unwrap_or(0);
+                    depth[node] = below + 1;
+                    if depth[node] == MAX_NETWORK_NESTING + 1 {
+                        over.push(node);
+                    }
+                    continue;
+                }
+                if depth[node] != 0 || visiting[node] {
+                    // Done, or on the path: a second cycle, reported or not,
+                    // must not loop the walk.
+                    continue;
+                }
+                visiting[node] = true;
+                stack.push((node, true));
+                for (d, _) in deps {
+                    if depth[d.0 as usize] == 0 && self.model.network(d).is_some() {
+                        stack.push((d.0 as usize, false));
+                    }
+                }
+            }
+        }
+        for &i in &over {
+            let item = &self.model.items[i];
+            self.sink.push(
+                Diagnostic::error(
+                    "E0792",
+                    "networks nest too deeply",
+                    item.name_span,
+                    format!(
+                        "`{}` uses named networks nested {} levels deep",
+                        item.name,
+                        MAX_NETWORK_NESTING + 1
+                    ),
+                )
+                .with_note(format!(
+                    "a named network may use others (which use others, ...) at most {MAX_NETWORK_NESTING} levels deep"
+                ))
+                .with_hint("write a few levels of the chain as one network"),
+            );
+        }
+        for (i, d) in depth.iter().enumerate() {
+            if *d > MAX_NETWORK_NESTING {
+                self.model.items[i].def = ItemDef::Invalid(ItemKindName::Network);
+            }
         }
     }
 

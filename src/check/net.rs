@@ -76,9 +76,9 @@ impl Checker<'_> {
         match &e.kind {
             ast::ExprKind::Paren(inner) => self.net(inner, scope).map(|n| Net { span, ..n }),
             ast::ExprKind::Chain(first, rest)
-                if rest
-                    .first()
-                    .is_some_and(|(op, _)| matches!(op, ast::BinOp::Parallel | ast::BinOp::Series)) =>
+                if rest.first().is_some_and(|(op, _)| {
+                    matches!(op, ast::BinOp::Parallel | ast::BinOp::Series)
+                }) =>
             {
                 // The parser puts one operator in a network chain (E0004
                 // otherwise); a bracketed part stays one part.

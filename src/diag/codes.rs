@@ -306,6 +306,12 @@ codes! {
          a network built by reusing shared ones (`N1 = N0 -- N0; N2 = N1 -- N1; ...`) has 2^n \
          elements. More than 1 000 000 elements is refused before expanding. `lgnc admittance`, \
          `lgnc lower` and `lgnc check` analyse each named network once and need no expansion.";
+    "E0792", "networks nest too deeply",
+        "A named network may use other named networks, which use others, at most 256 levels \
+         deep (`network N0 = N1 -- spring(k); network N1 = N2 -- spring(k); ...`). A deeper \
+         chain is refused, and every network that uses it is left out, so that no stage \
+         follows such a chain by recursion. Write a few levels of the chain as one network; \
+         a network used many times at one level (`N1 = N0 -- N0`) is not limited.";
     "W0001", "unused design variable",
         "A `vary` statement declares a design variable that no override, constraint or \
          objective of the study uses, so varying it changes nothing. Remove it, or use it, \

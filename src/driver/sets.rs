@@ -214,9 +214,9 @@ fn both(
 ) -> Result<Option<Dim>, String> {
     Ok(match (a, b) {
         (None, None) => None,
-        (a, b) => Some(
-            f(a.unwrap_or(Dim::ONE), b.unwrap_or(Dim::ONE)).ok_or("unit power out of range")?,
-        ),
+        (a, b) => {
+            Some(f(a.unwrap_or(Dim::ONE), b.unwrap_or(Dim::ONE)).ok_or("unit power out of range")?)
+        }
     })
 }
 

@@ -181,7 +181,11 @@ struct Elaborator<'m> {
 /// What the diagnostics of an instance's body depend on: the network, the
 /// design variables in scope (by address: one study's list) and, for each
 /// parameter, its interval, where it is written, and how it varies.
-type InstanceKey = (ItemId, usize, Vec<(Option<(u64, u64, bool)>, Span, Option<usize>, bool)>);
+type InstanceKey = (
+    ItemId,
+    usize,
+    Vec<(Option<(u64, u64, bool)>, Span, Option<usize>, bool)>,
+);
 
 impl<'m> Elaborator<'m> {
     fn new(model: &'m Model) -> Elaborator<'m> {
@@ -390,7 +394,9 @@ impl<'m> Elaborator<'m> {
             bindings
                 .iter()
                 .map(|b| {
-                    let v = b.value.map(|i| (i.lo.to_bits(), i.hi.to_bits(), i.maybe_non_finite));
+                    let v = b
+                        .value
+                        .map(|i| (i.lo.to_bits(), i.hi.to_bits(), i.maybe_non_finite));
                     (v, b.origin, b.direct, b.varies)
                 })
                 .collect(),

@@ -298,7 +298,9 @@ fn poly_of(e: &Expr, params: &[MPoly], n: usize) -> Option<MPoly> {
                 value = value.and_then(|v| Some(op.apply(v, x.constant()?)));
                 acc = Some(match op {
                     ArithOp::Add => acc?.add(&poly_of(x, params, n)?),
-                    ArithOp::Sub => acc?.add(&poly_of(x, params, n)?.mul(&MPoly::constant(n, -1.0))),
+                    ArithOp::Sub => {
+                        acc?.add(&poly_of(x, params, n)?.mul(&MPoly::constant(n, -1.0)))
+                    }
                     ArithOp::Mul => acc?.mul(&poly_of(x, params, n)?),
                     ArithOp::Div => MPoly::constant(n, value.filter(|v| v.is_finite())?),
                 });
@@ -316,10 +318,13 @@ fn poly_of(e: &Expr, params: &[MPoly], n: usize) -> Option<MPoly> {
 const MAX_VISITS: usize = 100_000;
 const MAX_DEGREE: usize = 64;
 
+/// A named network with its arguments as polynomials, and its symbolic form.
+type Formed = ((ItemId, Vec<MPoly>), Option<(SPoly, SPoly)>);
+
 /// The symbolic forms of instances already formed, and the work done.
 #[derive(Default)]
 struct Work {
-    instances: Vec<((ItemId, Vec<MPoly>), Option<(SPoly, SPoly)>)>,
+    instances: Vec<Formed>,
     visits: usize,
 }
 

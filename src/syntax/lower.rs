@@ -787,9 +787,14 @@ impl Lowerer {
         let Expr { kind, span: lspan } = lhs;
         match kind {
             ExprKind::Chain(first, mut rest)
-                if rest.first().is_some_and(|(o, _)| bin_level(*o) == bin_level(bin)) =>
+                if rest
+                    .first()
+                    .is_some_and(|(o, _)| bin_level(*o) == bin_level(bin)) =>
             {
-                if let Some(&(other, _)) = rest.first().filter(|(o, _)| *o != bin && bin_level(bin) == Level::Network) {
+                if let Some(&(other, _)) = rest
+                    .first()
+                    .filter(|(o, _)| *o != bin && bin_level(bin) == Level::Network)
+                {
                     return Err(vec![Diagnostic::error(
                         "E0004",
                         "mixed series and parallel without parentheses",
@@ -797,7 +802,9 @@ impl Lowerer {
                         format!("`{}` here", bin.symbol()),
                     )
                     .with_secondary(lspan, format!("joined with `{}`", other.symbol()))
-                    .with_note("`||` and `--` have the same precedence, so the grouping is ambiguous")
+                    .with_note(
+                        "`||` and `--` have the same precedence, so the grouping is ambiguous",
+                    )
                     .with_hint("add parentheses, e.g. `a || (b -- c)`")]);
                 }
                 rest.push((bin, rhs));
@@ -807,10 +814,7 @@ impl Lowerer {
                 })
             }
             kind => Ok(Expr {
-                kind: ExprKind::Chain(
-                    Box::new(Expr { kind, span: lspan }),
-                    vec![(bin, rhs)],
-                ),
+                kind: ExprKind::Chain(Box::new(Expr { kind, span: lspan }), vec![(bin, rhs)]),
                 span,
             }),
         }
