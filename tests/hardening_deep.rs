@@ -365,6 +365,36 @@ fn deep_chains_of_named_networks_stop_at_the_nesting_limit() {
 }
 
 #[test]
+fn a_shared_network_whose_degree_doubles_is_refused_at_the_degree_limit() {
+    // Each level doubles the degree of the admittance: 2^40 by N40, past
+    // any polynomial arithmetic; the computation stops at degree 128.
+    let dir = scratch("degree");
+    let mut text = String::from("network N0 = inerter(1e-3 kg) || spring(1 N/m);\n");
+    for i in 1..=40 {
+        text.push_str(&format!(
+            "network N{i} = N{} -- (N{} || damper(1 N*s/m));\n",
+            i - 1,
+            i - 1
+        ));
+    }
+    std::fs::write(dir.join("grow.lgn"), text).expect("write");
+    let quick = Duration::from_secs(20);
+    let (code, out, err, t) = run(&dir, &["check", "--message-format", "json", "grow.lgn"]);
+    assert!(t < quick, "check took {t:?}");
+    assert_eq!(code, 1, "{}", head(&err));
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    assert!(
+        v["diagnostics"]
+            .as_array()
+            .expect("list")
+            .iter()
+            .any(|d| d["code"] == "E0793"),
+        "{}",
+        head(&out)
+    );
+}
+
+#[test]
 fn a_tower_of_variable_powers_is_refused_at_check() {
     let dir = scratch("tower");
     // Exponents that are parameters cannot be folded: 600 powers nest.

@@ -312,6 +312,12 @@ codes! {
          chain is refused, and every network that uses it is left out, so that no stage \
          follows such a chain by recursion. Write a few levels of the chain as one network; \
          a network used many times at one level (`N1 = N0 -- N0`) is not limited.";
+    "E0793", "admittance degree too high",
+        "The admittance of a network may have degree at most 128 in s (numerator and \
+         denominator). A network of springs, dampers and inerters has at most one state per \
+         spring or inerter, so a real strut stays far below; nesting shared networks \
+         (`N1 = N0 -- (N0 || d)`, `N2 = N1 -- (N1 || d)`, ...) doubles the degree at every \
+         level. The computation stops at the limit instead of taking exponential time.";
     "W0001", "unused design variable",
         "A `vary` statement declares a design variable that no override, constraint or \
          objective of the study uses, so varying it changes nothing. Remove it, or use it, \

@@ -132,6 +132,18 @@ pub fn net_failure(model: &Model, b: &Bound<'_>, e: &NetError) -> Failure {
             item.name_span,
             "its definition has errors",
         )),
+        NetError::DegreeTooHigh { degree, limit } => Failure::input(
+            Diagnostic::error(
+                "E0793",
+                format!("the admittance of `{name}` has too high a degree"),
+                item.name_span,
+                format!("`{name}` is defined here"),
+            )
+            .with_note(format!(
+                "its admittance reaches degree {degree} in s; the limit is {limit}"
+            ))
+            .with_hint("a real strut has one state per spring or inerter; look for named networks nested inside one another many times"),
+        ),
         NetError::TooLarge { elements, limit } => Failure::input(
             Diagnostic::error(
                 "E0791",

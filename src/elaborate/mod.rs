@@ -282,6 +282,18 @@ impl<'m> Elaborator<'m> {
                 Diagnostic::error("E0202", "non-finite value", span, "this value is not finite")
                     .with_hint("element values must be finite numbers"),
             ),
+            Err(NetError::DegreeTooHigh { degree, limit }) => self.push(
+                "E0793",
+                n.body.span,
+                Diagnostic::error(
+                    "E0793",
+                    "admittance degree too high",
+                    n.body.span,
+                    format!("the admittance of this network reaches degree {degree} in s"),
+                )
+                .with_note(format!("an admittance may have degree at most {limit} in s (numerator and denominator); a real strut has one state per spring or inerter"))
+                .with_hint("look for named networks nested inside one another many times"),
+            ),
             Err(NetError::Singular { span }) => self.push(
                 "E0702",
                 span,

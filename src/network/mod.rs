@@ -34,6 +34,8 @@ pub enum NetError {
     Singular { span: Span },
     /// An item that is not a valid network (it had errors).
     Invalid,
+    /// The admittance's numerator or denominator would pass [`MAX_DEGREE`] in s.
+    DegreeTooHigh { degree: usize, limit: usize },
     /// Flattening would give more elements than the limit (named networks
     /// are expanded at every use, so shared ones multiply).
     TooLarge { elements: u64, limit: u64 },
@@ -52,6 +54,10 @@ impl std::fmt::Display for NetError {
                 f.write_str("the terminals are not connected, or the node equations are singular")
             }
             NetError::Invalid => f.write_str("the network's definition has errors"),
+            NetError::DegreeTooHigh { degree, limit } => write!(
+                f,
+                "its admittance reaches degree {degree} in s, more than the limit of {limit}"
+            ),
             NetError::TooLarge { elements, limit } => write!(
                 f,
                 "expanding it gives {elements} elements, more than the limit of {limit}"
@@ -92,6 +98,12 @@ pub fn network_admittance(
     let bound = bind(&def.params, values)?;
     admittance(model, &def.body, &bound)
 }
+
+/// The highest degree in s an admittance may reach (numerator or
+/// denominator). A strut of springs, dampers and inerters has one state per
+/// energy-storing element, so real ones stay far below; a network built by
+/// nesting shared networks can double its degree at every level.
+pub const MAX_DEGREE: usize = 128;
 
 /// Results already computed for named networks at given argument values
 /// (as bits), so that a network used many times is analysed once: the
@@ -144,7 +156,7 @@ fn admittance_in(
     memo: &mut Memo<Result<Rational, NetError>>,
 ) -> Result<Rational, NetError> {
     let env = Values(values);
-    Ok(match &net.kind {
+    let q = match &net.kind {
         NetKind::Spring(k) => Rational::new(Poly::constant(value(k, &env)?), Poly::s()),
         NetKind::Damper(c) => Rational::constant(value(c, &env)?),
         NetKind::Inerter(b) => Rational::poly(Poly::monomial(value(b, &env)?, 1)),
@@ -191,7 +203,17 @@ fn admittance_in(
             q?
         }
         NetKind::Netlist(nl) => netlist::admittance(model, nl, values, net.span)?,
-    })
+    };
+    // A degree past the limit can only grow (shared networks double it per
+    // level) and makes every later step slower: stop here.
+    let degree = q.num.degree().max(q.den.degree()).unwrap_or(0);
+    if degree > MAX_DEGREE {
+        return Err(NetError::DegreeTooHigh {
+            degree,
+            limit: MAX_DEGREE,
+        });
+    }
+    Ok(q)
 }
 
 /// The most elements a network may have where it must be expanded (the
