@@ -557,3 +557,26 @@ fn hover_on_a_shared_network_and_a_long_chain_answers_promptly() {
     c.send(json!({"jsonrpc": "2.0", "id": 7, "method": "shutdown", "params": null}));
     c.response(7, Duration::from_secs(30));
 }
+
+#[test]
+fn the_deepest_accepted_expression_fits_a_small_thread_stack() {
+    // In-process, on a 2 MiB thread (the default for spawned threads and
+    // test threads): check, fmt and elaboration of an expression at the
+    // nesting limit must not need more.
+    let text = format!(
+        "const x = {}1;\nnetwork n(k: stiffness = 1 N/m) = spring({}k);\n",
+        "-".repeat(510),
+        "+".repeat(510)
+    );
+    let handle = std::thread::Builder::new()
+        .stack_size(2 << 20)
+        .spawn(move || {
+            let c = lgnc::compile_text("deep.lgn", text.clone(), None);
+            let errors: Vec<_> = c.diagnostics.iter().filter(|d| d.is_error()).collect();
+            assert!(errors.is_empty(), "{errors:?}");
+            let formatted = lgnc::fmt::format_source("deep.lgn", &text);
+            assert!(formatted.is_ok());
+        })
+        .expect("thread");
+    handle.join().expect("no overflow");
+}
