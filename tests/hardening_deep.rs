@@ -580,3 +580,42 @@ fn the_deepest_accepted_expression_fits_a_small_thread_stack() {
         .expect("thread");
     handle.join().expect("no overflow");
 }
+
+#[test]
+fn the_operator_stack_groups_as_the_grammar_says() {
+    // Precedence and grouping of the explicit-stack parser, value by value:
+    // `^` from the right and tighter than prefix signs, prefix signs tighter
+    // than `*`, everything else from the left.
+    let cases: [(&str, f64); 16] = [
+        ("-2^2", -4.0),
+        ("2^-1*3", 1.5),
+        ("2^3^2", 512.0),
+        ("(2^3)^2", 64.0),
+        ("1 - 2 - 3", -4.0),
+        ("2/2/2", 0.5),
+        ("2 * -3 ^ 2", -18.0),
+        ("-2 * 3 + 4", -2.0),
+        ("2 ^ -1 ^ 2", 0.5),
+        ("1 + 2 * 3 ^ 2 - 4 / 2", 17.0),
+        ("- - 3", 3.0),
+        ("2 - - 3", 5.0),
+        ("12 / 2 * 3", 18.0),
+        ("2 ^ 2 ^ 0.5 * 2", 2f64.powf(2f64.powf(0.5)) * 2.0),
+        ("-(1 + 2) * 3 - 4 ^ 0.5", -11.0),
+        ("1e3 - 1 - 2 + 3 * 4 / 2 ^ 2 ^ 1", 1000.0 - 1.0 - 2.0 + 3.0),
+    ];
+    let text: String = cases
+        .iter()
+        .enumerate()
+        .map(|(i, (e, _))| format!("const c{i} = {e};\n"))
+        .collect();
+    let c = lgnc::compile_text("ops.lgn", text, None);
+    assert!(!c.has_errors(), "{:?}", c.diagnostics);
+    for (i, (e, want)) in cases.iter().enumerate() {
+        let id = c.model.find(&format!("c{i}")).expect("defined");
+        let lgnc::model::ItemDef::Const(k) = &c.model.item(id).def else {
+            panic!("c{i} is a constant");
+        };
+        assert_eq!(k.value, *want, "{e}");
+    }
+}
