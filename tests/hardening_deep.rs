@@ -509,6 +509,20 @@ fn hover_on_a_shared_network_and_a_long_chain_answers_promptly() {
         chain("spring(1 N/m)", "||", TERMS)
     ));
     text.push_str(&format!("const x = {};\n", chain("1", "+", TERMS)));
+    // Degree 120: the hover gives Q(s) and leaves the roots to the CLI.
+    let pairs: Vec<String> = (0..60)
+        .map(|i| {
+            format!(
+                "(inerter({} kg) || spring({} N/m))",
+                1.0 + 0.01 * i as f64,
+                1.0 + 0.37 * i as f64
+            )
+        })
+        .collect();
+    text.push_str(&format!(
+        "network D = damper(1 N*s/m) || ({});\n",
+        pairs.join(" -- ")
+    ));
     let file = dir.join("dag.lgn");
     std::fs::write(&file, &text).expect("write");
     let uri = format!("file://{}", file.canonicalize().expect("exists").display());
@@ -536,12 +550,17 @@ fn hover_on_a_shared_network_and_a_long_chain_answers_promptly() {
         .iter()
         .position(|l| l.starts_with("const x "))
         .expect("x");
+    let d = lines
+        .iter()
+        .position(|l| l.starts_with("network D "))
+        .expect("D");
     for (id, (line, ch)) in [
         (2, (n39, 9)),
         (3, (n40, 9)),
         (4, (p, 9)),
         (5, (x, 7)),
         (6, (n40, 16)),
+        (8, (d, 8)),
     ] {
         c.send(
             json!({"jsonrpc": "2.0", "id": id, "method": "textDocument/hover",
@@ -549,9 +568,12 @@ fn hover_on_a_shared_network_and_a_long_chain_answers_promptly() {
         );
         let r = c.response(id, Duration::from_secs(30));
         assert!(r.get("error").is_none(), "{r}");
+        let md = r["result"]["contents"]["value"].as_str().unwrap_or("");
         if id == 2 {
-            let md = r["result"]["contents"]["value"].as_str().unwrap_or("");
             assert!(md.contains("N39"), "{md}");
+        }
+        if id == 8 {
+            assert!(md.contains("left to `lgnc admittance`"), "{md}");
         }
     }
     c.send(json!({"jsonrpc": "2.0", "id": 7, "method": "shutdown", "params": null}));

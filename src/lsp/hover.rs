@@ -239,6 +239,9 @@ pub fn item_text(model: &Model, id: ItemId) -> String {
 }
 
 /// The numeric admittance with poles, zeros and PR verdict, or why there is none.
+/// The highest degree whose poles, zeros and certificate a hover computes.
+const HOVER_MAX_DEGREE: usize = 64;
+
 fn rational_text(s: &mut String, q: Result<Rational, network::NetError>) {
     let q = match q {
         Ok(q) => q.cancel().monic(),
@@ -252,6 +255,10 @@ fn rational_text(s: &mut String, q: Result<Rational, network::NetError>) {
             s.push_str("nonlinear (orifice or gas spring): a force law, no admittance\n");
             return;
         }
+        Err(e @ network::NetError::DegreeTooHigh { .. }) => {
+            s.push_str(&format!("the admittance is not formed: {e}\n"));
+            return;
+        }
         Err(_) => {
             s.push_str("the admittance could not be formed\n");
             return;
@@ -262,6 +269,15 @@ fn rational_text(s: &mut String, q: Result<Rational, network::NetError>) {
         poly(&q.num),
         poly(&q.den)
     ));
+    // A hover answers at once: past this degree the roots and the exact
+    // certificate take long enough to hold up the editor's other requests.
+    let degree = q.num.degree().max(q.den.degree()).unwrap_or(0);
+    if degree > HOVER_MAX_DEGREE {
+        s.push_str(&format!(
+            "- degree {degree}: poles, zeros and positive-realness are left to `lgnc admittance`\n"
+        ));
+        return;
+    }
     let roots = |title: &str, r: &[C64]| {
         let shown: Vec<String> = r
             .iter()
