@@ -383,15 +383,15 @@ fn a_shared_network_whose_degree_doubles_is_refused_at_the_degree_limit() {
     assert!(t < quick, "check took {t:?}");
     assert_eq!(code, 1, "{}", head(&err));
     let v: Value = serde_json::from_str(&out).expect("JSON");
-    assert!(
-        v["diagnostics"]
-            .as_array()
-            .expect("list")
-            .iter()
-            .any(|d| d["code"] == "E0793"),
-        "{}",
-        head(&out)
-    );
+    // One E0793, at the network where the degree first passes the limit,
+    // not at the networks that use it.
+    let e0793 = v["diagnostics"]
+        .as_array()
+        .expect("list")
+        .iter()
+        .filter(|d| d["code"] == "E0793")
+        .count();
+    assert_eq!(e0793, 1, "{}", head(&out));
 }
 
 #[test]

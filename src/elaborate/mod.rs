@@ -282,6 +282,9 @@ impl<'m> Elaborator<'m> {
                 Diagnostic::error("E0202", "non-finite value", span, "this value is not finite")
                     .with_hint("element values must be finite numbers"),
             ),
+            Err(NetError::DegreeTooHigh { .. }) if self.uses_too_high_a_degree(&n.body) => {
+                // Reported at the network it uses, where the degree first passes.
+            }
             Err(NetError::DegreeTooHigh { degree, limit }) => self.push(
                 "E0793",
                 n.body.span,
@@ -308,6 +311,33 @@ impl<'m> Elaborator<'m> {
             ),
             Err(_) => {}
         }
+    }
+
+    /// Whether a named network that `net` uses (directly) has an admittance
+    /// past the degree limit itself.
+    fn uses_too_high_a_degree(&self, net: &Net) -> bool {
+        let mut used: Vec<ItemId> = Vec::new();
+        let mut todo = vec![net];
+        while let Some(n) = todo.pop() {
+            match &n.kind {
+                NetKind::Instance { network, .. } if !used.contains(network) => used.push(*network),
+                NetKind::Lever { inner, .. } => todo.push(inner),
+                NetKind::Series(v) | NetKind::Parallel(v) => todo.extend(v),
+                NetKind::Netlist(nl) => {
+                    todo.extend(nl.edges.iter().filter_map(|e| match &e.kind {
+                        EdgeKind::Element(inner, _, _) => Some(&**inner),
+                        EdgeKind::Lever { .. } => None,
+                    }))
+                }
+                _ => {}
+            }
+        }
+        used.into_iter().any(|id| {
+            matches!(
+                crate::network::network_admittance(self.model, id, &[]),
+                Err(NetError::DegreeTooHigh { .. })
+            )
+        })
     }
 
     fn target_item(&mut self, t: &TargetDef) {
