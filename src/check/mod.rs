@@ -24,6 +24,10 @@ use crate::resolve::Loaded;
 use crate::source::{SourceMap, Span};
 use crate::units::Dim;
 
+/// Deepest chain of named networks using one another (`N0` uses `N1`,
+/// which uses `N2`, …) before E0792.
+pub const MAX_NETWORK_NESTING: usize = 256;
+
 pub(crate) use expr::{Ctx, Scope};
 
 /// A network on the cycle-search stack: index, its dependencies, next dependency.
@@ -295,28 +299,156 @@ impl Checker<'_> {
         }
     }
 
+    /// Evaluates, deepest first, the constants that constant `id` names
+    /// (and the ones they name), with an explicit stack: a chain of
+    /// definitions written in reverse order (`const c0 = c1 + 1; const c1 =
+    /// c2 + 1; …`) is then evaluated one link at a time instead of by a
+    /// recursion as deep as the chain. A cycle is reported (E0105) at the
+    /// constant the walk meets again, as the evaluation in source order
+    /// would meet it; that constant's own value is still checked, for its
+    /// other errors.
+    fn consts_it_needs_first(&mut self, id: ItemId) {
+        // (constant, whether its dependencies have been pushed already)
+        let mut stack = vec![(id, false)];
+        let mut expanded: std::collections::HashSet<ItemId> = Default::default();
+        let mut finished: std::collections::HashSet<ItemId> = Default::default();
+        while let Some((c, deps_pushed)) = stack.pop() {
+            if deps_pushed {
+                finished.insert(c);
+                if c == id {
+                    continue;
+                }
+                if matches!(self.consts.get(&c), Some(ConstState::Failed)) {
+                    // Closed a cycle: checked for its other errors, still failed.
+                    self.const_body(c);
+                } else {
+                    self.const_value(c);
+                }
+                continue;
+            }
+            if c != id && self.consts.contains_key(&c) {
+                continue;
+            }
+            if !expanded.insert(c) {
+                if !finished.contains(&c) {
+                    // `c` is on the current path: a cycle closes here.
+                    self.cyclic(c);
+                }
+                continue;
+            }
+            stack.push((c, true));
+            let deps = self.const_refs(c);
+            stack.extend(deps.into_iter().rev().map(|d| (d, false)));
+        }
+    }
+
+    /// The constants constant `id`'s value names, in source order.
+    fn const_refs(&self, id: ItemId) -> Vec<ItemId> {
+        let ast::ItemKind::Const(c) = &self.ast(id).kind else {
+            return Vec::new();
+        };
+        let module = self.model.module(self.model.item(id).module);
+        let mut paths: Vec<&ast::Ident> = Vec::new();
+        let mut todo: Vec<&ast::Expr> = Vec::new();
+        c.value.exprs(&mut |e| todo.push(e));
+        while let Some(e) = todo.pop() {
+            match &e.kind {
+                ast::ExprKind::Path(segs) if segs.len() == 1 => paths.push(&segs[0]),
+                ast::ExprKind::Unary(_, x) | ast::ExprKind::Paren(x) => todo.push(x),
+                ast::ExprKind::Chain(first, rest) => {
+                    todo.push(first);
+                    todo.extend(rest.iter().map(|(_, x)| x));
+                }
+                ast::ExprKind::Compare(xs, _) | ast::ExprKind::Tuple(xs) => todo.extend(xs),
+                ast::ExprKind::Call(_, args) => {
+                    for a in args {
+                        a.value.exprs(&mut |x| todo.push(x));
+                    }
+                }
+                ast::ExprKind::List(values) => {
+                    for v in values {
+                        v.exprs(&mut |x| todo.push(x));
+                    }
+                }
+                _ => {}
+            }
+        }
+        paths.sort_by_key(|p| p.span.start);
+        let mut out: Vec<ItemId> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        for p in paths {
+            if let Some(dep) = module.lookup(&p.name) {
+                if self.ast_kind_is_const(dep) == Some(true) && seen.insert(dep) {
+                    out.push(dep);
+                }
+            }
+        }
+        out
+    }
+
+    /// Whether item `id` is a constant (`None` when it has no syntax here).
+    fn ast_kind_is_const(&self, id: ItemId) -> Option<bool> {
+        let (m, i) = *self.origin.get(id.0 as usize)?;
+        let item = self.loaded.get(m)?.ast.items.get(i)?;
+        Some(matches!(item.kind, ast::ItemKind::Const(_)))
+    }
+
     /// The value of a constant, evaluated once; cycles are reported.
     pub fn const_value(&mut self, id: ItemId) -> Option<(f64, Option<Dim>)> {
         match self.consts.get(&id).copied() {
             Some(ConstState::Done(v, d)) => return Some((v, d)),
             Some(ConstState::Failed) => return None,
             Some(ConstState::Pending) => {
-                let item = self.model.item(id);
-                self.sink.push(
-                    Diagnostic::error(
-                        "E0105",
-                        "cyclic definition",
-                        item.name_span,
-                        format!("`{}` depends on itself", item.name),
-                    )
-                    .with_hint("a constant cannot be defined in terms of itself"),
-                );
-                self.consts.insert(id, ConstState::Failed);
+                self.cyclic(id);
                 return None;
             }
             None => {}
         }
+        self.consts_it_needs_first(id);
+        match self.consts.get(&id).copied() {
+            Some(ConstState::Done(v, d)) => return Some((v, d)),
+            Some(ConstState::Failed) => {
+                // A cycle through `id` itself: its value is still checked.
+                self.const_body(id);
+                return None;
+            }
+            _ => {}
+        }
         self.consts.insert(id, ConstState::Pending);
+        let result = self.const_body(id);
+        if matches!(self.consts.get(&id), Some(ConstState::Failed)) {
+            return None;
+        }
+        match result {
+            Some((v, d)) => {
+                self.consts.insert(id, ConstState::Done(v, d));
+                self.model.items[id.0 as usize].def = ItemDef::Const(ConstDef { value: v, dim: d });
+                Some((v, d))
+            }
+            None => {
+                self.consts.insert(id, ConstState::Failed);
+                None
+            }
+        }
+    }
+
+    /// E0105 at constant `id`, which depends on itself; it is marked failed.
+    fn cyclic(&mut self, id: ItemId) {
+        let item = self.model.item(id);
+        self.sink.push(
+            Diagnostic::error(
+                "E0105",
+                "cyclic definition",
+                item.name_span,
+                format!("`{}` depends on itself", item.name),
+            )
+            .with_hint("a constant cannot be defined in terms of itself"),
+        );
+        self.consts.insert(id, ConstState::Failed);
+    }
+
+    /// Checks the value of constant `id` (its state is managed by the caller).
+    fn const_body(&mut self, id: ItemId) -> Option<(f64, Option<Dim>)> {
         let ast::ItemKind::Const(c) = self.ast(id).kind.clone() else {
             return None;
         };
@@ -342,20 +474,7 @@ impl Checker<'_> {
             let v = self.constant(&e)?;
             Some((v, dim))
         });
-        if matches!(self.consts.get(&id), Some(ConstState::Failed)) {
-            return None;
-        }
-        match result {
-            Some((v, d)) => {
-                self.consts.insert(id, ConstState::Done(v, d));
-                self.model.items[id.0 as usize].def = ItemDef::Const(ConstDef { value: v, dim: d });
-                Some((v, d))
-            }
-            None => {
-                self.consts.insert(id, ConstState::Failed);
-                None
-            }
-        }
+        result
     }
 
     fn find_network_cycles(&mut self) {
@@ -420,6 +539,77 @@ impl Checker<'_> {
         // A cyclic network has no finite admittance: its definition is invalid.
         for i in cyclic {
             self.model.items[i].def = ItemDef::Invalid(ItemKindName::Network);
+        }
+        self.limit_network_nesting();
+    }
+
+    /// E0792 for a named network that uses others nested more than
+    /// [`MAX_NETWORK_NESTING`] deep (`N0` uses `N1`, which uses `N2`, …);
+    /// it and every network using it become invalid, so that no later stage
+    /// recurses along such a chain. Depths are found in one post-order walk
+    /// with an explicit stack (the model is a DAG once cycles are removed).
+    fn limit_network_nesting(&mut self) {
+        let n = self.model.items.len();
+        let mut depth: Vec<usize> = vec![0; n];
+        let mut visiting = vec![false; n];
+        let mut over: Vec<usize> = Vec::new();
+        for start in 0..n {
+            if depth[start] != 0 || self.model.network(ItemId(start as u32)).is_none() {
+                continue;
+            }
+            // (network, its dependencies, whether they were pushed)
+            let mut stack = vec![(start, false)];
+            while let Some((node, pushed)) = stack.pop() {
+                let deps = self.instance_deps(ItemId(node as u32));
+                if pushed {
+                    let below = deps
+                        .iter()
+                        .map(|(d, _)| depth[d.0 as usize])
+                        .max()
+                        .unwrap_or(0);
+                    depth[node] = below + 1;
+                    if depth[node] == MAX_NETWORK_NESTING + 1 {
+                        over.push(node);
+                    }
+                    continue;
+                }
+                if depth[node] != 0 || visiting[node] {
+                    // Done, or on the path: a second cycle, reported or not,
+                    // must not loop the walk.
+                    continue;
+                }
+                visiting[node] = true;
+                stack.push((node, true));
+                for (d, _) in deps {
+                    if depth[d.0 as usize] == 0 && self.model.network(d).is_some() {
+                        stack.push((d.0 as usize, false));
+                    }
+                }
+            }
+        }
+        for &i in &over {
+            let item = &self.model.items[i];
+            self.sink.push(
+                Diagnostic::error(
+                    "E0792",
+                    "networks nest too deeply",
+                    item.name_span,
+                    format!(
+                        "`{}` uses named networks nested {} levels deep",
+                        item.name,
+                        MAX_NETWORK_NESTING + 1
+                    ),
+                )
+                .with_note(format!(
+                    "a named network may use others (which use others, ...) at most {MAX_NETWORK_NESTING} levels deep"
+                ))
+                .with_hint("write a few levels of the chain as one network"),
+            );
+        }
+        for (i, d) in depth.iter().enumerate() {
+            if *d > MAX_NETWORK_NESTING {
+                self.model.items[i].def = ItemDef::Invalid(ItemKindName::Network);
+            }
         }
     }
 

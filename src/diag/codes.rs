@@ -319,6 +319,31 @@ codes! {
          other than `allowed_roots`, a list of strings: directories, relative to the project \
          root, from which models may also read files.\n\n    [paths]\n    \
          allowed_roots = [\"../libs\", \"/opt/gear-models\"]";
+    "E0790", "expression nests too deeply",
+        "An expression may nest at most 512 levels deep: unary signs (`- - - x`), operators \
+         inside brackets, a power whose exponent holds a sign or a variable (`a ^ -b ^ -c`). \
+         A flat chain of one operator (`1 + 1 + ... + 1`, `k1 || k2 || ... || kn`, \
+         `a ^ b ^ ... ^ z`) is one level however long, so long expressions are accepted; only \
+         deep nesting is refused, so that no input can exhaust the stack. Remove repeated \
+         signs (`- -x` is `x`), or split the expression into named constants.";
+    "E0791", "network too large to expand",
+        "A network is expanded into its elements for `lgnc export` (the flattened netlist) and \
+         for the force law of a nonlinear network. Named networks are expanded at every use, so \
+         a network built by reusing shared ones (`N1 = N0 -- N0; N2 = N1 -- N1; ...`) has 2^n \
+         elements. More than 1 000 000 elements is refused before expanding. `lgnc admittance`, \
+         `lgnc lower` and `lgnc check` analyse each named network once and need no expansion.";
+    "E0792", "networks nest too deeply",
+        "A named network may use other named networks, which use others, at most 256 levels \
+         deep (`network N0 = N1 -- spring(k); network N1 = N2 -- spring(k); ...`). A deeper \
+         chain is refused, and every network that uses it is left out, so that no stage \
+         follows such a chain by recursion. Write a few levels of the chain as one network; \
+         a network used many times at one level (`N1 = N0 -- N0`) is not limited.";
+    "E0793", "admittance degree too high",
+        "The admittance of a network may have degree at most 128 in s (numerator and \
+         denominator). A network of springs, dampers and inerters has at most one state per \
+         spring or inerter, so a real strut stays far below; nesting shared networks \
+         (`N1 = N0 -- (N0 || d)`, `N2 = N1 -- (N1 || d)`, ...) doubles the degree at every \
+         level. The computation stops at the limit instead of taking exponential time.";
     "W0001", "unused design variable",
         "A `vary` statement declares a design variable that no override, constraint or \
          objective of the study uses, so varying it changes nothing. Remove it, or use it, \

@@ -156,5 +156,29 @@ pub fn net_failure(model: &Model, b: &Bound<'_>, e: &NetError) -> Failure {
             )
             .with_secondary(item.name_span, format!("`{name}` is defined here")),
         ),
+        NetError::DegreeTooHigh { degree, limit } => Failure::input(
+            Diagnostic::error(
+                "E0793",
+                format!("the admittance of `{name}` has too high a degree"),
+                item.name_span,
+                format!("`{name}` is defined here"),
+            )
+            .with_note(format!(
+                "its admittance reaches degree {degree} in s; the limit is {limit}"
+            ))
+            .with_hint("a real strut has one state per spring or inerter; look for named networks nested inside one another many times"),
+        ),
+        NetError::TooLarge { elements, limit } => Failure::input(
+            Diagnostic::error(
+                "E0791",
+                format!("`{name}` is too large to expand"),
+                item.name_span,
+                format!("`{name}` is defined here"),
+            )
+            .with_note(format!(
+                "expanding every use of its named networks gives {elements} elements; the limit is {limit}"
+            ))
+            .with_hint("a network that reuses a named network many times is analysed without expanding it by `lgnc admittance` and `lgnc lower`"),
+        ),
     }
 }

@@ -185,7 +185,21 @@ struct Elaborator<'m> {
     /// studies of a file share them; the flexibility and struts do not
     /// change the masses), with the failure if any.
     built: Vec<(AircraftId, Option<&'m str>, Option<String>)>,
+    /// Instances already checked: (network, design variables, bindings).
+    /// Checking one again with the same bindings can only repeat what was
+    /// reported, so a shared network is walked once per distinct use and
+    /// elaboration stays linear in the DAG of instances.
+    walked: HashSet<InstanceKey>,
 }
+
+/// What the diagnostics of an instance's body depend on: the network, the
+/// design variables in scope (by address: one study's list) and, for each
+/// parameter, its interval, where it is written, and how it varies.
+type InstanceKey = (
+    NetworkId,
+    usize,
+    Vec<(Option<(u64, u64, bool)>, Span, Option<usize>, bool)>,
+);
 
 impl<'m> Elaborator<'m> {
     fn new(model: &'m Model) -> Elaborator<'m> {
@@ -194,6 +208,7 @@ impl<'m> Elaborator<'m> {
             diags: Vec::new(),
             seen: HashSet::new(),
             built: Vec::new(),
+            walked: HashSet::new(),
         }
     }
 
@@ -225,6 +240,25 @@ impl<'m> Elaborator<'m> {
     /// A network with nonlinear elements has a simulation form only as a
     /// force law: its nonlinear elements in parallel with the rest.
     fn force_law(&mut self, n: &NetworkDef) {
+        // The force law lists every element: a nonlinear network built by
+        // reusing named networks is refused before it is expanded.
+        let elements = crate::network::element_count(self.model, &n.body);
+        if elements > crate::network::MAX_ELEMENTS {
+            let span = n.body.span;
+            let d = Diagnostic::error(
+                "E0791",
+                "network too large to expand",
+                span,
+                format!("this network expands to {elements} elements"),
+            )
+            .with_note(format!(
+                "a nonlinear network is simulated by its force law, which lists every element of every use of its named networks; the limit is {}",
+                crate::network::MAX_ELEMENTS
+            ))
+            .with_hint("reuse fewer copies of the named networks, or scale one element instead of repeating it");
+            self.push("E0791", span, d);
+            return;
+        }
         let values: Vec<f64> = n.params.iter().filter_map(|p| p.default).collect();
         if crate::lower::force_law(self.model, &n.body, &values).is_some() {
             return;
@@ -280,6 +314,21 @@ impl<'m> Elaborator<'m> {
                 Diagnostic::error("E0202", "non-finite value", span, "this value is not finite")
                     .with_hint("element values must be finite numbers"),
             ),
+            Err(NetError::DegreeTooHigh { .. }) if self.uses_too_high_a_degree(&n.body) => {
+                // Reported at the network it uses, where the degree first passes.
+            }
+            Err(NetError::DegreeTooHigh { degree, limit }) => self.push(
+                "E0793",
+                n.body.span,
+                Diagnostic::error(
+                    "E0793",
+                    "admittance degree too high",
+                    n.body.span,
+                    format!("the admittance of this network reaches degree {degree} in s"),
+                )
+                .with_note(format!("an admittance may have degree at most {limit} in s (numerator and denominator); a real strut has one state per spring or inerter"))
+                .with_hint("look for named networks nested inside one another many times"),
+            ),
             Err(NetError::Singular { span }) => self.push(
                 "E0702",
                 span,
@@ -294,6 +343,33 @@ impl<'m> Elaborator<'m> {
             ),
             Err(_) => {}
         }
+    }
+
+    /// Whether a named network that `net` uses (directly) has an admittance
+    /// past the degree limit itself.
+    fn uses_too_high_a_degree(&self, net: &Net) -> bool {
+        let mut used: Vec<NetworkId> = Vec::new();
+        let mut todo = vec![net];
+        while let Some(n) = todo.pop() {
+            match &n.kind {
+                NetKind::Instance { network, .. } if !used.contains(network) => used.push(*network),
+                NetKind::Lever { inner, .. } => todo.push(inner),
+                NetKind::Series(v) | NetKind::Parallel(v) => todo.extend(v),
+                NetKind::Netlist(nl) => {
+                    todo.extend(nl.edges.iter().filter_map(|e| match &e.kind {
+                        EdgeKind::Element(inner, _, _) => Some(&**inner),
+                        EdgeKind::Lever { .. } => None,
+                    }))
+                }
+                _ => {}
+            }
+        }
+        used.into_iter().any(|id| {
+            matches!(
+                crate::network::network_admittance(self.model, id, &[]),
+                Err(NetError::DegreeTooHigh { .. })
+            )
+        })
     }
 
     fn target_item(&mut self, t: &TargetDef) {
@@ -384,6 +460,22 @@ impl<'m> Elaborator<'m> {
             .zip(args)
             .map(|(p, a)| bind(p, a, sc))
             .collect();
+        let key: InstanceKey = (
+            network,
+            sc.vars.as_ptr() as usize,
+            bindings
+                .iter()
+                .map(|b| {
+                    let v = b
+                        .value
+                        .map(|i| (i.lo.to_bits(), i.hi.to_bits(), i.maybe_non_finite));
+                    (v, b.origin, b.direct, b.varies)
+                })
+                .collect(),
+        );
+        if !self.walked.insert(key) {
+            return;
+        }
         self.net(
             &def.body,
             &Scope {
