@@ -396,3 +396,65 @@ fn an_unsaved_edit_of_an_imported_file_reaches_its_importers() {
     c.notify("exit", Value::Null);
     assert!(c.child.wait().expect("exits").success());
 }
+
+impl Client {
+    fn raw(&mut self, bytes: &[u8]) {
+        self.stdin.write_all(bytes).expect("write");
+        self.stdin.flush().expect("flush");
+    }
+}
+
+/// Malformed frames are answered (−32700 for a body that is not JSON or not
+/// UTF-8, −32600 for JSON that is no message) and skipped; the server stays
+/// up and answers the valid request that follows each of them.
+#[test]
+fn malformed_frames_are_answered_and_the_server_goes_on() {
+    let mut c = Client::start();
+    let init = c.request("initialize", json!({"capabilities": {}}));
+    assert!(init["result"]["capabilities"].is_object(), "{init}");
+    c.notify("initialized", json!({}));
+    let not_json = b"{not json}";
+    let bad_frames: Vec<(Vec<u8>, Option<i64>)> = vec![
+        (
+            format!("Content-Length: {}\r\n\r\n", not_json.len())
+                .into_bytes()
+                .into_iter()
+                .chain(not_json.iter().copied())
+                .collect(),
+            Some(-32700),
+        ),
+        (b"Content-Length: 2\r\n\r\n{}".to_vec(), Some(-32600)),
+        (
+            b"Content-Length: 4\r\n\r\n\xff\xfe\xfd\xfc".to_vec(),
+            Some(-32700),
+        ),
+        (b"Content-Length: nope\r\n\r\n".to_vec(), Some(-32700)),
+        (b"garbage without headers\r\n".to_vec(), Some(-32700)),
+        // A short Content-Length: the rest of the body is skipped as garbage.
+        (
+            b"Content-Length: 5\r\n\r\n{\"jsonrpc\":\"2.0\",\"id\":99,\"method\":\"x\"}\r\n"
+                .to_vec(),
+            None,
+        ),
+    ];
+    for (i, (frame, code)) in bad_frames.into_iter().enumerate() {
+        c.raw(&frame);
+        if let Some(code) = code {
+            let e = c.wait_for(|m| m.get("error").is_some() && m["id"].is_null());
+            assert_eq!(e["error"]["code"], json!(code), "frame {i}: {e}");
+        }
+        // The next valid request is answered.
+        let r = c.request(
+            "textDocument/documentSymbol",
+            json!({"textDocument": {"uri": "file:///none.lgn"}}),
+        );
+        assert!(
+            r.get("error").is_some() || r.get("result").is_some(),
+            "frame {i}: {r}"
+        );
+    }
+    c.request("shutdown", Value::Null);
+    c.notify("exit", Value::Null);
+    let status = c.child.wait().expect("exits");
+    assert_eq!(status.code(), Some(0));
+}

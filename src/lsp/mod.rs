@@ -13,11 +13,12 @@ mod definition;
 mod hover;
 mod state;
 mod symbols;
+pub mod transport;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::{Duration, Instant};
 
-use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};
+use lsp_server::{ErrorCode, Message, Notification, Request, Response};
 use lsp_types as lsp;
 use serde_json::Value;
 
@@ -70,57 +71,99 @@ pub fn capabilities() -> lsp::ServerCapabilities {
     }
 }
 
-/// Runs the server on stdin/stdout until `exit`; returns the exit code.
+/// Runs the server on stdin/stdout until `exit` or the end of stdin;
+/// returns the exit code. A reader thread frames stdin
+/// ([`transport::Reader`]); bad frames are answered and skipped.
 pub fn run_stdio() -> Result<i32, String> {
-    let (connection, io) = Connection::stdio();
-    let caps = serde_json::to_value(capabilities()).map_err(|e| e.to_string())?;
-    let init = serde_json::json!({
-        "capabilities": caps,
-        "serverInfo": { "name": "lgnc", "version": env!("CARGO_PKG_VERSION") },
+    let (tx, rx) = std::sync::mpsc::channel::<transport::Frame>();
+    std::thread::spawn(move || {
+        let mut reader = transport::Reader::new(std::io::stdin().lock());
+        while let Some(frame) = reader.next_frame() {
+            if tx.send(frame).is_err() {
+                return;
+            }
+        }
     });
-    let (id, _params) = connection.initialize_start().map_err(|e| e.to_string())?;
-    connection
-        .initialize_finish(id, init)
-        .map_err(|e| e.to_string())?;
-    let code = serve(&connection);
-    drop(connection);
-    io.join().map_err(|e| e.to_string())?;
-    Ok(code)
+    let mut stdout = std::io::stdout().lock();
+    Ok(serve(&rx, &mut stdout))
 }
 
-/// The message loop: handles messages and publishes debounced diagnostics.
-fn serve(connection: &Connection) -> i32 {
+/// The message loop: handles frames in order, answers bad ones, drops
+/// requests the client cancelled before they were reached, and publishes
+/// debounced diagnostics. Returns at `exit` or when stdin ends.
+fn serve(rx: &std::sync::mpsc::Receiver<transport::Frame>, out: &mut impl std::io::Write) -> i32 {
+    use std::sync::mpsc::RecvTimeoutError;
     let mut server = Server::default();
+    let mut queue: std::collections::VecDeque<transport::Frame> = Default::default();
+    let mut cancelled: std::collections::HashSet<lsp_server::RequestId> = Default::default();
     loop {
-        let msg = match server.deadline {
-            Some(d) => {
-                let wait = d.saturating_duration_since(Instant::now());
-                match connection.receiver.recv_timeout(wait) {
-                    Ok(m) => Some(m),
-                    Err(e) if e.is_timeout() => None,
-                    Err(_) => return 1,
+        if queue.is_empty() {
+            let wait = server.deadline.map_or(Duration::from_secs(3600), |d| {
+                d.saturating_duration_since(Instant::now())
+            });
+            match rx.recv_timeout(wait) {
+                Ok(f) => queue.push_back(f),
+                Err(RecvTimeoutError::Timeout) => {}
+                Err(RecvTimeoutError::Disconnected) => return 1,
+            }
+        }
+        // What has already arrived: a `$/cancelRequest` among it cancels a
+        // request queued before it.
+        queue.extend(rx.try_iter());
+        for f in &queue {
+            if let transport::Frame::Message(Message::Notification(n)) = f {
+                if let Some(id) = cancel_id(n) {
+                    cancelled.insert(id);
                 }
             }
-            None => match connection.receiver.recv() {
-                Ok(m) => Some(m),
-                Err(_) => return 1,
-            },
-        };
-        let mut out = match msg {
-            Some(m) => server.handle(m),
-            None => Outcome::default(),
-        };
+        }
+        let mut sent = Vec::new();
+        match queue.pop_front() {
+            Some(transport::Frame::Bad(response, why)) => {
+                if transport::write_value(out, &response).is_err() {
+                    return 1;
+                }
+                sent.push(log_message(&format!("lgnc: skipped a bad message: {why}")));
+            }
+            Some(transport::Frame::Message(Message::Request(r))) if cancelled.remove(&r.id) => {
+                sent.push(Message::Response(Response::new_err(
+                    r.id,
+                    ErrorCode::RequestCanceled as i32,
+                    "cancelled".into(),
+                )));
+            }
+            Some(transport::Frame::Message(m)) => {
+                let o = server.handle(m);
+                sent.extend(o.messages);
+                if let Some(code) = o.exit {
+                    for m in &sent {
+                        let _ = transport::write_message(out, m);
+                    }
+                    return code;
+                }
+            }
+            None => {}
+        }
         // Also after a message, so that a stream of requests cannot starve it.
-        out.messages.extend(server.tick(Instant::now()).messages);
-        for m in out.messages {
-            if connection.sender.send(m).is_err() {
+        sent.extend(server.tick(Instant::now()).messages);
+        for m in &sent {
+            if transport::write_message(out, m).is_err() {
                 return 1;
             }
         }
-        if let Some(code) = out.exit {
-            return code;
-        }
     }
+}
+
+/// The id a `$/cancelRequest` names.
+fn cancel_id(n: &Notification) -> Option<lsp_server::RequestId> {
+    if n.method != "$/cancelRequest" {
+        return None;
+    }
+    let p: lsp::CancelParams = serde_json::from_value(n.params.clone()).ok()?;
+    Some(match p.id {
+        lsp::NumberOrString::Number(i) => i.into(),
+        lsp::NumberOrString::String(s) => s.into(),
+    })
 }
 
 impl Server {
@@ -201,6 +244,10 @@ impl Server {
             serde_json::to_value(v).map_err(|e| (ErrorCode::InternalError, e.to_string()))
         }
         match req.method.as_str() {
+            "initialize" => Ok(serde_json::json!({
+                "capabilities": json(capabilities())?,
+                "serverInfo": { "name": "lgnc", "version": env!("CARGO_PKG_VERSION") },
+            })),
             "textDocument/hover" => {
                 let p: lsp::HoverParams = params(req)?;
                 let pos = p.text_document_position_params;
@@ -440,4 +487,78 @@ fn log_message(text: &str) -> Message {
             message: text.to_string(),
         },
     ))
+}
+
+#[cfg(test)]
+mod transport_tests {
+    use super::transport::{Frame, Reader};
+    use super::*;
+
+    fn frames(text: &str) -> std::sync::mpsc::Receiver<Frame> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        let mut reader = Reader::new(text.as_bytes());
+        while let Some(f) = reader.next_frame() {
+            tx.send(f).expect("open");
+        }
+        rx
+    }
+
+    fn framed(v: Value) -> String {
+        let body = v.to_string();
+        format!("Content-Length: {}\r\n\r\n{body}", body.len())
+    }
+
+    /// The answers `serve` writes, parsed.
+    fn answers(out: &[u8]) -> Vec<Value> {
+        let text = String::from_utf8_lossy(out);
+        let rx = frames(&text);
+        rx.try_iter()
+            .filter_map(|f| match f {
+                Frame::Message(m) => serde_json::to_value(m).ok(),
+                Frame::Bad(v, _) => Some(v),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_request_cancelled_before_it_is_reached_is_answered_as_cancelled() {
+        let symbols = |id: i64| {
+            serde_json::json!({"jsonrpc": "2.0", "id": id, "method": "textDocument/documentSymbol",
+                "params": {"textDocument": {"uri": "file:///none.lgn"}}})
+        };
+        let input = [
+            framed(symbols(1)),
+            framed(symbols(2)),
+            framed(serde_json::json!({"jsonrpc": "2.0", "method": "$/cancelRequest", "params": {"id": 2}})),
+            framed(serde_json::json!({"jsonrpc": "2.0", "method": "exit"})),
+        ]
+        .concat();
+        let rx = frames(&input);
+        let mut out = Vec::new();
+        serve(&rx, &mut out);
+        let got = answers(&out);
+        let by_id = |id: i64| {
+            got.iter()
+                .find(|m| m["id"] == serde_json::json!(id))
+                .unwrap_or_else(|| panic!("no answer to {id}: {got:?}"))
+        };
+        // 1 is answered (the document is not open: an error, but not −32800).
+        assert_ne!(by_id(1)["error"]["code"], serde_json::json!(-32800));
+        assert_eq!(by_id(2)["error"]["code"], serde_json::json!(-32800));
+    }
+
+    #[test]
+    fn garbage_is_one_error_and_the_next_frame_is_read() {
+        let good = framed(serde_json::json!({"jsonrpc": "2.0", "method": "initialized"}));
+        let input = format!("garbage\r\nmore garbage\r\n{good}Content-Length: 99999999999\r\n\r\n");
+        let rx = frames(&input);
+        let got: Vec<Frame> = rx.try_iter().collect();
+        assert!(matches!(got[0], Frame::Bad(..)), "{got:?}");
+        assert!(matches!(got[1], Frame::Message(_)), "{got:?}");
+        assert!(
+            matches!(got[2], Frame::Bad(..)),
+            "a huge Content-Length: {got:?}"
+        );
+        assert_eq!(got.len(), 3, "{got:?}");
+    }
 }
