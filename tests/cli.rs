@@ -147,6 +147,68 @@ fn fmt_check_passes_on_shipped_files_and_flags_changes() {
 }
 
 #[test]
+fn a_non_utf8_file_is_e0500_exit_1_for_check_and_fmt_alike() {
+    let p = temp_file("latin1.lgn", "");
+    std::fs::write(&p, b"// caf\xe9\nnetwork N = spring(1 N/m);\n").expect("writable");
+    let good = temp_file("fine.lgn", "network   M=spring( 1 N/m );\n");
+    let file = p.to_str().expect("utf-8");
+    for args in [
+        vec!["check", file],
+        vec!["fmt", file],
+        vec!["fmt", "--check", file],
+    ] {
+        let (code, _, err) = lgnc(&args);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(err.contains("error[E0500]"), "{args:?}: {err}");
+    }
+    // The other files of the command are still formatted.
+    let (code, _, err) = lgnc(&["fmt", file, good.to_str().expect("utf-8")]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(
+        std::fs::read_to_string(&good).expect("readable"),
+        "network M = spring(1 N/m);\n"
+    );
+    // A missing file stays a usage error for both.
+    let missing = p.with_file_name("no_such_file.lgn");
+    let missing = missing.to_str().expect("utf-8");
+    assert_eq!(lgnc(&["check", missing]).0, 2);
+    assert_eq!(lgnc(&["fmt", missing]).0, 2);
+}
+
+#[test]
+fn tiny_literals_and_lever_ratios_that_underflow_warn() {
+    let p = temp_file(
+        "underflow.lgn",
+        "const A = 1e-400;\nconst B = 0.0e-400;\nconst C = 3e-320;\n\
+         network N = lever(1e-200, spring(1 N/m)) || spring(2 N/m);\n\
+         network M = lever(1e-150, spring(1 N/m));\n",
+    );
+    let (code, out, err) = lgnc(&[
+        "check",
+        "--message-format",
+        "json",
+        p.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("one JSON document");
+    let diags = v["diagnostics"].as_array().expect("array");
+    let codes: Vec<(&str, u64)> = diags
+        .iter()
+        .map(|d| {
+            (
+                d["code"].as_str().expect("code"),
+                d["spans"][0]["line_start"].as_u64().expect("line"),
+            )
+        })
+        .collect();
+    // 1e-400 underflows; 0.0e-400 is an exact zero and 3e-320 a subnormal;
+    // 1e-200 squared underflows, 1e-150 squared does not.
+    assert_eq!(codes, [("W0780", 1), ("W0781", 4)], "{out}");
+    let (_, _, err) = lgnc(&["check", p.to_str().expect("utf-8")]);
+    assert!(err.contains("underflows to 0"), "{err}");
+}
+
+#[test]
 fn explain_describes_codes() {
     let (code, out, _) = lgnc(&["explain", "E0200"]);
     assert_eq!(code, 0);

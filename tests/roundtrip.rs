@@ -1857,6 +1857,52 @@ landing case6 {
     }
 }
 
+/// `const X = A op s1 s2 ... B;` with the signs separated by spaces.
+fn signed_text(a: u32, op: &str, signs: &[bool], b: u32) -> String {
+    let signs: Vec<&str> = signs.iter().map(|n| if *n { "-" } else { "+" }).collect();
+    format!("const X = {a} {op} {} {b};\n", signs.join(" "))
+}
+
+/// Formatting nested unary signs keeps the tree and the value, and never
+/// writes `--` (the series operator) inside the arithmetic.
+fn signs_round_trip(text: &str) -> Result<(), TestCaseError> {
+    let formatted = format(text).map_err(|e| fail("format", text, &e))?;
+    prop_assert!(
+        !formatted.contains("--"),
+        "`--` in {formatted:?} (from {text:?})"
+    );
+    let before = parse(text).map_err(|e| fail("parse", text, &e))?;
+    let after = parse(&formatted).map_err(|e| fail("re-parse", &formatted, &e))?;
+    prop_assert_eq!(ast_text(&before), ast_text(&after));
+    let m0 = model_text(text).map_err(|e| fail("check", text, &e))?;
+    let m1 = model_text(&formatted).map_err(|e| fail("check formatted", &formatted, &e))?;
+    prop_assert_eq!(m0, m1);
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn format_keeps_nested_unary_signs(
+        a in 0u32..100,
+        op in prop::sample::select(vec!["-", "+", "*", "/"]),
+        signs in prop::collection::vec(any::<bool>(), 1..7),
+        b in 1u32..100,
+    ) {
+        signs_round_trip(&signed_text(a, op, &signs, b))?;
+    }
+}
+
+#[test]
+fn format_never_writes_series_in_arithmetic() {
+    // Regression: `2 - - - 3` was formatted `2 - --3`.
+    let text = "const X = 2 - - - 3;\n";
+    assert_eq!(format(text).unwrap(), "const X = 2 - - -3;\n");
+    signs_round_trip(text).unwrap();
+    signs_round_trip("const X = 2^- - -3;\n").unwrap();
+}
+
 // ------------------------------------------- known bugs, one test each
 //
 // Each reproduces a bug found by the properties above, by hand-minimised

@@ -515,3 +515,44 @@ fn degree_ten_minimum_function_by_bott_duffin() {
     eprintln!("{:?} error {err:e}", tree.counts());
     assert!(err < 1e-8, "error {err:e}");
 }
+
+#[test]
+fn verification_sees_a_sharp_resonance_between_grid_points() {
+    // Q = (s² + 2s + 1)/(s² + 1e-12 s + 1) = 1 + (2 − 1e-12) s/(s² + 1e-12 s + 1):
+    // a damper in parallel with spring–damper–inerter in series, whose
+    // resonance at ω = 1 is 1e-12 wide and lies between the log-spaced points.
+    let q = Rational::new(
+        Poly::new(vec![1.0, 2.0, 1.0]),
+        Poly::new(vec![1.0, 1e-12, 1.0]),
+    );
+    let grid = synth::verification_grid(&q, 200);
+    assert!(grid.len() > 200);
+    assert!(grid.iter().any(|w| (w - 1.0).abs() < 1e-9), "{grid:?}");
+    assert!(grid.windows(2).all(|p| p[0] < p[1]));
+    assert!(synth::grid(&q, 200).iter().all(|w| (w - 1.0).abs() > 1e-3));
+    let b = 2.0 - 1e-12;
+    let exact = Tree::Parallel(vec![
+        Tree::Damper(1.0),
+        Tree::Series(vec![
+            Tree::Spring(b),
+            Tree::Damper(b / 1e-12),
+            Tree::Inerter(b),
+        ]),
+    ]);
+    let v = synth::verify(&exact, &q).expect("verified");
+    assert!(v.max_relative_error < 1e-6, "{}", v.max_relative_error);
+    // The lossless tank agrees with the target to 1e-10 on the log grid, but
+    // not at the resonance.
+    let lossless = Tree::Parallel(vec![
+        Tree::Damper(1.0),
+        Tree::Series(vec![Tree::Spring(2.0), Tree::Inerter(2.0)]),
+    ]);
+    let v = synth::verify(&lossless, &q).expect("verified");
+    assert!(v.max_relative_error > 0.5, "{}", v.max_relative_error);
+    // Poles and zeros on the axis (Q = ∞ or 0 there) add no point.
+    let lossless_q = Rational::new(
+        Poly::new(vec![3.0, 0.0, 4.0, 0.0, 1.0]),
+        Poly::new(vec![0.0, 2.0, 0.0, 1.0]),
+    );
+    assert_eq!(synth::verification_grid(&lossless_q, 200).len(), 200);
+}

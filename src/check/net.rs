@@ -417,6 +417,7 @@ impl Checker<'_> {
                     return None;
                 };
                 let inner = self.net(&inner.value.expr, scope)?;
+                self.lever_underflow(&vals[0]);
                 NetKind::Lever {
                     ratio: vals.remove(0),
                     inner: Box::new(inner),
@@ -424,6 +425,29 @@ impl Checker<'_> {
             }
         };
         Some(Net { kind, span })
+    }
+
+    /// W0781 when a constant lever ratio is so small that its square (the
+    /// factor on the admittance it scales) underflows to 0: the lever would
+    /// silently be an open circuit.
+    fn lever_underflow(&mut self, ratio: &Expr) {
+        if let Some(r) = ratio.constant() {
+            if r > 0.0 && r * r == 0.0 {
+                self.report(
+                    Diagnostic::warning(
+                        "W0781",
+                        "lever ratio underflows",
+                        ratio.span,
+                        "this ratio squared underflows to 0",
+                    )
+                    .with_note(format!(
+                        "the lever scales admittance by ratio² = ({r:e})², which is 0 in \
+                         64-bit floating point, so the lever is an open circuit"
+                    ))
+                    .with_hint("use a ratio above about 1.5e-162, or remove the lever if no force is meant to pass"),
+                );
+            }
+        }
     }
 
     fn netlist(&mut self, nl: &ast::Netlist, scope: &Scope<'_>) -> Option<Netlist> {
@@ -517,6 +541,7 @@ impl Checker<'_> {
                         ok = false;
                         continue;
                     }
+                    self.lever_underflow(&ratio);
                     let primary = [node(a1, &mut nodes), node(a2, &mut nodes)];
                     let secondary = [node(b1, &mut nodes), node(b2, &mut nodes)];
                     edges.push(Edge {

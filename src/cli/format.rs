@@ -34,9 +34,19 @@ fn execute(args: &FmtArgs, face: &mut Face) -> u8 {
     let mut failed = false;
     let mut sources = SourceMap::new();
     for path in &args.files {
+        // The rule of `lgnc check`: a missing file is a usage error (E0500,
+        // exit 2); a file that exists but cannot be read as UTF-8 text is an
+        // input error (E0500, exit 1), and the other files are still formatted.
+        if let Err(f) = errors::require_file(path) {
+            return face.fail_unlocated(f);
+        }
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
-            Err(e) => return face.fail_unlocated(errors::unreadable(path, e)),
+            Err(e) => {
+                face.report(&[errors::unreadable_input(path, e)], &sources);
+                failed = true;
+                continue;
+            }
         };
         let name = crate::resolve::display_name(path);
         match crate::fmt::format_in(&mut sources, &name, &text) {

@@ -153,7 +153,13 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
     let warnings: Vec<Diagnostic> = r
         .warnings
         .iter()
-        .map(|w| Diagnostic::warning("W0751", "simulation warning", Span::DETACHED, w))
+        .map(|w| {
+            let title = match w.code {
+                "W0782" => "oleo preload exceeds its stops",
+                _ => "simulation warning",
+            };
+            Diagnostic::warning(w.code, title, Span::DETACHED, &w.message)
+        })
         .collect();
     face.report(&warnings, &c.sources);
     let mut metrics = output::metrics_json(&r, &p.case_name);

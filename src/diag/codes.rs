@@ -350,6 +350,22 @@ codes! {
         "An entry of `allowed_roots` in `lgnc.toml` names no directory (relative entries \
          start from the project root), so nothing can be read from it. Create the \
          directory or remove the entry.";
+    "W0780", "number underflows to 0",
+        "A number literal is so small that the nearest 64-bit floating-point value is 0 \
+         (below about 4.9e-324; `1e-400`), so it is read as 0. A literal above the range \
+         (`1e400`) is E0003. Write 0 if zero is meant, or use a unit prefix that brings the \
+         value into range.";
+    "W0781", "lever ratio underflows",
+        "A lever scales the network behind it by the square of its ratio. A ratio below \
+         about 1.5e-162 (`lever(1e-200, spring(k))`) squares to 0 in 64-bit floating point, \
+         so the lever is an open circuit: no force passes. Use a larger ratio, or remove the \
+         branch if no force is meant to pass.";
+    "W0782", "oleo preload exceeds its stops",
+        "An oleo's preload pushes it against its extension stop harder than the stop can \
+         hold (`oleo(F0 = 1e9 N, ...)`), so the computed stroke leaves the range 0..stroke. \
+         `lgnc sim` reports the stroke clamped to that range (a strut cannot extend past \
+         its stop) and warns; the force trace is the model's, unchanged. Lower the preload \
+         or stiffen the stop.";
 }
 
 /// The code's entry, if it exists.

@@ -72,6 +72,17 @@ pub fn unreadable(path: &Path, reason: impl std::fmt::Display) -> Failure {
     )
 }
 
+/// E0500 for a file that exists but cannot be read as text (not UTF-8, no
+/// permission): an input error, as `lgnc check` reports it (exit 1).
+pub fn unreadable_input(path: &Path, reason: impl std::fmt::Display) -> Diagnostic {
+    unlocated(
+        "E0500",
+        "cannot read file",
+        format!("cannot read `{}`", path.display()),
+    )
+    .with_note(reason.to_string())
+}
+
 /// E0500 when `path` is not a readable file.
 pub fn require_file(path: &Path) -> Result<(), Failure> {
     if path.is_file() {

@@ -27,7 +27,14 @@ pub fn expr(e: &Expr) -> String {
         }
         ExprKind::Unary(op, x) => {
             let sign = if *op == UnOp::Neg { "-" } else { "+" };
-            format!("{sign}{}", expr(x))
+            let operand = expr(x);
+            // `- -3`, not `--3`: `--` is the series operator, and a space keeps
+            // the tree (no parentheses are added).
+            if operand.starts_with(['-', '+']) {
+                format!("{sign} {operand}")
+            } else {
+                format!("{sign}{operand}")
+            }
         }
         ExprKind::Binary(op, a, b) => {
             if *op == BinOp::Pow {

@@ -19,7 +19,9 @@ pub mod setup;
 pub mod system;
 
 pub use integrator::{IntegratorError, IntegratorInfo, IntegratorParams};
-pub use result::{EnergyBudget, GearMetrics, SimResult, STROKE_THRESHOLD_M};
+pub use result::{
+    EnergyBudget, GearMetrics, RunWarning, SimResult, STOP_OVERRUN_FRACTION, STROKE_THRESHOLD_M,
+};
 pub use setup::{prepare, prepare_def, study_basis, Prepared};
 
 use crate::model::Flexibility;

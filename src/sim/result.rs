@@ -48,6 +48,38 @@ pub struct EnergyBudget {
 /// gear that takes the landing.
 pub const STROKE_THRESHOLD_M: f64 = 1e-3;
 
+/// A strut pushed past its extension stop by more than this fraction of its
+/// stroke has a force at full extension (a gas spring's F0, a study's
+/// preload) that the stop cannot hold: W0782. The stop is a penalty spring
+/// of [`crate::gear::strut::STOP_STIFFNESS_N_M`]; a landing's top-out overshoots it
+/// by millimetres, a tenth of a millimetre at rest, never 5 % of a stroke.
+pub const STOP_OVERRUN_FRACTION: f64 = 0.05;
+
+/// A warning of a run, with its code (W0751 for most, W0782 for a strut
+/// pushed through its extension stop). Serialised as its message, as the
+/// JSON's `warnings` have always been.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunWarning {
+    pub code: &'static str,
+    pub message: String,
+}
+
+impl RunWarning {
+    /// A W0751 run warning.
+    pub fn run(message: impl Into<String>) -> RunWarning {
+        RunWarning {
+            code: "W0751",
+            message: message.into(),
+        }
+    }
+}
+
+impl Serialize for RunWarning {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.message)
+    }
+}
+
 /// Metrics of one gear.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GearMetrics {
@@ -102,7 +134,7 @@ pub struct SimResult {
     pub stations: Vec<(String, [Vec<f64>; 3])>,
     pub energy: EnergyBudget,
     pub info: IntegratorInfo,
-    pub warnings: Vec<String>,
+    pub warnings: Vec<RunWarning>,
     /// Sum of the main gears' peak forces (N), each at least 0.
     pub peak_force_n: f64,
     /// Largest stroke of any gear (m); 0 when no gear stroked.
@@ -209,26 +241,44 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
         .enumerate()
         .map(|(gi, gs)| gear_metrics(&sys.gears[gi].gear, gs, y_end[sys.quad_at + gi]))
         .collect();
-    let mut warnings = p.warnings.clone();
+    let mut warnings: Vec<RunWarning> = p.warnings.iter().map(RunWarning::run).collect();
+    for (gi, gs) in series.iter().enumerate() {
+        let strut = &sys.gears[gi].gear.strut;
+        let least = gs.stroke_m.iter().copied().fold(0.0, f64::min);
+        if least < -STOP_OVERRUN_FRACTION * strut.stroke_m {
+            warnings.push(RunWarning {
+                code: "W0782",
+                message: format!(
+                    "the strut of gear `{}` was pushed {:.4} m past its extension stop: its force at full extension (preload {:.0} N{}) is more than the stop holds; a stroke below 0 is not physical, so max_stroke counts it as 0 (the time series keeps the model's values)",
+                    sys.gears[gi].gear.name,
+                    -least,
+                    strut.preload_n,
+                    if strut.has_gas_spring() { " plus the gas spring's F0" } else { "" },
+                ),
+            });
+        }
+    }
     for g in &gears {
         if g.bottomed {
-            warnings.push(format!(
+            warnings.push(RunWarning::run(format!(
                 "the strut of gear `{}` bottomed: its stroke reached {:.4} m of {:.4} m (the bottoming stop took the rest)",
                 g.name,
                 g.max_stroke_m,
                 sys.gears.iter().find(|s| s.gear.name == g.name).map_or(0.0, |s| s.gear.strut.stroke_m)
-            ));
+            )));
         }
         if g.topped_out {
-            warnings.push(format!(
+            warnings.push(RunWarning::run(format!(
                 "the strut of gear `{}` topped out (extended back onto its stop)",
                 g.name
-            ));
+            )));
         }
     }
     let (peak_force_n, stroke_efficiency) = main_gear_totals(&gears);
     let max_stroke_m = gears.iter().map(|g| g.max_stroke_m).fold(0.0, f64::max);
-    let comfort = comfort(p.sample_hz, &stations, &mut warnings);
+    let mut comfort_warnings = Vec::new();
+    let comfort = comfort(p.sample_hz, &stations, &mut comfort_warnings);
+    warnings.extend(comfort_warnings.into_iter().map(RunWarning::run));
     let cost = comfort.as_ref().and_then(|(_, mean)| {
         stroke_efficiency.map(|eta| crate::metrics::cost_eq_3_36(peak_force_n, mean.dri, eta))
     });

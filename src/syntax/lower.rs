@@ -1,5 +1,6 @@
 //! pest pairs → [`ast`] nodes. The only code that touches `Pair<Rule>`.
 
+use std::cell::RefCell;
 use std::sync::OnceLock;
 
 use pest::iterators::Pair;
@@ -16,6 +17,9 @@ type Res<T> = Result<T, Vec<Diagnostic>>;
 pub struct Lowerer {
     pub file: FileId,
     pub offset: usize,
+    /// Warnings found while lowering (a literal that underflows to 0); the
+    /// caller drains them with [`Lowerer::take_warnings`].
+    warnings: RefCell<Vec<Diagnostic>>,
 }
 
 fn pratt() -> &'static PrattParser<Rule> {
@@ -58,6 +62,20 @@ impl Errors {
 }
 
 impl Lowerer {
+    /// A lowerer for a parse that starts `offset` bytes into `file`.
+    pub fn new(file: FileId, offset: usize) -> Lowerer {
+        Lowerer {
+            file,
+            offset,
+            warnings: RefCell::default(),
+        }
+    }
+
+    /// The warnings found so far, leaving none.
+    pub fn take_warnings(&self) -> Vec<Diagnostic> {
+        self.warnings.take()
+    }
+
     fn span(&self, pair: &Pair<'_, Rule>) -> Span {
         let s = pair.as_span();
         // Rules ending in an optional repetition keep the whitespace they skipped.
@@ -826,6 +844,21 @@ impl Lowerer {
                             "numbers must be finite 64-bit floating-point values (|x| < 1.8e308)",
                         )]);
                     }
+                    if value == 0.0 && underflows(&text) {
+                        self.warnings.borrow_mut().push(
+                            Diagnostic::warning(
+                                "W0780",
+                                "number underflows to 0",
+                                self.span(&p),
+                                "this number underflows to 0",
+                            )
+                            .with_note(
+                                "the smallest positive 64-bit floating-point value is about \
+                                 4.9e-324; this literal is read as 0",
+                            )
+                            .with_hint("write 0 if zero is meant, or choose other units"),
+                        );
+                    }
                     number = Some(Number { text, value });
                 }
                 Rule::unit => unit = Some(self.unit(p)?),
@@ -887,4 +920,11 @@ fn unescape(raw: &str) -> String {
         }
     }
     out
+}
+
+/// Whether a number literal whose value is 0 has a nonzero mantissa
+/// (`1e-400`, not `0.0e5`): it underflowed.
+fn underflows(text: &str) -> bool {
+    let mantissa = text.split(['e', 'E']).next().unwrap_or("");
+    mantissa.bytes().any(|b| (b'1'..=b'9').contains(&b))
 }

@@ -76,11 +76,12 @@ pub fn parse(file: FileId, text: &str, sink: &mut Sink) -> ast::File {
             Ok(mut pairs) => {
                 let Some(pair) = pairs.next() else { break };
                 let end = pair.as_span().end();
-                let lowerer = lower::Lowerer { file, offset: pos };
+                let lowerer = lower::Lowerer::new(file, pos);
                 match lowerer.item(pair) {
                     Ok(item) => items.push(item),
                     Err(diags) => sink.extend(diags),
                 }
+                sink.extend(lowerer.take_warnings());
                 if end == 0 {
                     break;
                 }
@@ -135,7 +136,9 @@ fn parse_input<T>(
     }
     match LgnParser::parse(rule, text) {
         Ok(mut pairs) => {
-            let lowerer = lower::Lowerer { file, offset: 0 };
+            // Command-line inputs carry no warnings: a `--set` literal that
+            // underflows is not reported (the model's own literals are).
+            let lowerer = lower::Lowerer::new(file, 0);
             match pairs.next() {
                 Some(input) => lower(&lowerer, input.into_inner()),
                 None => Err(vec![empty_input(file)]),
