@@ -456,3 +456,47 @@ fn an_airframe_without_stations_simulates_without_comfort_metrics() {
     });
     assert!(warned, "{m}");
 }
+
+#[test]
+fn a_preload_that_overwhelms_the_extension_stop_warns_w0782() {
+    // F0 = 1e9 N: the gas spring pushes the strut metres past its stop
+    // (a 1e8 N/m spring). Exit 0, a W0782 on stderr and in the JSON's
+    // warnings, and no negative max_stroke anywhere.
+    let dir = std::env::temp_dir().join(format!("lgnc-sim-f0-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let src = std::fs::read_to_string("tests/sim/rigid.lgn").expect("fixture");
+    let src = src.replace(
+        "aircraft = rigid_ac;",
+        "aircraft = rigid_ac with mlg.strut = oleo(F0 = 1e9 N, C0 = 25294 N*s^2/m^2);",
+    );
+    let src = src.replace(
+        "use std::cases::case4;",
+        "use std::cases::case4;\nuse std::struts::oleo;",
+    );
+    let file = dir.join("stiff_preload.lgn");
+    std::fs::write(&file, src).expect("write");
+    let file = file.to_string_lossy().into_owned();
+    let (code, out, err) = common::lgnc(&["sim", &file, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning[W0782]"), "{err}");
+    let m: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert!(m["max_stroke"].as_f64().is_some_and(|s| s >= 0.0), "{m}");
+    for g in m["gears"].as_array().expect("gears") {
+        assert!(g["max_stroke_m"].as_f64().is_some_and(|s| s >= 0.0), "{g}");
+    }
+    let warned = m["warnings"].as_array().is_some_and(|w| {
+        w.iter().any(|w| {
+            w.as_str()
+                .is_some_and(|s| s.contains("past its extension stop"))
+        })
+    });
+    assert!(warned, "{m}");
+    let (code, _, err) = common::lgnc(&["sim", &file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning[W0782]"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+    // The shipped OP landing stays on the right side of its stop.
+    let (code, _, err) = common::lgnc(&["sim", "tests/sim/rigid.lgn"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("W0782"), "{err}");
+}

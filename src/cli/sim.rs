@@ -155,7 +155,7 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
         .iter()
         .map(|w| {
             let title = match w.code {
-                "W0782" => "oleo preload exceeds its stops",
+                "W0782" => "strut pushed past its extension stop",
                 _ => "simulation warning",
             };
             Diagnostic::warning(w.code, title, Span::DETACHED, &w.message)

@@ -360,12 +360,15 @@ codes! {
          about 1.5e-162 (`lever(1e-200, spring(k))`) squares to 0 in 64-bit floating point, \
          so the lever is an open circuit: no force passes. Use a larger ratio, or remove the \
          branch if no force is meant to pass.";
-    "W0782", "oleo preload exceeds its stops",
-        "An oleo's preload pushes it against its extension stop harder than the stop can \
-         hold (`oleo(F0 = 1e9 N, ...)`), so the computed stroke leaves the range 0..stroke. \
-         `lgnc sim` reports the stroke clamped to that range (a strut cannot extend past \
-         its stop) and warns; the force trace is the model's, unchanged. Lower the preload \
-         or stiffen the stop.";
+    "W0782", "strut pushed past its extension stop",
+        "A strut's force at full extension (a gas spring's F0, a study's preload) is more \
+         than its extension stop holds (`oleo(F0 = 1e9 N, ...)`): during `lgnc sim` the strut \
+         was pushed past the stop by more than 5 % of its stroke. The stop is a stiff spring \
+         (1e8 N/m) standing in for a rigid one, so a stroke below 0 is not physical: \
+         `max_stroke` and each gear's `max_stroke` count it as 0 (a strut that never \
+         compresses did not stroke), while the time series keep the model's values. The run \
+         finishes (exit 0) and the warning is also in the JSON's `warnings`. Lower the \
+         preload or F0.";
 }
 
 /// The code's entry, if it exists.

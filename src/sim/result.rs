@@ -249,11 +249,10 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
             warnings.push(RunWarning {
                 code: "W0782",
                 message: format!(
-                    "the strut of gear `{}` was pushed {:.4} m past its extension stop: its force at full extension (preload {:.0} N{}) is more than the stop holds; a stroke below 0 is not physical, so max_stroke counts it as 0 (the time series keeps the model's values)",
+                    "the strut of gear `{}` was pushed {:.4} m past its extension stop: its force at full extension ({}) is more than the stop holds; a stroke below 0 is not physical, so max_stroke counts it as 0 (the time series keep the model's values)",
                     sys.gears[gi].gear.name,
                     -least,
-                    strut.preload_n,
-                    if strut.has_gas_spring() { " plus the gas spring's F0" } else { "" },
+                    extension_force(strut),
                 ),
             });
         }
@@ -297,6 +296,16 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
         max_stroke_m,
         stroke_efficiency,
     })
+}
+
+/// What pushes a strut at full extension, in words.
+fn extension_force(strut: &crate::gear::Strut) -> String {
+    match (strut.preload_n != 0.0, strut.has_gas_spring()) {
+        (true, true) => format!("a preload of {:.0} N and a gas spring's F0", strut.preload_n),
+        (true, false) => format!("a preload of {:.0} N", strut.preload_n),
+        (false, true) => "a gas spring's F0".to_string(),
+        (false, false) => "its springs".to_string(),
+    }
 }
 
 /// One gear's metrics from its sampled series; `strut_work_j` is its strut's ∫F ṡ dt.
