@@ -1898,9 +1898,16 @@ proptest! {
 fn format_never_writes_series_in_arithmetic() {
     // Regression: `2 - - - 3` was formatted `2 - --3`.
     let text = "const X = 2 - - - 3;\n";
-    assert_eq!(format(text).unwrap(), "const X = 2 - - -3;\n");
-    signs_round_trip(text).unwrap();
-    signs_round_trip("const X = 2^- - -3;\n").unwrap();
+    assert_eq!(format(text).as_deref(), Ok("const X = 2 - - -3;\n"));
+    for t in [
+        text,
+        "const X = 2^- - -3;\n",
+        "const X = -(-(-3)) - -+-3;\n",
+    ] {
+        if let Err(e) = signs_round_trip(t) {
+            panic!("{e}");
+        }
+    }
 }
 
 // ------------------------------------------- known bugs, one test each

@@ -301,7 +301,10 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
 /// What pushes a strut at full extension, in words.
 fn extension_force(strut: &crate::gear::Strut) -> String {
     match (strut.preload_n != 0.0, strut.has_gas_spring()) {
-        (true, true) => format!("a preload of {:.0} N and a gas spring's F0", strut.preload_n),
+        (true, true) => format!(
+            "a preload of {:.0} N and a gas spring's F0",
+            strut.preload_n
+        ),
         (true, false) => format!("a preload of {:.0} N", strut.preload_n),
         (false, true) => "a gas spring's F0".to_string(),
         (false, false) => "its springs".to_string(),
