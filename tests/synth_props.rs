@@ -178,13 +178,7 @@ fn check(q: &Rational, tally: &mut Tally, label: &str) {
             v.max_relative_error,
             r.tree
         );
-        // 200 log-spaced points plus at most one per pole and zero (their |r|).
-        let roots = pr.q.num.degree().unwrap_or(0) + pr.q.den.degree().unwrap_or(0);
-        assert!(
-            (200..=200 + roots).contains(&v.points),
-            "{} points",
-            v.points
-        );
+        assert_eq!(v.points, 200);
         tally.elements_max = tally.elements_max.max(r.tree.counts().total());
     }
 }

@@ -35,9 +35,7 @@ use std::cell::{Cell, RefCell};
 
 pub use error::SynthError;
 pub use tree::{Counts, Edge, ElementValue, Graph, Section, Tree};
-pub use verify::{
-    eval_ratio, grid, max_relative_error, verification_grid, verify, Verification, PIECE,
-};
+pub use verify::{eval_ratio, grid, max_relative_error, verify, Verification, PIECE};
 
 use verify::max_relative_error_tree;
 

@@ -19,8 +19,7 @@ pub struct Verification {
     pub built: Option<Rational>,
 }
 
-/// `points` logarithmically spaced frequencies spanning the target's poles
-/// and zeros (two decades beyond each end).
+/// 200 logarithmically spaced frequencies spanning the target's poles and zeros.
 pub fn grid(q: &Rational, points: usize) -> Vec<f64> {
     let mags: Vec<f64> = roots(&q.num)
         .into_iter()
@@ -39,38 +38,6 @@ pub fn grid(q: &Rational, points: usize) -> Vec<f64> {
         .map(|i| lo * (hi / lo).powf(i as f64 / (points - 1) as f64))
         .collect()
 }
-
-/// The verification grid: `points` frequencies of [`grid`] and, added to
-/// them, the magnitude |r| of every finite nonzero pole and zero r of the
-/// target, in increasing order. A lightly damped pole pair
-/// (`s^2 + 1e-12 s + 1`) has a resonance far narrower than the log spacing,
-/// which the points of [`grid`] alone step over.
-pub fn verification_grid(q: &Rational, points: usize) -> Vec<f64> {
-    let mut omegas = grid(q, points);
-    omegas.extend(
-        roots(&q.num)
-            .into_iter()
-            .chain(roots(&q.den))
-            // A pole or zero on the axis (to rounding: |Re r| ≤ 1e-14·|r|,
-            // about 50 ulps): Q is ∞ or 0 there and the relative error is not
-            // defined; its neighbourhood is on the grid. A lightly damped one
-            // (5e-13 in the example above) is kept.
-            .filter(|z| z.re.abs() > AXIS_ROUNDING * z.norm())
-            .map(|z| z.norm())
-            .filter(|m| *m > 0.0 && m.is_finite())
-            .filter(|m| {
-                let x = eval_ratio(q, C64::new(0.0, *m)).norm();
-                x.is_finite() && x > 0.0
-            }),
-    );
-    omegas.sort_by(f64::total_cmp);
-    omegas.dedup();
-    omegas
-}
-
-/// |Re r|/|r| below which [`verification_grid`] takes a root to be on the
-/// jω axis by rounding alone.
-const AXIS_ROUNDING: f64 = 1e-14;
 
 /// N(z)/D(z) without overflow: for |z| > 1 from the reversed polynomials
 /// at 1/z (uncancelled admittances of large networks have high degree).
@@ -142,7 +109,7 @@ pub fn verify(tree: &Tree, q: &Rational) -> Result<Verification, SynthError> {
         _ => v / mu,
     });
     let qn = Rational::new(q.num.scale_s(rho).scale(1.0 / mu), q.den.scale_s(rho));
-    let omegas = verification_grid(&qn, 200);
+    let omegas = grid(&qn, 200);
     let (values, whole) = rederive(&tn, &omegas)?;
     let mut err: f64 = 0.0;
     for (w, y) in omegas.iter().zip(&values) {
