@@ -375,6 +375,25 @@ codes! {
         "An entry of `allowed_roots` in `lgnc.toml` names no directory (relative entries \
          start from the project root), so nothing can be read from it. Create the \
          directory or remove the entry.";
+    "W0780", "number underflows to 0",
+        "A number literal is so small that the nearest 64-bit floating-point value is 0 \
+         (below about 4.9e-324; `1e-400`), so it is read as 0. A literal above the range \
+         (`1e400`) is E0003. Write 0 if zero is meant, or use a unit prefix that brings the \
+         value into range.";
+    "W0781", "lever ratio underflows",
+        "A lever scales the network behind it by the square of its ratio. A ratio below \
+         about 1.5e-162 (`lever(1e-200, spring(k))`) squares to 0 in 64-bit floating point, \
+         so the lever is an open circuit: no force passes. Use a larger ratio, or remove the \
+         branch if no force is meant to pass.";
+    "W0782", "strut pushed past its extension stop",
+        "A strut's force at full extension (a gas spring's F0, a study's preload) is more \
+         than its extension stop holds (`oleo(F0 = 1e9 N, ...)`): during `lgnc sim` the strut \
+         was pushed past the stop by more than 5 % of its stroke. The stop is a stiff spring \
+         (1e8 N/m) standing in for a rigid one, so a stroke below 0 is not physical: \
+         `max_stroke` and each gear's `max_stroke` count it as 0 (a strut that never \
+         compresses did not stroke), while the time series keep the model's values. The run \
+         finishes (exit 0) and the warning is also in the JSON's `warnings`. Lower the \
+         preload or F0.";
 }
 
 /// The code's entry, if it exists.
