@@ -1,6 +1,6 @@
 //! The output layer beside the driver: what lgnc puts on disk.
 //!
-//! [`write`] is the one way every command writes a file (`-o`, `--csv`,
+//! [`mod@write`] is the one way every command writes a file (`-o`, `--csv`,
 //! `--plot`, `--svg`, `fmt`, `report`, `export`, `merge`, `sim -o DIR`):
 //! bytes and a path → the file in place, or a [`write::WriteError`] naming
 //! the path, with nothing half-written and no temporary file left behind.
