@@ -275,6 +275,14 @@ impl<'m> Elaborator<'m> {
         self.push("E0716", span, d);
     }
 
+    /// E0701 at a network's body: `label` says what overflows, `note` why.
+    fn overflow(&mut self, span: Span, label: &str, note: &str) {
+        let d = Diagnostic::error("E0701", "admittance is not finite", span, label)
+            .with_note(note)
+            .with_hint("scale the element values to the magnitudes of a real strut");
+        self.push("E0701", span, d);
+    }
+
     /// The admittance of a network whose parameters all have values.
     fn admittance(&mut self, id: NetworkId, n: &NetworkDef) {
         match crate::network::network_admittance(self.model, id, &[]) {
@@ -282,32 +290,12 @@ impl<'m> Elaborator<'m> {
             // and residues): finite coefficients can still overflow there.
             Ok(q) if q.num.is_finite() && q.den.is_finite() => {
                 if crate::lower::state_space(&q.cancel()).is_err() {
-                    self.push(
-                        "E0701",
-                        n.body.span,
-                        Diagnostic::error(
-                            "E0701",
-                            "admittance is not finite",
-                            n.body.span,
-                            "the state space of this network overflows f64",
-                        )
-                        .with_note("each element value and the admittance's coefficients are finite, but its poles or residues are not")
-                        .with_hint("scale the element values to the magnitudes of a real strut"),
-                    );
+                    self.overflow(n.body.span, "the state space of this network overflows f64",
+                        "each element value and the admittance's coefficients are finite, but its poles or residues are not");
                 }
             }
-            Ok(_) => self.push(
-                "E0701",
-                n.body.span,
-                Diagnostic::error(
-                    "E0701",
-                    "admittance is not finite",
-                    n.body.span,
-                    "the admittance of this network overflows f64",
-                )
-                .with_note("each element value is finite, but their products (a lever's ratio squared times the network it scales, or a long chain) exceed 1.8e308")
-                .with_hint("scale the element values to the magnitudes of a real strut"),
-            ),
+            Ok(_) => self.overflow(n.body.span, "the admittance of this network overflows f64",
+                "each element value is finite, but their products (a lever's ratio squared times the network it scales, or a long chain) exceed 1.8e308"),
             Err(NetError::NotFinite { span }) => self.push(
                 "E0202",
                 span,
