@@ -365,6 +365,32 @@ fn written_networks_check_and_analyse() {
         let (code, stdout, err) = common::lgnc(&["admittance", out_s, "Synth"]);
         assert_eq!(code, 0, "{err}");
         assert!(stdout.contains("positive-real: yes"));
+        // Read back, the network's common factors cancel to the degree-2
+        // target (the monic denominator and its numerator) to rounding.
+        let (code, stdout, err) = common::lgnc(&["admittance", out_s, "Synth", "--format", "json"]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&stdout).expect("json");
+        let coeffs = |k: &str| -> Vec<f64> {
+            v[k].as_array()
+                .expect(k)
+                .iter()
+                .map(|x| x.as_f64().expect("number"))
+                .collect()
+        };
+        let (want_n, want_d) = if levers {
+            ([4.0, 1.0, 1.0], [1.0, 1.0, 1.0])
+        } else {
+            ([1.0, 1.0, 1.0], [4.0, 1.0, 1.0])
+        };
+        for (got, want) in [
+            (coeffs("numerator"), want_n),
+            (coeffs("denominator"), want_d),
+        ] {
+            assert_eq!(got.len(), 3, "{expr}: {got:?}");
+            for (g, w) in got.iter().zip(want) {
+                assert!((g - w).abs() <= 1e-12 * w, "{expr}: {got:?}");
+            }
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -514,4 +540,54 @@ fn degree_ten_minimum_function_by_bott_duffin() {
     let (tree, err) = run(&q, Method::BottDuffin, false);
     eprintln!("{:?} error {err:e}", tree.counts());
     assert!(err < 1e-8, "error {err:e}");
+}
+
+#[test]
+fn verification_sees_a_sharp_resonance_between_grid_points() {
+    // Q = (s² + 2s + 1)/(s² + 1e-12 s + 1) = 1 + (2 − 1e-12) s/(s² + 1e-12 s + 1):
+    // a damper in parallel with spring–damper–inerter in series, whose
+    // resonance at ω = 1 is 1e-12 wide and lies between the log-spaced points.
+    let q = Rational::new(
+        Poly::new(vec![1.0, 2.0, 1.0]),
+        Poly::new(vec![1.0, 1e-12, 1.0]),
+    );
+    let peaks = synth::resonance_points(&q);
+    assert!(peaks.iter().any(|w| (w - 1.0).abs() < 1e-9), "{peaks:?}");
+    assert!(synth::grid(&q, 200).iter().all(|w| (w - 1.0).abs() > 1e-3));
+    let b = 2.0 - 1e-12;
+    let exact = Tree::Parallel(vec![
+        Tree::Damper(1.0),
+        Tree::Series(vec![
+            Tree::Spring(b),
+            Tree::Damper(b / 1e-12),
+            Tree::Inerter(b),
+        ]),
+    ]);
+    let v = synth::verify(&exact, &q).expect("verified");
+    assert!(v.max_resonance_error < 1e-6, "{}", v.max_resonance_error);
+    assert!(v.passes(&synth::Tolerances::default()));
+    // The lossless tank agrees with the target to 1e-10 on the log grid, but
+    // not at the resonance.
+    let lossless = Tree::Parallel(vec![
+        Tree::Damper(1.0),
+        Tree::Series(vec![Tree::Spring(2.0), Tree::Inerter(2.0)]),
+    ]);
+    let v = synth::verify(&lossless, &q).expect("verified");
+    assert!(v.max_relative_error < 1e-8, "{}", v.max_relative_error);
+    assert!(v.max_resonance_error > 0.5, "{}", v.max_resonance_error);
+    assert!(!v.passes(&synth::Tolerances::default()));
+    // Poles and zeros on the axis (Q = ∞ or 0 there) add no point.
+    let lossless_q = Rational::new(
+        Poly::new(vec![3.0, 0.0, 4.0, 0.0, 1.0]),
+        Poly::new(vec![0.0, 2.0, 0.0, 1.0]),
+    );
+    assert!(synth::resonance_points(&lossless_q).is_empty());
+    // `lgnc synth` of that target refuses (E0604, exit 3) rather than write
+    // the lossless tank, which its 1e-8 axis tolerance would build.
+    let (code, _, err) = common::lgnc(&["synth", "--expr", "(s^2+2*s+1)/(s^2+1e-12*s+1)"]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("E0604") && err.contains("pole and zero frequencies"),
+        "{err}"
+    );
 }

@@ -179,6 +179,14 @@ fn check(q: &Rational, tally: &mut Tally, label: &str) {
             r.tree
         );
         assert_eq!(v.points, 200);
+        // At the pole and zero frequencies a light damping ζ amplifies the
+        // rounding of element values by ~1/ζ; 1e-6 (Tolerances::resonance).
+        assert!(
+            v.max_resonance_error <= 1e-6,
+            "{label}: {method:?} misses a resonance by {:e} on {q:?}: {:?}",
+            v.max_resonance_error,
+            r.tree
+        );
         tally.elements_max = tally.elements_max.max(r.tree.counts().total());
     }
 }

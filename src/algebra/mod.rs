@@ -3,6 +3,7 @@
 //! ([`exact::QPoly`]) for decisions that must not depend on rounding
 //! (positive-realness). No spans here: this stage knows nothing of sources.
 
+mod dd;
 pub mod exact;
 mod integer;
 mod poly;
@@ -11,7 +12,7 @@ mod roots;
 
 pub use poly::Poly;
 pub use rational::{PartialFractions, Rational};
-pub use roots::{cluster_roots, roots};
+pub use roots::{backward_error, cluster_roots, into_closed_lhp, roots, roots_bounded, Root};
 
 /// Complex numbers (faer's `c64` is the same type).
 pub type C64 = num_complex::Complex<f64>;

@@ -1,6 +1,6 @@
 //! Rational functions `N(s)/D(s)` with real coefficients.
 
-use super::{cluster_roots, roots, Poly, C64};
+use super::{backward_error, cluster_roots, roots, roots_bounded, Poly, C64};
 
 /// `num / den`; `den` is never the zero polynomial.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,6 +20,11 @@ pub struct PartialFractions {
 /// Relative tolerance under which a zero and a pole are taken to coincide and
 /// cancel, and under which roots are grouped as repeated.
 pub const CANCEL_TOL: f64 = 1e-8;
+
+/// The relative coefficient change under which a zero of one polynomial is
+/// taken as a root of the other in [`Rational::cancel`]: about 5 000 units
+/// of rounding, what the expansion of a network's admittance accumulates.
+pub const CANCEL_BACKWARD: f64 = 1e-12;
 
 impl Rational {
     /// `num/den`. Panics if `den` is zero (a programmer error).
@@ -135,7 +140,10 @@ impl Rational {
     }
 
     /// Removes zero–pole pairs that coincide within `CANCEL_TOL` (relative),
-    /// by deflating both polynomials; returns the reduced function.
+    /// or of which each is a root of the other polynomial after a relative
+    /// change of its coefficients below `CANCEL_BACKWARD` = 1e-12 (a multiple root
+    /// that rounding split by ~ε^{1/m}), by deflating both polynomials;
+    /// returns the reduced function.
     pub fn cancel(&self) -> Rational {
         self.cancel_within(CANCEL_TOL)
     }
@@ -144,19 +152,32 @@ impl Rational {
     pub fn cancel_within(&self, tol: f64) -> Rational {
         let mut r = self.clone().reduce_s();
         loop {
-            let zs = r.zeros();
-            let ps = r.poles();
+            let zs = roots_bounded(&r.num);
+            let ps = roots_bounded(&r.den);
             let hit = zs.iter().find_map(|z| {
                 ps.iter()
-                    .find(|p| (*z - **p).norm() <= tol * z.norm().max(p.norm()).max(1e-300))
-                    .map(|p| (z + p) * 0.5)
+                    .find(|p| {
+                        let (z, p) = (z.z, p.z);
+                        let close = (z - p).norm() <= tol * z.norm().max(p.norm()).max(1e-300);
+                        close
+                            || (backward_error(&r.num, p) <= CANCEL_BACKWARD
+                                && backward_error(&r.den, z) <= CANCEL_BACKWARD)
+                    })
+                    .map(|p| (*z, *p))
             });
-            let Some(c) = hit else { return r };
-            // A real root computed with a tiny imaginary part is one real factor.
+            let Some((z, p)) = hit else { return r };
+            // Both polynomials are deflated at the better-bounded of the two
+            // roots: a simple root of one is accurate where a double root of
+            // the other, split by rounding, is not, and dividing the split
+            // pair by the accurate factor leaves the remaining root at their
+            // centroid. A real root computed with a tiny imaginary part is
+            // one real factor.
+            let x = if z.bound <= p.bound { z.z } else { p.z };
+            let c = (z.z + p.z) * 0.5;
             let factor = if c.im.abs() <= tol * c.norm() {
-                Poly::new(vec![-c.re, 1.0])
+                Poly::new(vec![-x.re, 1.0])
             } else {
-                Poly::new(vec![c.norm_sqr(), -2.0 * c.re, 1.0])
+                Poly::new(vec![x.norm_sqr(), -2.0 * x.re, 1.0])
             };
             let (n, _) = r.num.div_rem(&factor);
             let (d, _) = r.den.div_rem(&factor);

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_OK};
-use crate::algebra::{Poly, Rational, C64};
+use crate::algebra::{Poly, Rational, Root, C64};
 use crate::driver::errors::{self, Failure};
 use crate::driver::{self, Want};
 use crate::model::ParamDef;
@@ -44,6 +44,11 @@ pub struct AdmittanceReport {
     pub denominator: Vec<f64>,
     pub poles: Vec<[f64; 2]>,
     pub zeros: Vec<[f64; 2]>,
+    /// For each pole: an exact root of the denominator (with these `f64`
+    /// coefficients) lies within this distance (rad/s).
+    pub pole_bounds: Vec<f64>,
+    /// For each zero, as `pole_bounds`.
+    pub zero_bounds: Vec<f64>,
     pub degree_difference: i64,
     pub positive_real: bool,
     pub reasons: Vec<String>,
@@ -134,7 +139,8 @@ fn build_report(name: &str, params: &[ParamDef], bound: &[f64], q: &Rational) ->
             (false, r, Vec::new())
         }
     };
-    let pair = |z: &C64| [z.re, z.im];
+    let (poles, zeros) = pr::located_roots(q, pr.as_ref().ok());
+    let pair = |r: &Root| [r.z.re, r.z.im];
     AdmittanceReport {
         name: name.to_string(),
         parameters: params
@@ -144,8 +150,10 @@ fn build_report(name: &str, params: &[ParamDef], bound: &[f64], q: &Rational) ->
             .collect(),
         numerator: q.num.coeffs().to_vec(),
         denominator: q.den.coeffs().to_vec(),
-        poles: q.poles().iter().map(pair).collect(),
-        zeros: q.zeros().iter().map(pair).collect(),
+        poles: poles.iter().map(pair).collect(),
+        zeros: zeros.iter().map(pair).collect(),
+        pole_bounds: poles.iter().map(|r| r.bound).collect(),
+        zero_bounds: zeros.iter().map(|r| r.bound).collect(),
         degree_difference: q.degree_difference(),
         positive_real,
         reasons,
@@ -193,7 +201,7 @@ fn root_line(z: &C64) -> String {
         format!("s = {:.6e}", z.re)
     } else {
         let wn = z.norm();
-        let zeta = -z.re / wn;
+        let zeta = -z.re / wn + 0.0;
         format!(
             "s = {:.6e} ± {:.6e}j   ({:.4} Hz, ζ = {:.4})",
             z.re,
@@ -201,6 +209,45 @@ fn root_line(z: &C64) -> String {
             wn / tau,
             zeta
         )
+    }
+}
+
+/// Printed roots carry 7 digits; a bound that leaves fewer is shown.
+const SHOWN_REL: f64 = 5e-7;
+
+/// The relative bound of `b` around `z` (absolute at the origin).
+fn relative(z: &C64, b: f64) -> f64 {
+    if z.norm() > 0.0 {
+        b / z.norm()
+    } else {
+        b
+    }
+}
+
+/// The bound that holds for every root of the list, in the title.
+fn bound_note(roots: &[[f64; 2]], bounds: &[f64]) -> String {
+    let worst = roots
+        .iter()
+        .zip(bounds)
+        .map(|(z, b)| relative(&C64::new(z[0], z[1]), *b))
+        .filter(|r| *r <= SHOWN_REL)
+        .fold(0.0, f64::max);
+    if roots.is_empty() || bounds.iter().all(|b| *b == 0.0) {
+        String::new()
+    } else {
+        format!(" (each within {worst:.1e} relative of an exact root, unless marked)")
+    }
+}
+
+/// A mark on a root whose bound exceeds what its printed digits claim.
+fn loose(z: &C64, b: f64) -> String {
+    let r = relative(z, b);
+    if r <= SHOWN_REL {
+        String::new()
+    } else if r.is_finite() {
+        format!("   [within {r:.1e} relative]")
+    } else {
+        "   [no bound: roots not separated]".to_string()
     }
 }
 
@@ -233,14 +280,15 @@ fn render_text(r: &AdmittanceReport, q: &Rational) -> String {
         "degree difference: {} ({kind})\n",
         r.degree_difference
     ));
-    let list = |title: &str, roots: &[C64]| {
-        let mut t = format!("{title}:\n");
+    let list = |title: &str, roots: &[[f64; 2]], bounds: &[f64]| {
+        let mut t = format!("{title}{}:\n", bound_note(roots, bounds));
         let mut shown = Vec::new();
-        for z in roots {
+        for (z, b) in roots.iter().zip(bounds) {
+            let z = C64::new(z[0], z[1]);
             if z.im < 0.0 {
                 continue;
             }
-            shown.push(format!("  {}", root_line(z)));
+            shown.push(format!("  {}{}", root_line(&z), loose(&z, *b)));
         }
         if shown.is_empty() {
             t.push_str("  none\n");
@@ -250,8 +298,8 @@ fn render_text(r: &AdmittanceReport, q: &Rational) -> String {
         }
         t
     };
-    s.push_str(&list("poles", &q.poles()));
-    s.push_str(&list("zeros", &q.zeros()));
+    s.push_str(&list("poles", &r.poles, &r.pole_bounds));
+    s.push_str(&list("zeros", &r.zeros, &r.zero_bounds));
     s.push_str(&format!(
         "positive-real: {}\n",
         if r.positive_real { "yes" } else { "no" }

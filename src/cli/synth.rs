@@ -72,6 +72,9 @@ pub struct SynthReport {
     pub graph: Graph,
     pub max_relative_error: f64,
     pub verification_points: usize,
+    /// The error at the target's pole and zero frequencies (0 when none).
+    pub max_resonance_error: f64,
+    pub resonance_points: usize,
     pub omega_range_rad_s: [f64; 2],
     pub steps: Vec<String>,
 }
@@ -185,12 +188,27 @@ fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
             eprintln!("  step: {s}");
         }
     }
-    if check.max_relative_error.is_nan() || check.max_relative_error > params.tol.verify {
+    if !check.passes(&params.tol) {
+        let at_resonance = check.max_relative_error <= params.tol.verify;
+        let (error, tolerance) = if at_resonance {
+            (check.max_resonance_error, params.tol.resonance)
+        } else {
+            (check.max_relative_error, params.tol.verify)
+        };
         return fail(synth::SynthError::Mismatch {
-            error: check.max_relative_error,
-            tolerance: params.tol.verify,
+            error,
+            tolerance,
+            at_resonance,
         });
     }
+    let at_peaks = if check.resonance_points == 0 {
+        String::new()
+    } else {
+        format!(
+            ", {:.2e} at the {} pole and zero frequencies",
+            check.max_resonance_error, check.resonance_points
+        )
+    };
     let net_name = if name == EXPR_ITEM {
         "Synth".to_string()
     } else {
@@ -214,12 +232,13 @@ fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
             poly_text(&certificate.q.den)
         ),
         format!(
-            "{}; re-derived admittance within {:.2e} (relative) on {} points, {:.3e} to {:.3e} rad/s.",
+            "{}; re-derived admittance within {:.2e} (relative) on {} points, {:.3e} to {:.3e} rad/s{}.",
             counts_text(&counts),
             check.max_relative_error,
             check.points,
             check.omega_min_rad_s,
-            check.omega_max_rad_s
+            check.omega_max_rad_s,
+            at_peaks
         ),
     ];
     let text = real.tree.to_lgn(&net_name, &doc);
@@ -240,6 +259,8 @@ fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
                 graph: real.tree.graph(),
                 max_relative_error: check.max_relative_error,
                 verification_points: check.points,
+                max_resonance_error: check.max_resonance_error,
+                resonance_points: check.resonance_points,
                 omega_range_rad_s: [check.omega_min_rad_s, check.omega_max_rad_s],
                 steps: real.steps,
             };
@@ -255,12 +276,17 @@ fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
                 counts_text(&counts)
             );
             outln!(
-                "verification: max relative error {:.3e} on {} points, {:.3e} to {:.3e} rad/s (tolerance {:.0e})",
+                "verification: max relative error {:.3e} on {} points, {:.3e} to {:.3e} rad/s (tolerance {:.0e}){at_peaks}{}",
                 check.max_relative_error,
                 check.points,
                 check.omega_min_rad_s,
                 check.omega_max_rad_s,
-                params.tol.verify
+                params.tol.verify,
+                if check.resonance_points == 0 {
+                    String::new()
+                } else {
+                    format!(" (tolerance {:.0e})", params.tol.resonance)
+                }
             );
             if let Some(p) = &args.output {
                 outln!("written to {}", p.display());

@@ -47,14 +47,23 @@ pub fn synth_diagnostic(e: &SynthError, span: Span) -> Diagnostic {
         )
         .with_note(format!("{method} produced an element value that is not positive and finite"))
         .with_hint("try another --method"),
-        SynthError::Mismatch { error, tolerance } => Diagnostic::error(
+        SynthError::Mismatch {
+            error,
+            tolerance,
+            at_resonance,
+        } => Diagnostic::error(
             "E0604",
             "synthesised network does not match the target",
             span,
             "this target",
         )
         .with_note(format!(
-            "the re-derived admittance differs from the target by {error:.3e} (relative) on the jω axis; the tolerance is {tolerance:.1e}"
+            "the re-derived admittance differs from the target by {error:.3e} (relative) {}; the tolerance is {tolerance:.1e}",
+            if *at_resonance {
+                "at one of the target's pole and zero frequencies: a resonance narrower than the verification grid's spacing, or a pole pair damped below the axis tolerance (1e-8) and built lossless"
+            } else {
+                "on the jω axis"
+            }
         ))
         .with_hint("try another --method; this is a numerical failure, not a problem with the target"),
     }

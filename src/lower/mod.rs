@@ -139,18 +139,26 @@ pub fn state_space(q: &Rational) -> Result<StateSpace, LowerError> {
     let cascade = cascade(&rem, &q.den, binf, d0);
     let modal = modal(&rem, &q.den, binf, d0);
     // Both forms are exact in exact arithmetic; keep the one whose response
-    // matches Q best over the band of its poles.
+    // matches Q best over the band of its poles. Where both match to rounding
+    // the modal form is kept: a choice flipping on rounding noise would move
+    // landings, whose step control sees how the states are scaled.
     match (cascade, modal) {
-        (Ok(c), Some(m)) => Ok(if misfit(&m, &q) < misfit(&c, &q) {
-            m
-        } else {
-            c
-        }),
+        (Ok(c), Some(m)) => {
+            let (fm, fc) = (misfit(&m, &q), misfit(&c, &q));
+            Ok(if fm <= (2.0 * fc).max(MISFIT_ROUNDING) {
+                m
+            } else {
+                c
+            })
+        }
         (Ok(c), None) => Ok(c),
         (Err(_), Some(m)) => Ok(m),
         (Err(e), None) => Err(e),
     }
 }
+
+/// A misfit at the level of rounding, where the two forms are equivalent.
+const MISFIT_ROUNDING: f64 = 1e-13;
 
 /// The largest relative mismatch of a realisation's response over the
 /// frequencies of Q's poles (two decades beyond each side).
@@ -237,8 +245,13 @@ fn modal(rem: &Poly, den: &Poly, binf: f64, d0: f64) -> Option<StateSpace> {
     let mut c = vec![0.0; n];
     let mut k = 0;
     for p in &poles {
+        // Conjugate pairs take two states: a set that is not closed under
+        // conjugation (it is, from `roots`) has no modal form.
         if p.im < 0.0 {
             continue;
+        }
+        if k + if p.im == 0.0 { 1 } else { 2 } > n {
+            return None;
         }
         let r = rem.eval_c(*p) / dd.eval_c(*p);
         if p.im == 0.0 {
@@ -267,8 +280,14 @@ fn modal(rem: &Poly, den: &Poly, binf: f64, d0: f64) -> Option<StateSpace> {
 
 /// Groups poles into sections and assigns each its zeros (monic factors).
 fn sections(num: &Poly, den: &Poly) -> Result<Vec<Section>, LowerError> {
-    let poles = roots(den);
-    let zeros = roots(num);
+    // Lowest frequencies first: the order the sections are built and given
+    // their zeros in (measured: the better-conditioned cascade).
+    let by_frequency = |mut r: Vec<C64>| {
+        r.sort_by(|a, b| a.norm().total_cmp(&b.norm()).then(b.im.total_cmp(&a.im)));
+        r
+    };
+    let poles = by_frequency(roots(den));
+    let zeros = by_frequency(roots(num));
     if poles
         .iter()
         .chain(&zeros)

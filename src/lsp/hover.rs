@@ -8,7 +8,7 @@ use lsp_types as lsp;
 use super::convert;
 use super::definition::{params, symbol_at, Symbol, ELEMENTS};
 use super::state::Analysis;
-use crate::algebra::{Poly, Rational, C64};
+use crate::algebra::{Poly, Rational, Root};
 use crate::model::{ItemDef, ItemId, Model, NetworkId, ParamDef};
 use crate::units::{describe, si_unit, Dim};
 use crate::{network, pr};
@@ -279,9 +279,12 @@ fn rational_text(s: &mut String, q: Result<Rational, network::NetError>) {
         ));
         return;
     }
-    let roots = |title: &str, r: &[C64]| {
+    let cert = pr::certify(&q);
+    let (poles, zeros) = pr::located_roots(&q, cert.as_ref().ok());
+    let roots = |title: &str, r: &[Root]| {
         let shown: Vec<String> = r
             .iter()
+            .map(|r| r.z)
             .filter(|z| z.im >= 0.0)
             .map(|z| {
                 if z.im == 0.0 {
@@ -297,9 +300,9 @@ fn rational_text(s: &mut String, q: Result<Rational, network::NetError>) {
             format!("- {title}: {}\n", shown.join(", "))
         }
     };
-    s.push_str(&roots("poles", &q.poles()));
-    s.push_str(&roots("zeros", &q.zeros()));
-    match pr::certify(&q) {
+    s.push_str(&roots("poles", &poles));
+    s.push_str(&roots("zeros", &zeros));
+    match cert {
         Ok(_) => s.push_str("- positive-real: yes\n"),
         Err(e) => {
             let (label, note) = pr::describe(&e);

@@ -26,7 +26,7 @@ use num_rational::BigRational;
 use num_traits::Signed;
 
 use crate::algebra::exact::QPoly;
-use crate::algebra::{cluster_roots, roots, Rational, C64};
+use crate::algebra::{cluster_roots, into_closed_lhp, roots, roots_bounded, Rational, Root, C64};
 
 pub use error::describe;
 
@@ -44,6 +44,29 @@ pub struct PositiveReal {
     pub lossless: bool,
     /// What was checked, for reports.
     pub reasons: Vec<String>,
+}
+
+impl PositiveReal {
+    /// Poles and zeros of the certified function with their bounds
+    /// ([`roots_bounded`]). The Routh test proved that none lies in Re s > 0,
+    /// so a root computed just right of the jω axis within its bound is
+    /// moved onto it ([`into_closed_lhp`]).
+    pub fn poles_zeros(&self) -> (Vec<Root>, Vec<Root>) {
+        let mut poles = roots_bounded(&self.q.den);
+        let mut zeros = roots_bounded(&self.q.num);
+        into_closed_lhp(&mut poles);
+        into_closed_lhp(&mut zeros);
+        (poles, zeros)
+    }
+}
+
+/// Poles and zeros of `q` with their bounds, kept in the closed left
+/// half-plane when `cert` certifies this very function (no factor cancelled).
+pub fn located_roots(q: &Rational, cert: Option<&PositiveReal>) -> (Vec<Root>, Vec<Root>) {
+    match cert {
+        Some(c) if c.q == *q => c.poles_zeros(),
+        _ => (roots_bounded(&q.den), roots_bounded(&q.num)),
+    }
 }
 
 /// Why a function is not positive-real.
@@ -156,9 +179,10 @@ pub fn certify(q: &Rational) -> Result<PositiveReal, PrError> {
             }
         }
     }
-    // A double root split by rounding into a close complex pair still marks a touch.
+    // A double root split by rounding into a close pair of simple roots still
+    // marks a touch (exact double roots were handled above).
     let scale = response_scale(&reduced);
-    let near_real: Vec<C64> = roots(&a.to_poly())
+    let near_real: Vec<C64> = roots(&odd.to_poly())
         .into_iter()
         .filter(|x| x.re > 0.0 && x.im.abs() <= 1e-6 * x.norm())
         .collect();

@@ -17,8 +17,13 @@ pub enum SynthError {
     Numerical { step: String },
     /// A built element value or lever ratio is not positive and finite.
     NonPositive { method: &'static str },
-    /// The re-derived admittance differs from the target.
-    Mismatch { error: f64, tolerance: f64 },
+    /// The re-derived admittance differs from the target (`at_resonance`:
+    /// at the target's pole and zero frequencies, not on the log grid).
+    Mismatch {
+        error: f64,
+        tolerance: f64,
+        at_resonance: bool,
+    },
 }
 
 impl SynthError {
@@ -45,9 +50,18 @@ impl std::fmt::Display for SynthError {
                 f,
                 "{method} produced an element value that is not positive and finite"
             ),
-            SynthError::Mismatch { error, tolerance } => write!(
+            SynthError::Mismatch {
+                error,
+                tolerance,
+                at_resonance,
+            } => write!(
                 f,
-                "the network differs from the target by {error:.3e} (tolerance {tolerance:.1e})"
+                "the network differs from the target by {error:.3e}{} (tolerance {tolerance:.1e})",
+                if *at_resonance {
+                    " at a pole or zero frequency"
+                } else {
+                    ""
+                }
             ),
         }
     }

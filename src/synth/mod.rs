@@ -35,7 +35,10 @@ use std::cell::{Cell, RefCell};
 
 pub use error::SynthError;
 pub use tree::{Counts, Edge, ElementValue, Graph, Section, Tree};
-pub use verify::{eval_ratio, grid, max_relative_error, verify, Verification, PIECE};
+pub use verify::{
+    eval_ratio, grid, max_relative_error, resonance_points, rounding_floor, verify, Verification,
+    PIECE,
+};
 
 use verify::max_relative_error_tree;
 
@@ -76,6 +79,11 @@ pub struct Tolerances {
     pub zero: f64,
     /// Largest relative mismatch of the re-derived admittance on the jω axis.
     pub verify: f64,
+    /// The same at the target's pole and zero frequencies, where a lightly
+    /// damped resonance amplifies the rounding of the element values by
+    /// about 1/ζ (measured 5.4e-8 for a Brune network at ζ ≈ 1e-5): looser,
+    /// yet it catches a network that misses the resonance (an O(1) error).
+    pub resonance: f64,
 }
 
 impl Default for Tolerances {
@@ -84,6 +92,7 @@ impl Default for Tolerances {
             axis: 1e-8,
             zero: 1e-9,
             verify: 1e-8,
+            resonance: 1e-6,
         }
     }
 }

@@ -3,7 +3,7 @@
 //! itself (no `.lgn` text round trip), compared with the target on the jω
 //! axis.
 
-use crate::algebra::{roots, Rational, C64};
+use crate::algebra::{roots, roots_bounded, Rational, C64};
 
 use super::{scales, SynthError, Tree};
 
@@ -13,6 +13,11 @@ pub struct Verification {
     /// max over the grid of |Q_built − Q| / max(|Q|, |Q_built|).
     pub max_relative_error: f64,
     pub points: usize,
+    /// The same error at the target's pole and zero frequencies
+    /// ([`resonance_points`]) beyond what evaluating the target's own
+    /// coefficients resolves there ([`rounding_floor`]); 0 when there are none.
+    pub max_resonance_error: f64,
+    pub resonance_points: usize,
     pub omega_min_rad_s: f64,
     pub omega_max_rad_s: f64,
     /// The re-derived admittance (when analysed in one piece).
@@ -37,6 +42,28 @@ pub fn grid(q: &Rational, points: usize) -> Vec<f64> {
     (0..points)
         .map(|i| lo * (hi / lo).powf(i as f64 / (points - 1) as f64))
         .collect()
+}
+
+/// The magnitudes |r| of the target's finite nonzero poles and zeros r off
+/// the jω axis (their bound disks do not reach it) where Q is finite and
+/// nonzero, ascending: a lightly damped pair (`s^2 + 1e-12 s + 1`) resonates
+/// over a band far narrower than the spacing of [`grid`], which steps over
+/// it. On the axis Q is 0 or ∞ and the relative error is not defined; the
+/// neighbourhood is on the grid.
+pub fn resonance_points(q: &Rational) -> Vec<f64> {
+    let mut out: Vec<f64> = roots_bounded(&q.num)
+        .into_iter()
+        .chain(roots_bounded(&q.den))
+        .filter(|r| r.z.re.abs() > r.bound && r.z.norm() > 0.0 && r.z.norm().is_finite())
+        .map(|r| r.z.norm())
+        .filter(|m| {
+            let x = eval_ratio(q, C64::new(0.0, *m)).norm();
+            x.is_finite() && x > 0.0
+        })
+        .collect();
+    out.sort_by(f64::total_cmp);
+    out.dedup();
+    out
 }
 
 /// N(z)/D(z) without overflow: for |z| > 1 from the reversed polynomials
@@ -110,30 +137,90 @@ pub fn verify(tree: &Tree, q: &Rational) -> Result<Verification, SynthError> {
     });
     let qn = Rational::new(q.num.scale_s(rho).scale(1.0 / mu), q.den.scale_s(rho));
     let omegas = grid(&qn, 200);
-    let (values, whole) = rederive(&tn, &omegas)?;
-    let mut err: f64 = 0.0;
-    for (w, y) in omegas.iter().zip(&values) {
-        let x = eval_ratio(&qn, C64::new(0.0, *w));
-        let scale = x.norm().max(y.norm());
-        let e = if scale == 0.0 {
-            0.0
-        } else {
-            (x - y).norm() / scale
-        };
-        err = if e.is_nan() {
-            f64::INFINITY
-        } else {
-            err.max(e)
-        };
-    }
+    let peaks = resonance_points(&qn);
+    let all: Vec<f64> = omegas.iter().chain(&peaks).copied().collect();
+    let (values, whole) = rederive(&tn, &all)?;
+    let errors: Vec<f64> = all
+        .iter()
+        .zip(&values)
+        .map(|(w, y)| relative_error(eval_ratio(&qn, C64::new(0.0, *w)), *y))
+        .collect();
+    let worst = |e: &[f64]| e.iter().copied().fold(0.0, f64::max);
+    let (on_grid, at_peaks) = errors.split_at(omegas.len());
+    let beyond_rounding: Vec<f64> = at_peaks
+        .iter()
+        .zip(&peaks)
+        .map(|(e, w)| (e - rounding_floor(&qn, *w)).max(0.0))
+        .collect();
     Ok(Verification {
-        max_relative_error: err,
+        max_relative_error: worst(on_grid),
         points: omegas.len(),
+        max_resonance_error: worst(&beyond_rounding),
+        resonance_points: peaks.len(),
         omega_min_rad_s: omegas.first().copied().unwrap_or(0.0) * rho,
         omega_max_rad_s: omegas.last().copied().unwrap_or(0.0) * rho,
         built: whole
             .map(|b| Rational::new(b.num.scale_s(1.0 / rho).scale(mu), b.den.scale_s(1.0 / rho))),
     })
+}
+
+/// The relative error with which Q(jω) itself is known from its `f64`
+/// coefficients: 8 (n + 1) u (κ_N + κ_D), κ_P = Σ|p_k| ω^k / |P(jω)|. At a
+/// resonance damped by ζ, κ ≈ 1/ζ: for `s^2 + 1e-12 s + 1` at ω = 1 the
+/// target's value is known to only ~5e-3, so no network can be verified
+/// closer there, while one that misses the resonance is off by ~1.
+pub fn rounding_floor(q: &Rational, omega: f64) -> f64 {
+    let kappa = |p: &crate::algebra::Poly| {
+        let s: f64 = p
+            .coeffs()
+            .iter()
+            .rev()
+            .fold(0.0, |acc, c| acc * omega + c.abs());
+        s / p.eval_c(C64::new(0.0, omega)).norm()
+    };
+    let n = q.num.degree().max(q.den.degree()).unwrap_or(0) as f64;
+    let floor = 8.0 * (n + 1.0) * (f64::EPSILON / 2.0) * (kappa(&q.num) + kappa(&q.den));
+    if floor.is_nan() {
+        f64::INFINITY
+    } else {
+        floor
+    }
+}
+
+/// |x − y| / max(|x|, |y|) of the target's value x and the built one y: 0
+/// where both vanish or both are infinite, 1 where the built value is
+/// infinite or undefined (0/0) and the target's is not (a pole built on
+/// the axis), 0 where the target's own value is undefined.
+fn relative_error(x: C64, y: C64) -> f64 {
+    if x.is_nan() {
+        return 0.0;
+    }
+    if !x.is_finite() || !y.is_finite() {
+        return if x.is_finite() == y.is_finite() {
+            0.0
+        } else {
+            1.0
+        };
+    }
+    let scale = x.norm().max(y.norm());
+    let e = if scale == 0.0 {
+        0.0
+    } else {
+        (x - y).norm() / scale
+    };
+    if e.is_nan() {
+        f64::INFINITY
+    } else {
+        e
+    }
+}
+
+impl Verification {
+    /// Whether the built network matches: within `tol.verify` on the grid
+    /// and `tol.resonance` at the pole and zero frequencies.
+    pub fn passes(&self, tol: &super::Tolerances) -> bool {
+        self.max_relative_error <= tol.verify && self.max_resonance_error <= tol.resonance
+    }
 }
 
 /// Parts above which [`verify`] re-derives a tree piece by piece.
