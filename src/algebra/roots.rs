@@ -233,11 +233,16 @@ fn aberth(c: &[f64], z: &mut [C64]) {
                 continue;
             }
             let (ratio, small) = newton(c, &rev, z[i], false);
-            if small || !ratio.is_finite() {
+            if small {
                 done[i] = true;
                 continue;
             }
             all = false;
+            if !ratio.is_finite() {
+                // p'(z) = 0 or a value out of range: step off the point.
+                z[i] *= C64::from_polar(1.0 + 1e-3, 0.1);
+                continue;
+            }
             let step = aberth_step(z, i, ratio);
             if step.is_finite() {
                 z[i] -= step;
