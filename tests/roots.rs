@@ -362,3 +362,15 @@ fn roots_of_random_real_polynomials_are_closed_under_conjugation() {
         }
     }
 }
+
+#[test]
+fn a_multiple_root_is_marked_with_its_bound_in_the_text() {
+    // (s + 3)^4: the printed digits claim more than the cluster's bound.
+    let (code, out, err) =
+        common::lgnc(&["admittance", "--expr", "(s+3)^4/((s+1)*(s+2)*(s+4)*(s+5))"]);
+    assert_eq!(code, 0, "{err}");
+    let zeros = out.split("zeros").nth(1).expect("zeros listed");
+    assert_eq!(zeros.matches("[within").count(), 4, "{out}");
+    assert!(!out.contains("within 0.0e0"), "{out}");
+    assert!(out.contains("poles (each within"), "{out}");
+}

@@ -226,17 +226,18 @@ fn relative(z: &C64, b: f64) -> f64 {
 
 /// The bound that holds for every root of the list, in the title.
 fn bound_note(roots: &[[f64; 2]], bounds: &[f64]) -> String {
-    let worst = roots
+    let tight: Vec<f64> = roots
         .iter()
         .zip(bounds)
         .map(|(z, b)| relative(&C64::new(z[0], z[1]), *b))
         .filter(|r| *r <= SHOWN_REL)
-        .fold(0.0, f64::max);
-    if roots.is_empty() || bounds.iter().all(|b| *b == 0.0) {
-        String::new()
-    } else {
-        format!(" (each within {worst:.1e} relative of an exact root, unless marked)")
+        .collect();
+    // No note when every root is exact (s = 0) or every one is marked.
+    if tight.is_empty() || bounds.iter().all(|b| *b == 0.0) {
+        return String::new();
     }
+    let worst = tight.iter().copied().fold(0.0, f64::max);
+    format!(" (each within {worst:.1e} relative of an exact root, unless marked)")
 }
 
 /// A mark on a root whose bound exceeds what its printed digits claim.
