@@ -13,6 +13,8 @@
 
 #![cfg(unix)]
 
+mod common;
+
 use std::fs;
 use std::io::Read;
 use std::os::unix::fs::{symlink, FileTypeExt, PermissionsExt};
@@ -28,21 +30,6 @@ fn scratch(name: &str) -> PathBuf {
     let _ = fs::remove_dir_all(&d);
     fs::create_dir_all(&d).expect("scratch dir");
     d
-}
-
-/// Runs lgnc in `dir`: (exit code, stdout, stderr).
-fn lgnc_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(LGNC)
-        .args(args)
-        .current_dir(dir)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("lgnc runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 fn s(p: &Path) -> &str {
@@ -111,7 +98,7 @@ fn output_onto_a_fifo_is_written_through() {
         let reader = drain(&fifo);
         let mut a = args.clone();
         a.push(s(&fifo));
-        let (code, _, err) = lgnc_in(Path::new(ROOT), &a);
+        let (code, _, err) = common::lgnc_in(Path::new(ROOT), &a);
         assert_eq!(code, 0, "{args:?}: {err}");
         // Before joining: a replaced FIFO would leave the reader blocked.
         let ft = fs::symlink_metadata(&fifo)
@@ -135,7 +122,7 @@ fn output_onto_a_symlink_replaces_its_target_and_keeps_link_and_permissions() {
     symlink("real.cir", d.join("link.cir")).expect("link");
     symlink("link.cir", d.join("link2.cir")).expect("link of a link");
     for link in ["link.cir", "link2.cir"] {
-        let (code, _, err) = lgnc_in(
+        let (code, _, err) = common::lgnc_in(
             Path::new(ROOT),
             &[
                 "export",
@@ -158,7 +145,7 @@ fn output_onto_a_symlink_replaces_its_target_and_keeps_link_and_permissions() {
     }
     // A dangling link: the file it names is created.
     symlink("made.lgn", d.join("dangling.lgn")).expect("dangling link");
-    let (code, _, err) = lgnc_in(
+    let (code, _, err) = common::lgnc_in(
         Path::new(ROOT),
         &[
             "synth",
@@ -185,7 +172,7 @@ fn fmt_through_a_symlink_rewrites_the_target() {
     fs::write(d.join("model.lgn"), "network   N=spring( 1 N/m ) ;\n").expect("seed");
     fs::set_permissions(d.join("model.lgn"), fs::Permissions::from_mode(0o600)).expect("chmod");
     symlink("model.lgn", d.join("alias.lgn")).expect("link");
-    let (code, _, err) = lgnc_in(&d, &["fmt", "alias.lgn"]);
+    let (code, _, err) = common::lgnc_in(&d, &["fmt", "alias.lgn"]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(
         fs::read_to_string(d.join("model.lgn")).expect("target"),
@@ -236,7 +223,7 @@ fn output_onto_a_directory_is_a_usage_error_naming_it() {
             ],
             vec!["frf", "stdlib/a220_300.lgn", "a220_300", "--csv", p],
         ] {
-            let (code, _, err) = lgnc_in(Path::new(ROOT), &args);
+            let (code, _, err) = common::lgnc_in(Path::new(ROOT), &args);
             assert_eq!(code, 2, "{args:?}: {err}");
             assert!(err.contains("error[E0770]"), "{args:?}: {err}");
             assert!(err.contains(p), "{args:?} names the path: {err}");
@@ -352,7 +339,7 @@ fn a_full_stdout_is_e0759_not_a_panic() {
 // ---- item 7: sim -o DIR, all or nothing ------------------------------------
 
 fn sim_into(dir: &Path) -> (i32, String, String) {
-    lgnc_in(
+    common::lgnc_in(
         Path::new(ROOT),
         &[
             "sim",
@@ -463,7 +450,7 @@ const REFERENCES: &[(&str, &str, &str)] = &[
 /// The E0104 diagnostics of `lgnc check --message-format json FILE`, as
 /// (line, column) of their primary spans.
 fn e0104_at(proj: &Path, file: &str) -> (i32, Vec<(u64, u64)>, serde_json::Value) {
-    let (code, out, err) = lgnc_in(proj, &["check", "--message-format", "json", file]);
+    let (code, out, err) = common::lgnc_in(proj, &["check", "--message-format", "json", file]);
     let v: serde_json::Value =
         serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out} {err}"));
     let at = v["diagnostics"]
@@ -524,7 +511,7 @@ fn a_link_to_etc_passwd_is_refused_and_never_shown() {
         "use \"sub/passwd.lgn\";\n",
     ] {
         fs::write(proj.join("main.lgn"), text).expect("model");
-        let (code, out, err) = lgnc_in(&proj, &["check", "main.lgn"]);
+        let (code, out, err) = common::lgnc_in(&proj, &["check", "main.lgn"]);
         assert_eq!(code, 1, "{err}");
         assert!(err.contains("error[E0104]"), "{err}");
         assert!(err.contains("main.lgn:1:"), "located: {err}");
@@ -560,14 +547,14 @@ fn allowed_roots_in_lgnc_toml_let_the_links_in() {
 fn lgnc_toml_problems_are_located_in_it() {
     let proj = project("bad-toml", "[paths]\nallowed_roots = \"../outside\"\n");
     fs::write(proj.join("main.lgn"), "network N = spring(1 N/m);\n").expect("model");
-    let (code, _, err) = lgnc_in(&proj, &["check", "main.lgn"]);
+    let (code, _, err) = common::lgnc_in(&proj, &["check", "main.lgn"]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("error[E0771]"), "{err}");
     assert!(err.contains("lgnc.toml:2:"), "{err}");
 
     let proj = project("typo-toml", "[paths]\nallowed_root = [\"../outside\"]\n");
     fs::write(proj.join("main.lgn"), "network N = spring(1 N/m);\n").expect("model");
-    let (code, _, err) = lgnc_in(&proj, &["check", "main.lgn"]);
+    let (code, _, err) = common::lgnc_in(&proj, &["check", "main.lgn"]);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("error[E0771]") && err.contains("allowed_root"),
@@ -579,7 +566,7 @@ fn lgnc_toml_problems_are_located_in_it() {
         "[paths]\nallowed_roots = [\"../nowhere\"]\n",
     );
     fs::write(proj.join("main.lgn"), "network N = spring(1 N/m);\n").expect("model");
-    let (code, _, err) = lgnc_in(&proj, &["check", "main.lgn"]);
+    let (code, _, err) = common::lgnc_in(&proj, &["check", "main.lgn"]);
     assert_eq!(code, 0, "{err}");
     assert!(
         err.contains("warning[W0770]") && err.contains("lgnc.toml:2:"),
@@ -597,11 +584,11 @@ fn a_link_inside_the_project_is_still_fine() {
         "use \"sub/alias.lgn\";\nnetwork M = R;\n",
     )
     .expect("model");
-    let (code, _, err) = lgnc_in(&proj, &["check", "main.lgn"]);
+    let (code, _, err) = common::lgnc_in(&proj, &["check", "main.lgn"]);
     assert_eq!(code, 0, "{err}");
     // And a missing file under a lexically inside path is E0103, not E0104.
     fs::write(proj.join("miss.lgn"), "use \"sub/none.lgn\";\n").expect("model");
-    let (code, _, err) = lgnc_in(&proj, &["check", "miss.lgn"]);
+    let (code, _, err) = common::lgnc_in(&proj, &["check", "miss.lgn"]);
     assert_eq!(code, 1);
     assert!(err.contains("error[E0103]"), "{err}");
 }

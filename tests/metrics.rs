@@ -588,37 +588,6 @@ fn mean_over_stations_is_the_arithmetic_mean() {
 
 // ---------------------------------------------------------------- SciPy oracle
 
-/// Runs `tests/oracles/metrics.py` on `input`; `None` (after a loud SKIPPED) without Python/SciPy.
-fn scipy_oracle(input: &serde_json::Value) -> Option<serde_json::Value> {
-    let dir = std::env::temp_dir().join(format!("lgnc-metrics-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let file = dir.join("input.json");
-    std::fs::write(&file, input.to_string()).expect("write oracle input");
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/oracles/metrics.py");
-    let out = std::process::Command::new("python3")
-        .arg(&script)
-        .arg(&file)
-        .output();
-    let _ = std::fs::remove_dir_all(&dir);
-    let why = match out {
-        Ok(o) if o.status.success() => {
-            return Some(serde_json::from_slice(&o.stdout).expect("oracle prints JSON"))
-        }
-        Ok(o) if o.status.code() == Some(77) => "NumPy/SciPy are not installed".to_string(),
-        Ok(o) => panic!(
-            "the SciPy oracle failed: {}",
-            String::from_utf8_lossy(&o.stderr)
-        ),
-        Err(e) => format!("python3 could not be run ({e})"),
-    };
-    eprintln!("SKIPPED: SciPy cross-check of the metrics: {why}");
-    assert!(
-        std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
-        "the SciPy oracle is required when LGNC_REQUIRE_ORACLES is set ({why})"
-    );
-    None
-}
-
 fn floats(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()
         .expect("array")
@@ -650,7 +619,7 @@ fn filters_resampling_dri_and_psd_match_scipy() {
         "psd_signal_g": z_g, "nfft": 4096, "band": [4.0, 10.0],
         "force_unit": unit, "force_taper": taper,
     });
-    let Some(sp) = scipy_oracle(&input) else {
+    let Some(sp) = common::python_oracle("metrics.py", &input, "SciPy (metrics)") else {
         return;
     };
     let close = |a: &[f64], b: &[f64], tol: f64, what: &str| {

@@ -12,7 +12,6 @@
 
 mod common;
 use common::Rng;
-use std::path::Path;
 
 use lgnc::algebra::exact::QPoly;
 use lgnc::algebra::{roots_bounded, Poly, Rational, Root, C64};
@@ -224,37 +223,6 @@ fn the_issue_reproducer_prints_no_right_half_plane_root() {
     assert!(!out.contains("ζ = -"), "{out}");
 }
 
-/// Runs `tests/oracles/roots.py`; `None` (after a loud SKIPPED) without mpmath.
-fn mpmath_oracle(input: &serde_json::Value) -> Option<serde_json::Value> {
-    let dir = std::env::temp_dir().join(format!("lgnc-roots-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let file = dir.join("input.json");
-    std::fs::write(&file, input.to_string()).expect("write oracle input");
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/oracles/roots.py");
-    let out = std::process::Command::new("python3")
-        .arg(&script)
-        .arg(&file)
-        .output();
-    let _ = std::fs::remove_dir_all(&dir);
-    let why = match out {
-        Ok(o) if o.status.success() => {
-            return Some(serde_json::from_slice(&o.stdout).expect("oracle prints JSON"))
-        }
-        Ok(o) if o.status.code() == Some(77) => "mpmath is not installed".to_string(),
-        Ok(o) => panic!(
-            "the mpmath oracle failed: {}",
-            String::from_utf8_lossy(&o.stderr)
-        ),
-        Err(e) => format!("python3 could not be run ({e})"),
-    };
-    eprintln!("SKIPPED: mpmath cross-check of the roots: {why}");
-    assert!(
-        std::env::var_os("LGNC_REQUIRE_ORACLES").is_none(),
-        "the mpmath oracle is required when LGNC_REQUIRE_ORACLES is set ({why})"
-    );
-    None
-}
-
 #[test]
 fn every_bound_holds_against_an_80_digit_newton_oracle() {
     let mut rng = Rng(99);
@@ -300,7 +268,11 @@ fn every_bound_holds_against_an_80_digit_newton_oracle() {
             })
         })
         .collect();
-    let Some(out) = mpmath_oracle(&serde_json::Value::Array(input)) else {
+    let Some(out) = common::python_oracle(
+        "roots.py",
+        &serde_json::Value::Array(input),
+        "mpmath (roots)",
+    ) else {
         return;
     };
     let mut worst: f64 = 0.0;
