@@ -1,6 +1,6 @@
-//! `lgnc opt`, `lgnc sweep` and `lgnc merge` over real (short, rigid)
-//! simulations: determinism across thread counts, shards merged back into
-//! the single-run result, tables, CSV and contour plots, usage errors.
+//! `lgnc opt` and `lgnc sweep` over real (short, rigid) simulations:
+//! determinism across thread counts, tables, CSV and contour plots, usage
+//! errors (shards and `lgnc merge`: `tests/shards.rs`).
 
 mod common;
 
@@ -73,35 +73,6 @@ fn results_do_not_depend_on_the_number_of_threads() {
     assert_eq!(s["starts"].as_array().map(Vec::len), Some(2));
     assert!(s["best"]["cost"].as_f64().is_some());
     assert!(s["history"].as_array().is_some_and(|h| !h.is_empty()));
-}
-
-#[test]
-fn shards_merge_into_the_single_run_result() {
-    for (cmd, study) in [("sweep", "op_grid"), ("opt", "op_multi")] {
-        let single = json(&[cmd, FILE, "--study", study, "--format", "json", "-q"]);
-        let mut parts = Vec::new();
-        for k in 1..=2 {
-            let out = temp(&format!("{study}-{k}.jsonl"));
-            let shard = format!("{k}/2");
-            let o = out.display().to_string();
-            let (code, _, err) = lgnc(&[
-                cmd, FILE, "--study", study, "--shard", &shard, "-o", &o, "-q",
-            ]);
-            assert_eq!(code, 0, "{err}");
-            parts.push(o);
-        }
-        let mut args = vec!["merge"];
-        args.extend(parts.iter().map(String::as_str));
-        assert_eq!(
-            json(&args),
-            single,
-            "{study}: merged shards differ from one run"
-        );
-        // One shard alone is incomplete, and says so.
-        let (code, _, err) = lgnc(&["merge", &parts[0]]);
-        assert_eq!(code, 1);
-        assert!(err.contains("incomplete"), "{err}");
-    }
 }
 
 #[test]

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::{CompileArgs, Face, EXIT_OK};
 use crate::driver::errors::{self, Failure};
-use crate::optimise::{merge_lines, ShardLine};
+use crate::optimise::{merge_shards, parse_shard, ShardFile};
 use crate::render::write_file;
 
 /// Arguments of `lgnc merge`.
@@ -32,17 +32,20 @@ pub fn run(args: MergeArgs) -> u8 {
 }
 
 fn execute(args: &MergeArgs) -> Result<(), Failure> {
-    let mut lines = Vec::new();
+    let mut files = Vec::new();
     for f in &args.files {
-        lines.extend(read_shard(f)?);
+        files.push(read_shard(f)?);
     }
     let invalid =
         |m: String| Failure::input(errors::unlocated("E0765", "cannot merge the shards", m));
-    let (opt, sweep) = merge_lines(lines).map_err(invalid)?;
-    let text = if opt.is_empty() {
-        super::study_table::sweep_json(&sweep)
-    } else if sweep.is_empty() {
-        super::study_table::opt_json(&opt)
+    let merged = merge_shards(&files).map_err(invalid)?;
+    for w in &merged.warnings {
+        super::output::warn(w.clone());
+    }
+    let text = if merged.opt.is_empty() {
+        super::study_table::sweep_json(&merged.sweep)
+    } else if merged.sweep.is_empty() {
+        super::study_table::opt_json(&merged.opt)
     } else {
         return Err(invalid(
             "the shards mix sweeps and optimisations; merge them separately".to_string(),
@@ -57,24 +60,12 @@ fn execute(args: &MergeArgs) -> Result<(), Failure> {
     }
 }
 
-/// The shard lines of one file (E0500 unreadable, E0765 not a shard line).
-fn read_shard(f: &Path) -> Result<Vec<ShardLine>, Failure> {
+/// One complete shard file (E0500 unreadable, E0765 not a complete shard).
+fn read_shard(f: &Path) -> Result<ShardFile, Failure> {
     let text = std::fs::read_to_string(f).map_err(|e| errors::unreadable(f, e))?;
-    text.lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(n, line)| {
-            serde_json::from_str::<ShardLine>(line).map_err(|e| {
-                Failure::input(errors::unlocated(
-                    "E0765",
-                    "cannot merge the shards",
-                    format!(
-                        "{}:{}: not a shard line of `lgnc opt/sweep --shard`: {e}",
-                        f.display(),
-                        n + 1
-                    ),
-                ))
-            })
-        })
-        .collect()
+    let name = f.display().to_string();
+    parse_shard(&text)
+        .map_err(|e| format!("`{name}`: {e}"))
+        .and_then(|p| p.into_complete(&name))
+        .map_err(|m| Failure::input(errors::unlocated("E0765", "cannot merge the shards", m)))
 }

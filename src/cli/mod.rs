@@ -33,8 +33,10 @@ mod merge;
 mod modes;
 pub mod output;
 mod report;
+mod shard;
 mod sim;
 mod study;
+mod study_from;
 mod study_table;
 mod synth;
 
@@ -45,7 +47,7 @@ pub use output::Face;
 
 /// lgnc — compiler and toolchain for .lgn landing-gear network models.
 #[derive(Debug, Parser)]
-#[command(name = "lgnc", version, about, propagate_version = true)]
+#[command(name = "lgnc", version = VERSION, about, propagate_version = true)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -126,6 +128,9 @@ pub enum Command {
     /// Synthesise a network of springs, dampers and inerters from a positive-real target.
     Synth(synth::SynthArgs),
 }
+
+/// `lgnc --version`: the version and the commit built from (`build.rs`).
+const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (", env!("LGNC_COMMIT"), ")");
 
 /// Runs a parsed command line and returns the exit code.
 pub fn run(cli: Cli) -> u8 {

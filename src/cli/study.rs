@@ -3,18 +3,21 @@
 //! table or JSON, `--shard K/N` slices as JSON lines for `lgnc merge`, and
 //! Ctrl-C keeping the best result so far.
 
+use std::collections::BTreeSet;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::shard::{self, Opened, OrderedLines, ShardWriter};
 use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, EXIT_USAGE};
 use crate::compile_paths;
 use crate::model::{Method, Model, StudyDef, StudyId};
 use crate::optimise::{
-    aggregate_starts, full_factorial, latin_hypercube, multi_start, run_study, Evaluator,
-    OptReport, PointReport, RunReport, Shard, ShardLine, StudyObjective, StudyProblem, SweepReport,
+    aggregate_starts, full_factorial, latin_hypercube, multi_start_with, run_study_from, Evaluator,
+    OptReport, PointReport, RunReport, Shard, ShardHeader, ShardLine, ShardStudy, ShardUnit,
+    StudyObjective, StudyProblem, SweepReport, SHARD_FORMAT,
 };
 use crate::render::write_file;
 
@@ -42,6 +45,15 @@ pub struct StudyArgs {
     /// starts) and write JSON lines for `lgnc merge`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<Shard>,
+    /// With --shard and -o: continue a killed shard from the lines its
+    /// partial file holds.
+    #[arg(long, requires = "shard")]
+    pub resume: bool,
+    /// `lgnc opt`, grid studies: take the grid's results from this merged
+    /// sweep (`lgnc merge` of `lgnc sweep --shard` runs) and run only the
+    /// local refinement.
+    #[arg(long, value_name = "MERGED.json", conflicts_with = "shard")]
+    pub from: Option<PathBuf>,
     /// No progress bars.
     #[arg(short, long)]
     pub quiet: bool,
@@ -90,6 +102,12 @@ fn execute(args: &StudyArgs, mode: Mode, face: &mut Face) -> Result<u8, u8> {
     if mode == Mode::Opt && (args.csv.is_some() || args.plot.is_some()) {
         return Err(fail(EXIT_USAGE, "--csv and --plot belong to `lgnc sweep`"));
     }
+    if mode == Mode::Sweep && args.from.is_some() {
+        return Err(fail(
+            EXIT_USAGE,
+            "--from belongs to `lgnc opt`: it runs a grid study's refinement after a sharded sweep",
+        ));
+    }
     if args.shard.is_some() && (args.csv.is_some() || args.plot.is_some()) {
         return Err(fail(
             EXIT_USAGE,
@@ -121,11 +139,23 @@ fn execute(args: &StudyArgs, mode: Mode, face: &mut Face) -> Result<u8, u8> {
         eprintln!("\ninterrupted: finishing the running simulations and writing the best so far");
     });
     let show = !args.quiet && std::io::stderr().is_terminal();
-    let shard = args.shard.unwrap_or(Shard::ALL);
+    if let Some(shard) = args.shard {
+        let run = ShardRun {
+            args,
+            mode,
+            shard,
+            show,
+            pool: &pool,
+        };
+        return run.execute(&compilation, &studies);
+    }
+    let grids = match &args.from {
+        Some(path) => super::study_from::read_grids(path)?,
+        None => Vec::new(),
+    };
 
     let mut opts = Vec::new();
     let mut sweeps = Vec::new();
-    let mut lines = Vec::new();
     let mut bases = crate::optimise::BasisCache::default();
     for (id, name, study) in &studies {
         let problem = StudyProblem::new(study);
@@ -134,42 +164,19 @@ fn execute(args: &StudyArgs, mode: Mode, face: &mut Face) -> Result<u8, u8> {
         let bar = progress(show, name);
         let tick = || bar.inc(1);
         let objective = StudyObjective::new(&problem, sim.as_ref(), &INTERRUPTED, &tick);
+        let from = match &args.from {
+            Some(path) => Some(super::study_from::grid_of(
+                path, &grids, name, study, &problem, &objective,
+            )?),
+            None => None,
+        };
         pool.install(|| match mode {
-            Mode::Sweep => {
-                let (report, slice) = sweep(name, study, &problem, &objective, shard, &bar);
-                match args.shard {
-                    Some(_) => lines.extend(slice),
-                    None => sweeps.push(report),
+            Mode::Sweep => sweeps.push(sweep(name, study, &problem, &objective, &bar)),
+            Mode::Opt => match &study.method {
+                Method::MultiStart { .. } => {
+                    opts.push(starts(name, study, &problem, &objective, &bar));
                 }
-            }
-            Mode::Opt => match (&study.method, args.shard) {
-                (Method::MultiStart { .. }, _) => {
-                    let (report, slice) = starts(name, study, &problem, &objective, shard, &bar);
-                    match args.shard {
-                        Some(_) => lines.extend(slice),
-                        None => opts.push(report),
-                    }
-                }
-                (_, Some(_)) if shard != Shard::ALL => {
-                    let w = crate::driver::errors::unlocated(
-                        "W0751",
-                        "run warning",
-                        format!(
-                            "`{name}` is a single search and cannot be sliced; shard 1/N runs it"
-                        ),
-                    );
-                    face.report(
-                        &[crate::diag::Diagnostic {
-                            severity: crate::diag::Severity::Warning,
-                            ..w
-                        }],
-                        &compilation.sources,
-                    );
-                    if shard.k == 1 {
-                        opts.push(single(name, study, &problem, &objective));
-                    }
-                }
-                _ => opts.push(single(name, study, &problem, &objective)),
+                _ => opts.push(single(name, study, &problem, &objective, from)),
             },
         });
         bar.finish_and_clear();
@@ -181,14 +188,14 @@ fn execute(args: &StudyArgs, mode: Mode, face: &mut Face) -> Result<u8, u8> {
     for r in &mut sweeps {
         r.interrupted = interrupted;
     }
-    write_outputs(args, model, &studies, &opts, &sweeps, &lines)?;
+    write_outputs(args, &studies, &opts, &sweeps)?;
     let all_failed = opts.iter().any(|r| r.best.is_none())
         || sweeps
             .iter()
             .any(|s| s.points.iter().all(|p| p.cost.is_none()));
     Ok(if interrupted {
         EXIT_INTERRUPTED
-    } else if all_failed && args.shard.is_none() {
+    } else if all_failed {
         fail(
             EXIT_NUMERIC,
             "a study found no feasible point (see the reasons in its history)",
@@ -196,6 +203,148 @@ fn execute(args: &StudyArgs, mode: Mode, face: &mut Face) -> Result<u8, u8> {
     } else {
         EXIT_OK
     })
+}
+
+/// One `--shard K/N` run: the header, the lines streamed into the shard's
+/// file (resumed from a partial one with `--resume`), the `end` line.
+struct ShardRun<'a> {
+    args: &'a StudyArgs,
+    mode: Mode,
+    shard: Shard,
+    show: bool,
+    pool: &'a rayon::ThreadPool,
+}
+
+impl ShardRun<'_> {
+    fn execute(&self, compilation: &crate::Compilation, studies: &Selected<'_>) -> Result<u8, u8> {
+        if self.mode == Mode::Opt {
+            if let Some((_, name, _)) = studies
+                .iter()
+                .find(|(_, _, s)| !matches!(s.method, Method::MultiStart { .. }))
+            {
+                return Err(fail(
+                    EXIT_USAGE,
+                    format!(
+                        "`{name}` is a single search and cannot be sliced: shard multi-start \
+                         studies (select them with --study), shard a grid study's grid with \
+                         `lgnc sweep --shard` and refine the merged grid with `lgnc opt --from`"
+                    ),
+                ));
+            }
+        }
+        let header = self.header(compilation, studies);
+        let (writer, done) =
+            match ShardWriter::open(self.args.output.as_deref(), self.args.resume, &header) {
+                Ok(Opened::Run(w, done)) => (w, done),
+                Ok(Opened::Complete) => {
+                    eprintln!(
+                        "shard {}/{} is already complete",
+                        self.shard.k, self.shard.n
+                    );
+                    return Ok(EXIT_OK);
+                }
+                Err(f) => return Err(super::output::raise(f)),
+            };
+        let model = &compilation.model;
+        let mut bases = crate::optimise::BasisCache::default();
+        for (id, name, study) in studies {
+            let problem = StudyProblem::new(study);
+            let sim = crate::optimise::simulator(model, *id, &mut bases)
+                .map_err(|m| fail(EXIT_INPUT, m))?;
+            let bar = progress(self.show, name);
+            let tick = || bar.inc(1);
+            let objective = StudyObjective::new(&problem, sim.as_ref(), &INTERRUPTED, &tick);
+            let done = shard::done_indices(&done, name);
+            let lines = OrderedLines::new(&writer);
+            self.pool.install(|| {
+                let study = StudyCtx {
+                    name,
+                    study,
+                    problem: &problem,
+                    objective: &objective,
+                };
+                match self.mode {
+                    Mode::Sweep => sweep_lines(&study, self.shard, &done, &lines, &bar),
+                    Mode::Opt => start_lines(&study, self.shard, &done, &lines, &bar),
+                }
+            });
+            bar.finish_and_clear();
+            if let Some(f) = writer.failure() {
+                return Err(super::output::raise(f));
+            }
+        }
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            let at = writer.partial_path().unwrap_or_else(|| "the output".into());
+            eprintln!(
+                "interrupted: shard {}/{} is incomplete; its finished lines are in `{at}`; \
+                 rerun it with --resume to continue",
+                self.shard.k, self.shard.n
+            );
+            return Ok(EXIT_INTERRUPTED);
+        }
+        writer.finish().map_err(super::output::raise)?;
+        Ok(EXIT_OK)
+    }
+
+    /// The header: what runs, by which build, and this shard's slices.
+    fn header(&self, compilation: &crate::Compilation, studies: &Selected<'_>) -> ShardHeader {
+        use crate::driver::provenance;
+        let command = match self.mode {
+            Mode::Sweep => "sweep",
+            Mode::Opt => "opt",
+        };
+        let names: Vec<&str> = studies.iter().map(|(_, n, _)| n.as_str()).collect();
+        let mut options = vec![command];
+        options.extend(&names);
+        let plan = studies
+            .iter()
+            .map(|(_, name, study)| {
+                let problem = StudyProblem::new(study);
+                let (unit, total, shape, method) = match self.mode {
+                    Mode::Sweep => {
+                        let shape = grid_shape(study);
+                        let total = full_factorial(&problem.space, &shape).len();
+                        (ShardUnit::Point, total, Some(shape), None)
+                    }
+                    Mode::Opt => (
+                        ShardUnit::Start,
+                        start_points(study, &problem).len(),
+                        None,
+                        Some(method_name(&study.method)),
+                    ),
+                };
+                let range = self.shard.slice(total);
+                ShardStudy {
+                    name: name.clone(),
+                    unit,
+                    total,
+                    variables: var_names(study),
+                    shape,
+                    method,
+                    start: range.start,
+                    end: range.end,
+                }
+            })
+            .collect();
+        ShardHeader {
+            format: SHARD_FORMAT,
+            command: command.to_string(),
+            study_hash: provenance::study_hash(&compilation.sources, &options),
+            build: provenance::build_id(),
+            cpu: provenance::cpu_path(),
+            k: self.shard.k,
+            n: self.shard.n,
+            studies: plan,
+        }
+    }
+}
+
+/// A study being run, with its problem and objective.
+struct StudyCtx<'a> {
+    name: &'a str,
+    study: &'a StudyDef,
+    problem: &'a StudyProblem,
+    objective: &'a StudyObjective<'a>,
 }
 
 type Selected<'m> = Vec<(StudyId, String, &'m StudyDef)>;
@@ -213,8 +362,8 @@ pub(crate) fn run_opt_study_with(
     let tick = || bar.inc(1);
     let objective = StudyObjective::new(&problem, sim, &INTERRUPTED, &tick);
     let report = match &study.method {
-        Method::MultiStart { .. } => starts(name, study, &problem, &objective, Shard::ALL, &bar).0,
-        _ => single(name, study, &problem, &objective),
+        Method::MultiStart { .. } => starts(name, study, &problem, &objective, &bar),
+        _ => single(name, study, &problem, &objective, None),
     };
     bar.finish_and_clear();
     report
@@ -297,14 +446,16 @@ fn var_names(study: &StudyDef) -> Vec<String> {
     study.vars.iter().map(|v| v.name.clone()).collect()
 }
 
-/// A single local search (or grid refinement) as a report.
+/// A single local search (or grid refinement) as a report; `from`: the
+/// grid's records from a merged sweep (`--from`).
 fn single(
     name: &str,
     study: &StudyDef,
     problem: &StudyProblem,
     objective: &StudyObjective<'_>,
+    from: Option<Vec<(Vec<f64>, crate::optimise::Record)>>,
 ) -> OptReport {
-    let run = run_study(study, problem, objective);
+    let run = run_study_from(study, problem, objective, from);
     let point = |r: &crate::optimise::Record| PointReport::new(&problem.space, r, objective);
     let best = run
         .best
@@ -324,136 +475,191 @@ fn single(
     }
 }
 
-/// A multi-start's starts in this shard; the report aggregates them.
+/// A multi-start's starts (normalised), as every run of it draws them.
+fn start_points(study: &StudyDef, problem: &StudyProblem) -> Vec<Vec<f64>> {
+    match &study.method {
+        Method::MultiStart { starts, seed, .. } => latin_hypercube(&problem.space, *starts, *seed),
+        _ => Vec::new(),
+    }
+}
+
+/// A multi-start's local search from one start, and its report.
+fn start_run(
+    problem: &StudyProblem,
+    objective: &StudyObjective<'_>,
+    run: &crate::optimise::Run,
+) -> RunReport {
+    let point = |r: &crate::optimise::Record| PointReport::new(&problem.space, r, objective);
+    RunReport {
+        best: run
+            .result
+            .best
+            .as_ref()
+            .map(|b| PointReport::of_best(&problem.space, b, objective)),
+        evaluations: run.history.len(),
+        iterations: run.result.iterations,
+        stop: run.result.stop.describe().into(),
+        history: run.history.iter().map(point).collect(),
+    }
+}
+
+/// The local searches of a multi-start, from each of `starts`; `on_done`
+/// hears of each run as it ends.
+fn run_starts(
+    study: &StudyDef,
+    problem: &StudyProblem,
+    objective: &StudyObjective<'_>,
+    starts: &[Vec<f64>],
+    on_done: &(dyn Fn(usize, &crate::optimise::Run) + Sync),
+) -> Vec<crate::optimise::Run> {
+    let Method::MultiStart { inner, .. } = &study.method else {
+        unreachable!("called for multi-start studies only")
+    };
+    let search = |ev: &mut Evaluator<'_>, u: &[f64]| {
+        crate::optimise::local_search(inner, !problem.nonlinear.is_empty(), ev, u)
+    };
+    multi_start_with(&problem.space, objective, starts, &search, on_done).0
+}
+
+/// A whole multi-start as a report.
 fn starts(
     name: &str,
     study: &StudyDef,
     problem: &StudyProblem,
     objective: &StudyObjective<'_>,
-    shard: Shard,
     bar: &ProgressBar,
-) -> (OptReport, Vec<ShardLine>) {
-    let Method::MultiStart {
-        inner,
-        starts,
-        seed,
-    } = &study.method
-    else {
-        unreachable!("called for multi-start studies only")
-    };
-    let all = latin_hypercube(&problem.space, *starts, *seed);
-    let range = shard.slice(all.len());
-    bar.set_message(format!(
-        "starts {}..{} of {}",
-        range.start + 1,
-        range.end,
-        all.len()
-    ));
-    let local = StudyDef {
-        method: (**inner).clone(),
-        ..study.clone()
-    };
-    let search = |ev: &mut Evaluator<'_>, u: &[f64]| {
-        crate::optimise::local_search(&local.method, !problem.nonlinear.is_empty(), ev, u)
-    };
-    let (runs, _) = multi_start(&problem.space, objective, &all[range.clone()], &search);
-    let point = |r: &crate::optimise::Record| PointReport::new(&problem.space, r, objective);
+) -> OptReport {
+    let all = start_points(study, problem);
+    bar.set_message(format!("{} starts", all.len()));
+    let runs = run_starts(study, problem, objective, &all, &|_, _| {});
     let reports: Vec<RunReport> = runs
         .iter()
-        .map(|r| RunReport {
-            best: r
-                .result
-                .best
-                .as_ref()
-                .map(|b| PointReport::of_best(&problem.space, b, objective)),
-            evaluations: r.history.len(),
-            iterations: r.result.iterations,
-            stop: r.result.stop.describe().into(),
-            history: r.history.iter().map(point).collect(),
-        })
+        .map(|r| start_run(problem, objective, r))
         .collect();
-    let method = method_name(&study.method);
-    let vars = var_names(study);
-    let lines = reports
-        .iter()
-        .enumerate()
-        .map(|(i, run)| ShardLine::Start {
-            study: name.to_string(),
-            method: method.clone(),
-            variables: vars.clone(),
-            index: range.start + i,
-            total: all.len(),
-            run: run.clone(),
-        })
-        .collect();
-    (aggregate_starts(name, &method, &vars, &reports), lines)
+    aggregate_starts(
+        name,
+        &method_name(&study.method),
+        &var_names(study),
+        &reports,
+    )
 }
 
-/// A sweep's grid points in this shard.
+/// This shard's starts of a multi-start (those not `done`), each written as
+/// a line when its run ends; a run cut short by Ctrl-C is not written.
+fn start_lines(
+    c: &StudyCtx<'_>,
+    shard: Shard,
+    done: &BTreeSet<usize>,
+    lines: &OrderedLines<'_>,
+    bar: &ProgressBar,
+) {
+    let all = start_points(c.study, c.problem);
+    let todo: Vec<usize> = shard
+        .slice(all.len())
+        .filter(|i| !done.contains(i))
+        .collect();
+    bar.set_message(format!("{} starts of {}", todo.len(), all.len()));
+    let us: Vec<Vec<f64>> = todo.iter().map(|&i| all[i].clone()).collect();
+    let method = method_name(&c.study.method);
+    let variables = var_names(c.study);
+    let on_done = |j: usize, run: &crate::optimise::Run| {
+        if crate::optimise::Objective::stopped(c.objective) {
+            return;
+        }
+        let line = ShardLine::Start {
+            study: c.name.to_string(),
+            method: method.clone(),
+            variables: variables.clone(),
+            index: todo[j],
+            total: all.len(),
+            run: start_run(c.problem, c.objective, run),
+        };
+        lines.put(j, &line);
+    };
+    run_starts(c.study, c.problem, c.objective, &us, &on_done);
+}
+
+/// The grid size of a sweep, per variable.
+fn grid_shape(study: &StudyDef) -> Vec<usize> {
+    study.vars.iter().map(|v| v.points.unwrap_or(1)).collect()
+}
+
+/// A whole sweep as a report.
 fn sweep(
     name: &str,
     study: &StudyDef,
     problem: &StudyProblem,
     objective: &StudyObjective<'_>,
-    shard: Shard,
     bar: &ProgressBar,
-) -> (SweepReport, Vec<ShardLine>) {
-    let shape: Vec<usize> = study.vars.iter().map(|v| v.points.unwrap_or(1)).collect();
+) -> SweepReport {
+    let shape = grid_shape(study);
     let grid = full_factorial(&problem.space, &shape);
-    let range = shard.slice(grid.len());
-    bar.set_length(range.len() as u64);
+    bar.set_length(grid.len() as u64);
     let mut ev = Evaluator::new(&problem.space, objective);
-    let outcomes = ev.eval_batch(&grid[range.clone()]);
-    // Points the run stopped before simulating (Ctrl-C) are left out; each
-    // point keeps its index in the whole grid.
-    let (indices, points): (Vec<usize>, Vec<PointReport>) = grid[range.clone()]
+    let outcomes = ev.eval_batch(&grid);
+    // Points the run stopped before simulating (Ctrl-C) are left out.
+    let points: Vec<PointReport> = grid
         .iter()
         .zip(outcomes)
-        .enumerate()
-        .filter(|(_, (u, _))| !ev.skipped(u))
-        .map(|(i, (u, outcome))| {
+        .filter(|(u, _)| !ev.skipped(u))
+        .map(|(u, outcome)| {
             let rec = crate::optimise::Record {
                 x: problem.space.to_physical(u),
                 outcome,
             };
-            (
-                range.start + i,
-                PointReport::new(&problem.space, &rec, objective),
-            )
-        })
-        .unzip();
-    let vars = var_names(study);
-    let lines = indices
-        .iter()
-        .zip(&points)
-        .map(|(&index, p)| ShardLine::Point {
-            study: name.to_string(),
-            variables: vars.clone(),
-            shape: shape.clone(),
-            index,
-            total: grid.len(),
-            point: p.clone(),
+            PointReport::new(&problem.space, &rec, objective)
         })
         .collect();
-    (
-        SweepReport {
-            name: name.to_string(),
-            variables: vars,
-            shape,
-            points,
-            interrupted: false,
-        },
-        lines,
-    )
+    SweepReport {
+        name: name.to_string(),
+        variables: var_names(study),
+        shape,
+        points,
+        interrupted: false,
+    }
+}
+
+/// This shard's grid points of a sweep (those not `done`), each written as
+/// a line once simulated.
+fn sweep_lines(
+    c: &StudyCtx<'_>,
+    shard: Shard,
+    done: &BTreeSet<usize>,
+    lines: &OrderedLines<'_>,
+    bar: &ProgressBar,
+) {
+    let shape = grid_shape(c.study);
+    let grid = full_factorial(&c.problem.space, &shape);
+    let todo: Vec<usize> = shard
+        .slice(grid.len())
+        .filter(|i| !done.contains(i))
+        .collect();
+    bar.set_length(todo.len() as u64);
+    let us: Vec<Vec<f64>> = todo.iter().map(|&i| grid[i].clone()).collect();
+    let variables = var_names(c.study);
+    let on_done = |j: usize, outcome: &crate::optimise::Outcome| {
+        let rec = crate::optimise::Record {
+            x: c.problem.space.to_physical(&us[j]),
+            outcome: outcome.clone(),
+        };
+        let line = ShardLine::Point {
+            study: c.name.to_string(),
+            variables: variables.clone(),
+            shape: shape.clone(),
+            index: todo[j],
+            total: grid.len(),
+            point: PointReport::new(&c.problem.space, &rec, c.objective),
+        };
+        lines.put(j, &line);
+    };
+    Evaluator::new(&c.problem.space, c.objective).eval_batch_with(&us, &on_done);
 }
 
 fn write_outputs(
     args: &StudyArgs,
-    model: &Model,
     studies: &Selected<'_>,
     opts: &[OptReport],
     sweeps: &[SweepReport],
-    lines: &[ShardLine],
 ) -> Result<(), u8> {
     let emit = |text: String| -> Result<(), u8> {
         match &args.output {
@@ -464,15 +670,6 @@ fn write_outputs(
             }
         }
     };
-    if args.shard.is_some() {
-        let mut text = String::new();
-        for l in lines {
-            let s = serde_json::to_string(l).map_err(|e| fail(EXIT_NUMERIC, e))?;
-            text.push_str(&s);
-            text.push('\n');
-        }
-        return emit(text);
-    }
     if let Some(csv) = &args.csv {
         let text = super::study_table::sweeps_csv(sweeps);
         write_file(csv, &text).map_err(|e| super::output::raise(e.to_failure()))?;
@@ -493,7 +690,6 @@ fn write_outputs(
             crate::optimise::sweep_svg(s, &study.space).map_err(|m| fail(EXIT_NUMERIC, m))?;
         write_file(svg, &text).map_err(|e| super::output::raise(e.to_failure()))?;
     }
-    let _ = model;
     let text = match (args.format, opts.is_empty()) {
         (OutputFormat::Json, false) => super::study_table::opt_json(opts),
         (OutputFormat::Json, true) => super::study_table::sweep_json(sweeps),

@@ -291,9 +291,13 @@ codes! {
         "`lgnc sim -o DIR` draws SVG plots of the run; drawing one failed (for example a \
          series with no finite values). Exit code 3.";
     "E0765", "cannot merge the shards",
-        "`lgnc merge` reads the JSON lines of `lgnc opt --shard` or `lgnc sweep --shard`. A \
-         line that is not such a shard line, shards of different studies or runs, or sweeps \
-         mixed with optimisations cannot be merged.";
+        "`lgnc merge` reads the files of `lgnc opt --shard K/N` or `lgnc sweep --shard K/N`: \
+         each starts with a header line (the study hash, the build, K and N, the slice of \
+         each study it owns) and ends with an `end` line once complete. It merges only a \
+         complete, consistent set: every K of 1..N exactly once, all from the same study \
+         files and options and the same build, every point or start once. A file without \
+         its `end` line comes from an interrupted run: rerun that shard with `--resume`. \
+         Exit code 1.";
     "E0766", "no such error code",
         "`lgnc explain CODE` knows the codes lgnc emits; `lgnc explain` lists them. Exit \
          code 2.";
@@ -319,6 +323,18 @@ codes! {
          other than `allowed_roots`, a list of strings: directories, relative to the project \
          root, from which models may also read files.\n\n    [paths]\n    \
          allowed_roots = [\"../libs\", \"/opt/gear-models\"]";
+    "E0772", "cannot resume the shard",
+        "`--shard K/N --resume -o FILE` continues a killed run from the whole lines of its \
+         partial file (`.FILE.lgnc-partial`). It refuses a partial file whose header differs \
+         from this run's: another study file or options, another build, another K/N, or \
+         another SIMD path (a different kind of machine). Rerun without `--resume` to start \
+         the shard over. Exit code 1.";
+    "E0773", "the grid does not match the study",
+        "`lgnc opt FILE --study S --from MERGED.json` runs a grid study's local refinement \
+         after its grid was swept in shards and merged. The merged document must hold the \
+         study's whole grid, point for point: the same variables, the same grid size and \
+         the same parameter values, not interrupted. Sweep the study's current file again \
+         if it changed. Exit code 1.";
     "E0790", "expression nests too deeply",
         "An expression may nest at most 512 levels deep: unary signs (`- - - x`), operators \
          inside brackets, a power whose exponent holds a sign or a variable (`a ^ -b ^ -c`). \

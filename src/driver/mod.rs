@@ -16,6 +16,7 @@ pub mod analysis;
 pub mod errors;
 pub mod lookup;
 pub mod point;
+pub mod provenance;
 pub mod sets;
 pub mod simulate;
 pub mod synth;

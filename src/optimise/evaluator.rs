@@ -76,36 +76,60 @@ impl<'a> Evaluator<'a> {
     /// infeasible without an evaluation; once the evaluation budget is
     /// spent, new points are infeasible too ("evaluation limit").
     pub fn eval_batch(&mut self, us: &[Vec<f64>]) -> Vec<Outcome> {
+        self.eval_batch_with(us, &|_, _| {})
+    }
+
+    /// [`Evaluator::eval_batch`], calling `on_done(i, outcome)` as soon as
+    /// the outcome of `us[i]` is known (from a worker thread for a new
+    /// point, so in any order), once for each point that gets one; a point
+    /// left out because the run stopped gets none.
+    pub fn eval_batch_with(
+        &mut self,
+        us: &[Vec<f64>],
+        on_done: &(dyn Fn(usize, &Outcome) + Sync),
+    ) -> Vec<Outcome> {
         let mut todo: Vec<(usize, Vec<i64>, Vec<f64>)> = Vec::new();
         let mut out: Vec<Option<Outcome>> = vec![None; us.len()];
         let mut pending: HashMap<Vec<i64>, usize> = HashMap::new();
+        let mut repeats: Vec<usize> = Vec::new();
         for (i, u) in us.iter().enumerate() {
             if let Err(reason) = self.space.admits(u) {
                 out[i] = Some(Outcome::Infeasible {
                     reason,
                     shortfall: None,
                 });
-                continue;
-            }
-            let key = Self::key(u);
-            if let Some(o) = self.cache.get(&key) {
-                out[i] = Some(o.clone());
-            } else if !pending.contains_key(&key) {
-                if self.history.len() + todo.len() >= self.max_evaluations {
+            } else {
+                let key = Self::key(u);
+                if let Some(o) = self.cache.get(&key) {
+                    out[i] = Some(o.clone());
+                } else if pending.contains_key(&key) {
+                    repeats.push(i);
+                    continue;
+                } else if self.history.len() + todo.len() >= self.max_evaluations {
                     out[i] = Some(Outcome::Infeasible {
                         reason: "evaluation limit reached".into(),
                         shortfall: None,
                     });
+                } else {
+                    pending.insert(key.clone(), i);
+                    todo.push((i, key, self.space.to_physical(u)));
                     continue;
                 }
-                pending.insert(key.clone(), i);
-                todo.push((i, key, self.space.to_physical(u)));
+            }
+            if let Some(o) = &out[i] {
+                on_done(i, o);
             }
         }
         let objective = self.objective;
         let results: Vec<Option<Outcome>> = todo
             .par_iter()
-            .map(|(_, _, x)| objective.try_evaluate(x))
+            .map(|(i, _, x)| {
+                let outcome = objective.try_evaluate(x);
+                if let Some(o) = &outcome {
+                    on_done(*i, o);
+                }
+                outcome
+            })
             .collect();
         // A point the objective did not simulate (the run stopped) is
         // neither cached nor recorded.
@@ -113,6 +137,11 @@ impl<'a> Evaluator<'a> {
             if let Some(outcome) = outcome {
                 self.cache.insert(key, outcome.clone());
                 self.history.push(Record { x, outcome });
+            }
+        }
+        for i in repeats {
+            if let Some(o) = self.cache.get(&Self::key(&us[i])) {
+                on_done(i, o);
             }
         }
         us.iter()
@@ -135,5 +164,24 @@ impl<'a> Evaluator<'a> {
                 }
             })
             .collect()
+    }
+
+    /// Takes evaluations made elsewhere (a merged sweep, for `lgnc opt
+    /// --from`) as if this evaluator had made them, in order: each record,
+    /// with the normalised point it was made at, is cached and recorded; a
+    /// point outside the space is skipped, as [`Evaluator::eval_batch`]
+    /// records none for it.
+    pub fn preload(&mut self, records: Vec<(Vec<f64>, Record)>) {
+        for (u, r) in records {
+            if self.space.admits(&u).is_err() {
+                continue;
+            }
+            let key = Self::key(&u);
+            if self.cache.contains_key(&key) {
+                continue;
+            }
+            self.cache.insert(key, r.outcome.clone());
+            self.history.push(r);
+        }
     }
 }

@@ -18,6 +18,7 @@ mod auglag;
 mod design;
 mod evaluator;
 mod grid;
+mod merge;
 mod multistart;
 mod nelder_mead;
 mod objective;
@@ -36,17 +37,18 @@ pub use auglag::{augmented_lagrangian, AugLagOptions};
 pub use design::bind_design;
 pub use evaluator::{Evaluator, Record};
 pub use grid::{full_factorial, grid_axis};
-pub use multistart::{latin_hypercube, multi_start};
+pub use merge::{merge_shards, parse_shard, Merged, ParsedShard, ShardFile};
+pub use multistart::{latin_hypercube, multi_start, multi_start_with, Run};
 pub use nelder_mead::{nelder_mead, NelderMeadOptions};
 pub use objective::{Failure, Landing, Simulate, StudyObjective};
 pub use pattern::{pattern_search, PatternOptions};
 pub use plot::{marching_squares, sweep_svg};
 pub use report::{
-    aggregate_starts, json_number, merge_lines, OptReport, PointReport, RunReport, ShardLine,
-    SweepReport,
+    aggregate_starts, json_number, OptReport, PointReport, RunReport, ShardHeader, ShardLine,
+    ShardStudy, ShardUnit, SweepReport, SHARD_FORMAT,
 };
 pub use rng::SplitMix64;
-pub use run::{local_search, run_study, StudyRun};
+pub use run::{local_search, run_study, run_study_from, StudyRun};
 pub use shard::Shard;
 pub use simulator::{simulator, BasisCache};
 pub use space::{LinearConstraint, Space, Variable};

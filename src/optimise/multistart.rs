@@ -58,16 +58,31 @@ pub fn multi_start(
     starts: &[Vec<f64>],
     search: &(dyn Fn(&mut Evaluator<'_>, &[f64]) -> SearchResult + Sync),
 ) -> (Vec<Run>, Option<usize>) {
+    multi_start_with(space, objective, starts, search, &|_, _| {})
+}
+
+/// [`multi_start`], calling `on_done(i, run)` as soon as the run from
+/// `starts[i]` ends (from a worker thread, so in any order).
+pub fn multi_start_with(
+    space: &Space,
+    objective: &dyn Objective,
+    starts: &[Vec<f64>],
+    search: &(dyn Fn(&mut Evaluator<'_>, &[f64]) -> SearchResult + Sync),
+    on_done: &(dyn Fn(usize, &Run) + Sync),
+) -> (Vec<Run>, Option<usize>) {
     let runs: Vec<Run> = starts
         .par_iter()
-        .map(|u0| {
+        .enumerate()
+        .map(|(i, u0)| {
             let mut ev = Evaluator::new(space, objective);
             let result = search(&mut ev, u0);
-            Run {
+            let run = Run {
                 start: u0.clone(),
                 result,
                 history: ev.history,
-            }
+            };
+            on_done(i, &run);
+            run
         })
         .collect();
     let mut best: Option<usize> = None;

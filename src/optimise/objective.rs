@@ -89,6 +89,13 @@ impl<'a> StudyObjective<'a> {
         x.iter().map(|v| v.to_bits()).collect()
     }
 
+    /// Keeps `json` as the metrics simulated at `x` (a point simulated by
+    /// an earlier run, for `lgnc opt --from`).
+    pub fn remember(&self, x: &[f64], json: Map<String, Value>) {
+        let mut map = self.metrics.lock().unwrap_or_else(|e| e.into_inner());
+        map.insert(Self::key(x), json);
+    }
+
     /// The metrics simulated at `x`, if any.
     pub fn metrics_at(&self, x: &[f64]) -> Option<Map<String, Value>> {
         let map = self.metrics.lock().unwrap_or_else(|e| e.into_inner());

@@ -1,7 +1,9 @@
 //! Results of studies as data: what `lgnc opt` and `lgnc sweep` print as
 //! JSON, what `--shard` writes as JSON lines and what `lgnc merge` reads back.
 //! A sharded run merged gives the same document as a single run because both
-//! go through the same aggregation ([`aggregate_starts`], index order).
+//! go through the same aggregation ([`aggregate_starts`], index order) and
+//! every float survives its JSON round trip exactly (serde_json's
+//! `float_roundtrip`; see [`super::merge`]).
 
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
@@ -18,6 +20,10 @@ pub struct PointReport {
     /// Why the point has no cost.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub infeasible: Option<String>,
+    /// How far an infeasible point fell short, where that is graded (the
+    /// searches rank infeasible points by it; see [`Outcome::Infeasible`]).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub shortfall: Option<f64>,
     /// Scaled nonlinear constraint values (`<= 0` satisfied).
     #[serde(skip_serializing_if = "Vec::is_empty", default)]
     pub constraints: Vec<f64>,
@@ -34,14 +40,19 @@ impl PointReport {
             .zip(&r.x)
             .map(|(v, x)| (v.name.clone(), json_number(*x)))
             .collect();
-        let (cost, infeasible, constraints) = match &r.outcome {
-            Outcome::Feasible { cost, constraints } => (Some(*cost), None, constraints.clone()),
-            Outcome::Infeasible { reason, .. } => (None, Some(reason.clone()), Vec::new()),
+        let (cost, infeasible, shortfall, constraints) = match &r.outcome {
+            Outcome::Feasible { cost, constraints } => {
+                (Some(*cost), None, None, constraints.clone())
+            }
+            Outcome::Infeasible { reason, shortfall } => {
+                (None, Some(reason.clone()), *shortfall, Vec::new())
+            }
         };
         PointReport {
             parameters,
             cost,
             infeasible,
+            shortfall,
             constraints,
             metrics: objective.metrics_at(&r.x),
         }
@@ -65,7 +76,7 @@ impl PointReport {
             },
             (_, reason) => Outcome::Infeasible {
                 reason: reason.clone().unwrap_or_else(|| "no cost".into()),
-                shortfall: None,
+                shortfall: self.shortfall,
             },
         }
     }
@@ -122,10 +133,71 @@ pub struct SweepReport {
     pub interrupted: bool,
 }
 
-/// A line of a sharded run's output.
+/// The version of the shard file format ([`ShardHeader::format`]).
+pub const SHARD_FORMAT: u32 = 1;
+
+/// The first line of a shard file: what was run, by which build, and which
+/// points of each study this shard owns. Two shards merge only when their
+/// headers agree on everything but `k`, the ranges and `cpu`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardHeader {
+    /// [`SHARD_FORMAT`].
+    pub format: u32,
+    /// `sweep` or `opt`.
+    pub command: String,
+    /// SHA-256 of every loaded file's bytes and of the options that change
+    /// results (`sha256:` + hex).
+    pub study_hash: String,
+    /// `lgnc VERSION (COMMIT)` of the binary that ran the shard.
+    pub build: String,
+    /// The SIMD path the linear algebra took on this machine (results of
+    /// machines on different paths may differ in the last bits).
+    pub cpu: String,
+    /// This shard, K of N.
+    pub k: usize,
+    pub n: usize,
+    /// Every study of the run, in run order.
+    pub studies: Vec<ShardStudy>,
+}
+
+/// One study of a shard: its size and this shard's slice of it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardStudy {
+    pub name: String,
+    /// Grid points (`point` lines) or multi-start starts (`start` lines).
+    pub unit: ShardUnit,
+    /// Points or starts in the whole study.
+    pub total: usize,
+    /// The design variables, in order.
+    pub variables: Vec<String>,
+    /// A sweep's grid size per variable.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub shape: Option<Vec<usize>>,
+    /// A multi-start's method, as its report names it.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub method: Option<String>,
+    /// This shard's slice `[start, end)` of `0..total`.
+    pub start: usize,
+    pub end: usize,
+}
+
+/// What a shard's lines of a study are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShardUnit {
+    Point,
+    Start,
+}
+
+/// A line of a sharded run's output: a header first, then one line per
+/// point or start, then `end` once the shard is complete.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ShardLine {
+    /// The first line.
+    Header(ShardHeader),
+    /// The last line of a complete shard: how many result lines precede it.
+    End { lines: usize },
     /// One grid point of a sweep.
     Point {
         study: String,
@@ -181,91 +253,4 @@ pub fn aggregate_starts(
             .collect(),
         interrupted: false,
     }
-}
-
-/// Merges shard lines (any order, any files) into the reports a single run
-/// gives; an incomplete or inconsistent set is an error naming what is missing.
-pub fn merge_lines(lines: Vec<ShardLine>) -> Result<(Vec<OptReport>, Vec<SweepReport>), String> {
-    use std::collections::BTreeMap;
-    type Sweep = (Vec<String>, Vec<usize>, usize, BTreeMap<usize, PointReport>);
-    type Starts = (String, Vec<String>, usize, BTreeMap<usize, RunReport>);
-    let mut sweeps: BTreeMap<String, Sweep> = BTreeMap::new();
-    let mut starts: BTreeMap<String, Starts> = BTreeMap::new();
-    for line in lines {
-        match line {
-            ShardLine::Point {
-                study,
-                variables,
-                shape,
-                index,
-                total,
-                point,
-            } => {
-                let e = sweeps
-                    .entry(study.clone())
-                    .or_insert_with(|| (variables.clone(), shape.clone(), total, BTreeMap::new()));
-                if e.0 != variables || e.1 != shape || e.2 != total {
-                    return Err(format!("shards of sweep `{study}` disagree on its grid"));
-                }
-                if e.3
-                    .insert(index, point.clone())
-                    .is_some_and(|old| old != point)
-                {
-                    return Err(format!("point {index} of `{study}` differs between shards"));
-                }
-            }
-            ShardLine::Start {
-                study,
-                method,
-                variables,
-                index,
-                total,
-                run,
-            } => {
-                let e = starts
-                    .entry(study.clone())
-                    .or_insert_with(|| (method.clone(), variables.clone(), total, BTreeMap::new()));
-                if e.0 != method || e.1 != variables || e.2 != total {
-                    return Err(format!("shards of study `{study}` disagree on its method"));
-                }
-                if e.3.insert(index, run.clone()).is_some_and(|old| old != run) {
-                    return Err(format!("start {index} of `{study}` differs between shards"));
-                }
-            }
-        }
-    }
-    let missing = |name: &str, total: usize, have: Vec<usize>| -> Result<(), String> {
-        let gaps: Vec<String> = (0..total)
-            .filter(|i| !have.contains(i))
-            .take(5)
-            .map(|i| i.to_string())
-            .collect();
-        if gaps.is_empty() {
-            Ok(())
-        } else {
-            Err(format!(
-                "`{name}` is incomplete: {} of {total} missing (first: {}); merge the output of every shard",
-                total - have.len(),
-                gaps.join(", ")
-            ))
-        }
-    };
-    let mut opt = Vec::new();
-    for (name, (method, variables, total, runs)) in starts {
-        missing(&name, total, runs.keys().copied().collect())?;
-        let runs: Vec<RunReport> = runs.into_values().collect();
-        opt.push(aggregate_starts(&name, &method, &variables, &runs));
-    }
-    let mut sweep = Vec::new();
-    for (name, (variables, shape, total, points)) in sweeps {
-        missing(&name, total, points.keys().copied().collect())?;
-        sweep.push(SweepReport {
-            name,
-            variables,
-            shape,
-            points: points.into_values().collect(),
-            interrupted: false,
-        });
-    }
-    Ok((opt, sweep))
 }

@@ -27,6 +27,19 @@ impl StudyRun {
 
 /// Runs `study`'s method. Parallel batches use the current rayon pool.
 pub fn run_study(study: &StudyDef, problem: &StudyProblem, objective: &dyn Objective) -> StudyRun {
+    run_study_from(study, problem, objective, None)
+}
+
+/// [`run_study`], with a grid method's grid already evaluated elsewhere (a
+/// merged sharded sweep): `grid` holds each grid point's normalised
+/// coordinates and record, in grid order, and takes the place of the grid's
+/// evaluations; the local refinement then runs as it would after them.
+pub fn run_study_from(
+    study: &StudyDef,
+    problem: &StudyProblem,
+    objective: &dyn Objective,
+    grid_records: Option<Vec<(Vec<f64>, Record)>>,
+) -> StudyRun {
     let start: Vec<f64> = {
         let x: Vec<f64> = study
             .vars
@@ -49,7 +62,12 @@ pub fn run_study(study: &StudyDef, problem: &StudyProblem, objective: &dyn Objec
                 full_factorial(&problem.space, &points)
             };
             let mut ev = Evaluator::new(&problem.space, objective);
-            ev.eval_batch(&grid);
+            match grid_records {
+                Some(records) => ev.preload(records),
+                None => {
+                    ev.eval_batch(&grid);
+                }
+            }
             let mut best = best_of(&ev.history);
             let mut stop = if best.is_some() {
                 Stop::Converged

@@ -8,4 +8,4 @@
 
 pub mod write;
 
-pub use write::{write_file, write_files, WriteError};
+pub use write::{write_file, write_files, Journal, WriteError};

@@ -146,6 +146,153 @@ pub fn write_files(files: &[(PathBuf, &[u8])]) -> Result<(), WriteError> {
     Ok(())
 }
 
+/// A file written line by line as results arrive, committed at the end.
+///
+/// The lines go to `.NAME.lgnc-partial` beside the target (links followed),
+/// written through to the operating system after each
+/// ([`Journal::append`]); [`Journal::commit`] syncs it and renames it over
+/// the target as [`write_file`] replaces a file. A run that dies leaves the
+/// partial file and never a half-written target; a rerun may
+/// [`Journal::resume`] it. A FIFO or device target (`/dev/stdout`) is
+/// written through instead and cannot be resumed.
+pub struct Journal {
+    file: fs::File,
+    /// The file being written (the partial file, or the device).
+    at: PathBuf,
+    /// The path as the caller gave it (for errors).
+    path: PathBuf,
+    /// Where the partial file is renamed to; `None` for a device.
+    target: Option<(PathBuf, Option<fs::Permissions>)>,
+}
+
+impl Journal {
+    /// Starts writing `path` afresh (an old partial file is replaced).
+    pub fn create(path: &Path) -> Result<Journal, WriteError> {
+        let io_err = |source| WriteError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        match classify(path)? {
+            Plan::Through { target } => {
+                let file = fs::OpenOptions::new()
+                    .write(true)
+                    .open(&target)
+                    .map_err(io_err)?;
+                Ok(Journal {
+                    file,
+                    at: target,
+                    path: path.to_path_buf(),
+                    target: None,
+                })
+            }
+            Plan::Replace {
+                target,
+                permissions,
+            } => {
+                let at = partial_of(&target);
+                let file = fs::File::create(&at).map_err(io_err)?;
+                Ok(Journal {
+                    file,
+                    at,
+                    path: path.to_path_buf(),
+                    target: Some((target, permissions)),
+                })
+            }
+        }
+    }
+
+    /// The partial file a killed run left for `path`, with its text; `None`
+    /// when there is none (or `path` is a device).
+    pub fn resume(path: &Path) -> Result<Option<(Journal, String)>, WriteError> {
+        let io_err = |source| WriteError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let Plan::Replace {
+            target,
+            permissions,
+        } = classify(path)?
+        else {
+            return Ok(None);
+        };
+        let at = partial_of(&target);
+        let text = match fs::read(&at) {
+            Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => return Err(io_err(e)),
+        };
+        let file = fs::OpenOptions::new()
+            .write(true)
+            .open(&at)
+            .map_err(io_err)?;
+        let journal = Journal {
+            file,
+            at,
+            path: path.to_path_buf(),
+            target: Some((target, permissions)),
+        };
+        Ok(Some((journal, text)))
+    }
+
+    /// Keeps the first `bytes` of a resumed file and appends after them.
+    pub fn keep(&mut self, bytes: usize) -> Result<(), WriteError> {
+        use std::io::Seek;
+        let r = self.file.set_len(bytes as u64).and_then(|()| {
+            self.file
+                .seek(io::SeekFrom::Start(bytes as u64))
+                .map(|_| ())
+        });
+        r.map_err(|source| self.error(source))
+    }
+
+    /// Appends `text` and hands it to the operating system, so that it
+    /// survives the process being killed.
+    pub fn append(&mut self, text: &str) -> Result<(), WriteError> {
+        let r = self
+            .file
+            .write_all(text.as_bytes())
+            .and_then(|()| self.file.flush());
+        r.map_err(|source| self.error(source))
+    }
+
+    /// Syncs the file and renames it over the target (keeping the replaced
+    /// file's permissions).
+    pub fn commit(self) -> Result<(), WriteError> {
+        let result = (|| {
+            self.file.sync_all()?;
+            if let Some((target, permissions)) = &self.target {
+                if let Some(p) = permissions {
+                    fs::set_permissions(&self.at, p.clone())?;
+                }
+                fs::rename(&self.at, target)?;
+            }
+            Ok(())
+        })();
+        result.map_err(|source| self.error(source))
+    }
+
+    fn error(&self, source: io::Error) -> WriteError {
+        WriteError::Io {
+            path: self.path.clone(),
+            source,
+        }
+    }
+
+    /// The file being written (for messages: where a killed run's lines are).
+    pub fn partial_path(&self) -> &Path {
+        &self.at
+    }
+}
+
+/// The partial file of a journal for `target`: `.NAME.lgnc-partial`.
+fn partial_of(target: &Path) -> PathBuf {
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    target.with_file_name(format!(".{name}.lgnc-partial"))
+}
+
 /// How one destination is written.
 enum Plan {
     /// Temporary file + rename onto `target` (the path with links
@@ -354,6 +501,27 @@ mod tests {
             .collect();
         v.sort();
         v
+    }
+
+    #[test]
+    fn a_journal_is_the_target_only_once_committed() {
+        let d = scratch("journal");
+        let p = d.join("s.jsonl");
+        let mut j = Journal::create(&p).expect("create");
+        j.append("one\n").expect("append");
+        j.append("two, cut").expect("append");
+        assert!(!p.exists(), "nothing at the target before the commit");
+        drop(j);
+        let (mut j, text) = Journal::resume(&p)
+            .expect("resume")
+            .expect("a partial file");
+        assert_eq!(text, "one\ntwo, cut");
+        j.keep(4).expect("keep");
+        j.append("two\n").expect("append");
+        j.commit().expect("commit");
+        assert_eq!(fs::read_to_string(&p).expect("read"), "one\ntwo\n");
+        assert_eq!(entries(&d), ["s.jsonl"]);
+        assert!(Journal::resume(&p).expect("resume").is_none());
     }
 
     #[test]
