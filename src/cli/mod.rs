@@ -23,6 +23,7 @@ macro_rules! outln {
 mod admittance;
 mod bode;
 mod check;
+mod cluster;
 mod explain;
 mod export;
 mod format;
@@ -115,6 +116,8 @@ pub enum Command {
     Sweep(study::StudyArgs),
     /// Merge the JSON lines of `--shard K/N` runs into one result.
     Merge(merge::MergeArgs),
+    /// Write the jobs that run a study's shards on a cluster (Slurm job array + merge).
+    Cluster(cluster::ClusterArgs),
     /// Run the thesis study (examples/thesis) and write docs/thesis-reproduction.md.
     Report(report::ReportArgs),
     /// Modal analysis of an airframe or aircraft: modes, mass, CG, inertia.
@@ -145,6 +148,7 @@ pub fn run(cli: Cli) -> u8 {
         Command::Opt(a) => study::run(a, study::Mode::Opt),
         Command::Sweep(a) => study::run(a, study::Mode::Sweep),
         Command::Merge(a) => merge::run(a),
+        Command::Cluster(a) => cluster::run(a),
         Command::Report(a) => report::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Lsp(a) => lsp::run(a),
