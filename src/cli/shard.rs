@@ -140,11 +140,8 @@ impl ShardWriter {
         let r = match out.as_mut() {
             Some(Out::File(j)) => j.append(text),
             Some(Out::Stdout) => {
-                super::output::write_stdout(|w| {
-                    use std::io::Write;
-                    w.write_all(text.as_bytes())?;
-                    w.flush()
-                });
+                // Through the face: captured under `--message-format json`.
+                super::output::write_out(format_args!("{text}"));
                 Ok(())
             }
             None => Ok(()),
