@@ -322,3 +322,52 @@ fn a_sharded_grid_refined_with_from_is_the_single_run() {
     assert_eq!(code, 2);
     assert!(err.contains("--from"), "{err}");
 }
+
+#[test]
+fn cluster_slurm_writes_an_array_that_fixes_n_and_resumes() {
+    let dir = scratch("cluster");
+    let d = path_str(&dir.join("jobs"));
+    run_ok(&[
+        "cluster",
+        "slurm",
+        FILE,
+        "--study",
+        "op_refine",
+        "--tasks",
+        "5",
+        "--cpus-per-task",
+        "2",
+        "--dir",
+        &d,
+    ]);
+    let array = read(&dir.join("jobs/array.sbatch"));
+    for want in [
+        "#SBATCH --array=1-5",
+        "#SBATCH --cpus-per-task=2",
+        "N=5\n",
+        "--resume",
+        " sweep ",
+    ] {
+        assert!(
+            array.contains(want),
+            "array.sbatch lacks `{want}`:\n{array}"
+        );
+    }
+    assert!(
+        !array.contains("N=$SLURM_ARRAY_TASK_COUNT") && !array.contains("N=${SLURM_ARRAY"),
+        "N must not come from Slurm (1 on a rerun of one index)"
+    );
+    let merge = read(&dir.join("jobs/merge.sbatch"));
+    assert!(
+        merge.contains(" merge ") && merge.contains("--from"),
+        "{merge}"
+    );
+    let submit = read(&dir.join("jobs/submit.sh"));
+    assert!(submit.contains("--dependency=afterok:"), "{submit}");
+    // A single search cannot be sliced.
+    let (code, _, err) = lgnc(&[
+        "cluster", "slurm", FILE, "--study", "op_c0", "--tasks", "2", "--dir", &d,
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("single search"), "{err}");
+}
