@@ -512,6 +512,28 @@ mod tests {
     }
 
     #[test]
+    fn every_split_up_to_64_merges_in_any_order() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        for total in [1, 5, 9, 40] {
+            let want = merge_shards(&[file(1, 1, total)]).expect("one shard");
+            for n in 1..=64 {
+                let mut files: Vec<ShardFile> = (1..=n).map(|k| file(k, n, total)).collect();
+                for i in (1..files.len()).rev() {
+                    seed ^= seed << 13;
+                    seed ^= seed >> 7;
+                    seed ^= seed << 17;
+                    files.swap(i, (seed % (i as u64 + 1)) as usize);
+                }
+                assert_eq!(
+                    merge_shards(&files).as_ref(),
+                    Ok(&want),
+                    "{total} points in {n}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn empty_slices_are_shards_too() {
         // 9 shards of 3 points: six of them own nothing, yet each is needed.
         let files: Vec<ShardFile> = (1..=9).map(|k| file(k, 9, 3)).collect();
