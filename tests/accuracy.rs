@@ -265,7 +265,7 @@ fn check(name: &str, e: &Value, new: &Value, problems: &mut Vec<String>) {
     }
     let limit = (2.0 * TOLERANCE).max(1.5 * number(&e["baseline_residual"]).unwrap_or(0.0));
     let res = residual(new);
-    if !(res <= limit) {
+    if res.is_nan() || res > limit {
         problems.push(format!("{name}: energy residual {res:.3e} > {limit:.3e}"));
     }
 }
