@@ -267,7 +267,10 @@ fn an_editor_session() {
     }
 
     // Definition of an imported name: the stdlib file and the range of its name.
-    let layouts = Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/layouts.lgn");
+    // The stdlib as the server reads it: the binary's embedded copy.
+    let layouts = lgnc::resolve::stdlib_dir()
+        .expect("the stdlib")
+        .join("layouts.lgn");
     let std_text = std::fs::read_to_string(&layouts).expect("stdlib");
     let def_at = std_text.find("network L2(").expect("L2 in stdlib") + "network ".len();
     let want = json!({"uri": uri(&layouts),

@@ -157,3 +157,56 @@ fn a220_gears_follow_tables_3_2_and_3_7() {
     assert_eq!(ys, [3.81, 2.92]);
     assert!((g.wheel_inertia_kg_m2 - (12.81 + 1.908)).abs() < 1e-12);
 }
+
+/// The binary carries its stdlib: copied into an empty directory, run from
+/// there with a fresh cache and `LGNC_STDLIB` unset, it checks a shipped
+/// example clean and names stdlib files `std/…`; no path of the build tree
+/// appears in what it prints.
+#[test]
+fn a_copied_binary_needs_no_source_tree() {
+    let dir = std::env::temp_dir().join(format!("lgnc-copied-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("cache")).expect("dir");
+    let exe = dir.join("lgnc");
+    std::fs::copy(env!("CARGO_BIN_EXE_lgnc"), &exe).expect("copy the binary");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(root.join("examples/tail_down_op.lgn"), dir.join("op.lgn")).expect("copy");
+    std::fs::write(
+        dir.join("bad.lgn"),
+        "use std::layouts::L2;\nnetwork X = L2(c1 = 1e5 N*s/m);\n",
+    )
+    .expect("write");
+    let run = |file: &str| {
+        let out = std::process::Command::new(&exe)
+            .args(["check", file])
+            .current_dir(&dir)
+            .env_remove("LGNC_STDLIB")
+            .env("XDG_CACHE_HOME", dir.join("cache"))
+            .env("NO_COLOR", "1")
+            .output()
+            .expect("the copied binary runs");
+        let text = String::from_utf8_lossy(&out.stdout).into_owned()
+            + &String::from_utf8_lossy(&out.stderr);
+        (out.status.code(), text)
+    };
+    let (code, text) = run("op.lgn");
+    assert_eq!(code, Some(0), "{text}");
+    let (code, text) = run("bad.lgn");
+    assert_eq!(code, Some(1), "{text}");
+    assert!(text.contains("std/layouts.lgn:"), "{text}");
+    assert!(
+        !text.contains(&root.display().to_string()),
+        "the build tree shows: {text}"
+    );
+    let cached: Vec<_> = std::fs::read_dir(dir.join("cache/lgnc"))
+        .expect("the stdlib was written into the cache")
+        .flatten()
+        .collect();
+    assert_eq!(cached.len(), 1, "one stdlib directory");
+    // Clean up the read-only files.
+    let _ = std::process::Command::new("chmod")
+        .args(["-R", "u+w"])
+        .arg(&dir)
+        .status();
+    let _ = std::fs::remove_dir_all(&dir);
+}

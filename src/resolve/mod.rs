@@ -9,6 +9,7 @@
 //! cannot lead out.
 
 pub mod config;
+pub mod embedded;
 mod paths;
 
 use std::collections::HashMap;

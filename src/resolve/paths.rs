@@ -2,13 +2,16 @@
 
 use std::path::{Path, PathBuf};
 
-/// The stdlib directory: `$LGNC_STDLIB`, or the `stdlib/` this binary was built from.
+/// The stdlib directory: `$LGNC_STDLIB`, or the stdlib embedded in this
+/// binary, written once into a cache directory ([`super::embedded`]).
 pub fn stdlib_dir() -> Option<PathBuf> {
     if let Some(p) = std::env::var_os("LGNC_STDLIB") {
         return Some(PathBuf::from(p));
     }
-    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib");
-    built.is_dir().then_some(built)
+    static EMBEDDED: std::sync::OnceLock<Option<PathBuf>> = std::sync::OnceLock::new();
+    EMBEDDED
+        .get_or_init(|| super::embedded::materialise().map(|d| d.canonicalize().unwrap_or(d)))
+        .clone()
 }
 
 /// The project root of a file: the nearest ancestor holding `lgnc.toml`,
@@ -29,12 +32,19 @@ pub fn project_root(file: &Path) -> PathBuf {
     start
 }
 
-/// A path as shown in diagnostics: relative to the current directory when inside it.
+/// A path as shown in diagnostics: `std/…` inside the stdlib, relative to
+/// the current directory when inside it.
 pub fn display_name(path: &Path) -> String {
+    let abs = path.canonicalize().ok();
+    let std_dir = stdlib_dir().and_then(|d| d.canonicalize().ok());
+    if let (Some(std_dir), Some(abs)) = (&std_dir, &abs) {
+        if let Ok(rel) = abs.strip_prefix(std_dir) {
+            return format!("std/{}", rel.display());
+        }
+    }
     let cwd = std::env::current_dir()
         .ok()
         .and_then(|c| c.canonicalize().ok());
-    let abs = path.canonicalize().ok();
     if let (Some(cwd), Some(abs)) = (cwd, abs) {
         if let Ok(rel) = abs.strip_prefix(&cwd) {
             return rel.display().to_string();
