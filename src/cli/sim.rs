@@ -361,7 +361,7 @@ fn efficiency(eta: Option<f64>) -> String {
 
 fn print_text(r: &sim::SimResult, case: &str) {
     outln!(
-        "landing case {case}: {} s simulated, {} steps ({} rejected)",
+        "landing case {case}: {:.3} s simulated, {} steps ({} rejected)",
         r.time_s.last().copied().unwrap_or(0.0),
         r.info.steps,
         r.info.rejected
@@ -374,7 +374,7 @@ fn print_text(r: &sim::SimResult, case: &str) {
         "peak strut N",
         "max stroke",
         "η_s",
-        "angle deg"
+        "max β deg"
     );
     for g in &r.gears {
         outln!(
@@ -388,6 +388,7 @@ fn print_text(r: &sim::SimResult, case: &str) {
             g.max_angle_deg
         );
     }
+    outln!("(β: the gear's largest fore-aft rotation about the aircraft y axis)");
     outln!("peak force (main gears summed): {:.0} N", r.peak_force_n);
     outln!(
         "stroke efficiency (main gears): {}",
@@ -438,6 +439,11 @@ fn print_text(r: &sim::SimResult, case: &str) {
         outln!(
             "station means: DRI {:.3}, seat {:.3} g, lumbar {:.3} g, BL PSD {:.4} g²/Hz, jerk {:.2} g/s; cost (Eq. 3.36) {:.3}",
             m.dri, m.peak_seat_accel_g, m.peak_lumbar_accel_g, m.bl_psd_g2_per_hz, m.avg_jerk_g_per_s, cost
+        );
+    }
+    if let Some(w) = r.psd_window_s.filter(|w| *w < 2.0) {
+        outln!(
+            "BL PSD over 4–10 Hz with a {w:.3} s force window: the record is shorter than the 2 s default"
         );
     }
 }

@@ -60,6 +60,7 @@ pub fn metrics_json(r: &SimResult, case: &str) -> Value {
         "peak_seat_accel_g": mean["peak_seat_accel_g"],
         "peak_lumbar_accel_g": mean["peak_lumbar_accel_g"],
         "bl_psd_g2_per_hz": mean["bl_psd_g2_per_hz"],
+        "psd_window_s": r.psd_window_s,
         "avg_jerk_g_per_s": mean["avg_jerk_g_per_s"],
         "cost": r.cost,
         "stations": stations,

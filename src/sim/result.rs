@@ -149,6 +149,9 @@ pub struct SimResult {
     /// Eq. 3.36 from the summed peak force, the mean DRI and the stroke
     /// efficiency; `None` without comfort metrics or a main gear that stroked.
     pub cost: Option<f64>,
+    /// The BL-PSD's force window (s): 2 s, or the record's length when
+    /// shorter; `None` without comfort metrics.
+    pub psd_window_s: Option<f64>,
 }
 
 /// Integrates a prepared landing and measures it.
@@ -281,9 +284,13 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
     let cost = comfort.as_ref().and_then(|(_, mean)| {
         stroke_efficiency.map(|eta| crate::metrics::cost_eq_3_36(peak_force_n, mean.dri, eta))
     });
+    let psd_window = comfort
+        .as_ref()
+        .and_then(|_| psd_window_s(p.sample_hz, times.len()));
     Ok(SimResult {
         comfort,
         cost,
+        psd_window_s: psd_window,
         fs_hz: p.sample_hz,
         time_s: times,
         gears,
@@ -353,6 +360,39 @@ fn main_gear_totals(gears: &[GearMetrics]) -> (f64, Option<f64>) {
     (peak_force_n, eta)
 }
 
+/// The comfort options for a record of `samples` at `fs_hz`. The force
+/// window (2 s, 10 % taper) must fit the record: a shorter landing record
+/// gets a window of its own length (lgnc's choice, not a warning: the
+/// default 0.7 s landing is always shorter; the window used is reported as
+/// `psd_window_s`).
+fn comfort_options(fs_hz: f64, samples: usize) -> crate::metrics::ComfortOptions {
+    let mut o = crate::metrics::ComfortOptions::default();
+    let record_s = samples as f64 / fs_hz;
+    if let crate::metrics::PsdWindow::Force {
+        length_s,
+        taper_fraction,
+    } = o.psd.window
+    {
+        let fit = 0.99 * record_s / (1.0 + taper_fraction);
+        if fit < length_s {
+            o.psd.window = crate::metrics::PsdWindow::Force {
+                length_s: fit,
+                taper_fraction,
+            };
+        }
+    }
+    o
+}
+
+/// The length of the PSD's force window for a record (s); `None` for a
+/// window of another kind.
+fn psd_window_s(fs_hz: f64, samples: usize) -> Option<f64> {
+    match comfort_options(fs_hz, samples).psd.window {
+        crate::metrics::PsdWindow::Force { length_s, .. } => Some(length_s),
+        _ => None,
+    }
+}
+
 /// The comfort metrics of every station, or `None` (with a warning) when
 /// there are no stations or the record is unusable.
 #[allow(clippy::type_complexity)] // (per station, mean)
@@ -368,26 +408,7 @@ fn comfort(
         warnings.push("the airframe has no stations: no comfort metrics".into());
         return None;
     }
-    let mut o = crate::metrics::ComfortOptions::default();
-    // The force window (2 s, 10 % taper) must fit the record: a shorter
-    // landing record gets a window of its own length (lgnc's choice).
-    let record_s = stations[0].1[2].len() as f64 / fs_hz;
-    if let crate::metrics::PsdWindow::Force {
-        length_s,
-        taper_fraction,
-    } = o.psd.window
-    {
-        let fit = 0.99 * record_s / (1.0 + taper_fraction);
-        if fit < length_s {
-            o.psd.window = crate::metrics::PsdWindow::Force {
-                length_s: fit,
-                taper_fraction,
-            };
-            warnings.push(format!(
-                "the PSD force window is shortened from {length_s} s to {fit:.3} s to fit the {record_s:.3} s record"
-            ));
-        }
-    }
+    let o = comfort_options(fs_hz, stations[0].1[2].len());
     let mut all = Vec::new();
     for (name, a) in stations {
         let s = crate::metrics::StationSeries {
