@@ -443,6 +443,27 @@ fn a220_tail_down_op_runs_without_bottoming() {
     }
 }
 
+/// What a person reads after a default run: no warning about lgnc's own
+/// default PSD window, the window used stated once, times without float
+/// noise, every column explained.
+#[test]
+fn the_default_landing_reads_cleanly() {
+    let (code, out, err) = common::lgnc(&["sim", "examples/tail_down_op.lgn"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("warning"), "a default run warns: {err}");
+    assert!(out.contains("0.700 s simulated,"), "{out}");
+    assert!(out.contains("max β deg") && out.contains("(β: "), "{out}");
+    assert!(
+        out.contains("with a 0.631 s force window: the record is shorter than the 2 s default"),
+        "{out}"
+    );
+    let (_, json, _) = common::lgnc(&["sim", "examples/tail_down_op.lgn", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&json).expect("json");
+    let w = v["psd_window_s"].as_f64().expect("psd_window_s");
+    assert!((w - 0.99 * 0.701 / 1.1).abs() < 1e-9, "{w}");
+    assert_eq!(v["warnings"], serde_json::json!([]));
+}
+
 #[test]
 fn an_airframe_without_stations_simulates_without_comfort_metrics() {
     let (code, out, err) = common::lgnc(&["sim", "tests/sim/no_stations.lgn", "--format", "json"]);
