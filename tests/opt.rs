@@ -277,3 +277,38 @@ fn the_typed_metrics_are_the_json_metrics() {
     }
     assert!(typed.cost.is_some_and(f64::is_finite) && typed.dri.is_some());
 }
+
+/// Tables for people: units on every column, counts in the singular where
+/// they are one, a best point on a bound warned about, numbers without
+/// float noise, and a study the command skips named.
+#[test]
+fn tables_have_units_counts_and_bound_warnings() {
+    let (code, out, err) = lgnc(&["opt", FILE, "--study", "op_grid", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("9 evaluations, 1 iteration:"), "{out}");
+    for w in [
+        "`F0` = 16000 is on its upper bound",
+        "`C0` = 40000 is on its upper bound",
+    ] {
+        assert!(out.contains(w), "{w}: {out}");
+    }
+    for head in [
+        "| peak force [kN] |",
+        "| max stroke [mm] |",
+        "| η_s |",
+        "| DRI |",
+    ] {
+        assert!(out.contains(head), "{head}: {out}");
+    }
+    assert!(out.contains("| F0 | 16000 N |"), "{out}");
+    let (code, out, err) = lgnc(&["sweep", FILE, "-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("| F0 [N] | C0 [N*s^2/m^2] | cost | peak force [kN] | max stroke [mm] |"),
+        "{out}"
+    );
+    assert!(
+        err.contains("study `op_c0` is skipped: a sweep needs `vary … points N`"),
+        "{err}"
+    );
+}

@@ -384,9 +384,13 @@ fn select<'m>(model: &'m Model, names: &[String], mode: Mode) -> Result<Selected
         Mode::Opt => "an optimisation needs `vary` statements",
     };
     if names.is_empty() {
-        let chosen: Selected<'m> = all.into_iter().filter(|(_, _, s)| fits(s)).collect();
+        let (chosen, skipped): (Selected<'m>, Selected<'m>) =
+            all.into_iter().partition(|(_, _, s)| fits(s));
         if chosen.is_empty() {
             return Err(fail(EXIT_USAGE, format!("no study to run: {what}")));
+        }
+        for (_, name, _) in &skipped {
+            super::output::warn(format!("study `{name}` is skipped: {what}"));
         }
         return Ok(chosen);
     }
@@ -420,6 +424,17 @@ pub(crate) fn progress(show: bool, name: &str) -> ProgressBar {
     bar.set_prefix(name.to_string());
     bar.enable_steady_tick(std::time::Duration::from_millis(200));
     bar
+}
+
+/// Turns a study's spinner into a bar with its total and an ETA, once the
+/// number of simulations is known (a grid).
+fn sized(bar: &ProgressBar, total: usize) {
+    bar.set_length(total as u64);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{prefix}: {pos}/{len} simulations [{bar:30}] {elapsed} elapsed, ETA {eta} {msg}",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
+    }
 }
 
 fn method_name(m: &Method) -> String {
@@ -594,7 +609,7 @@ fn sweep(
 ) -> SweepReport {
     let shape = grid_shape(study);
     let grid = full_factorial(&problem.space, &shape);
-    bar.set_length(grid.len() as u64);
+    sized(bar, grid.len());
     let mut ev = Evaluator::new(&problem.space, objective);
     let outcomes = ev.eval_batch(&grid);
     // Points the run stopped before simulating (Ctrl-C) are left out.
@@ -634,7 +649,7 @@ fn sweep_lines(
         .slice(grid.len())
         .filter(|i| !done.contains(i))
         .collect();
-    bar.set_length(todo.len() as u64);
+    sized(bar, todo.len());
     let us: Vec<Vec<f64>> = todo.iter().map(|&i| grid[i].clone()).collect();
     let variables = var_names(c.study);
     let on_done = |j: usize, outcome: &crate::optimise::Outcome| {

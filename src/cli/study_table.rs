@@ -5,14 +5,90 @@ use crate::model::StudyDef;
 use crate::optimise::{OptReport, PointReport, SweepReport};
 use crate::units::si_unit;
 
-/// The metrics shown in tables, in order.
-const TABLE_METRICS: [&str; 5] = [
-    "peak_force",
-    "max_stroke",
-    "stroke_efficiency",
-    "dri",
-    "peak_seat_accel_g",
+/// The metrics shown in tables, in order (JSON key, column head, factor
+/// from SI to the column's unit).
+const TABLE_METRICS: [(&str, &str, f64); 5] = [
+    ("peak_force", "peak force [kN]", 1e-3),
+    ("max_stroke", "max stroke [mm]", 1e3),
+    ("stroke_efficiency", "η_s", 1.0),
+    ("dri", "DRI", 1.0),
+    ("peak_seat_accel_g", "peak seat accel [g]", 1.0),
 ];
+
+/// `n noun` with the noun's plural when n ≠ 1.
+fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+/// A number for people: six significant digits at most, no float noise,
+/// no exponent between 1e-3 and 1e7.
+fn human(v: f64) -> String {
+    if !v.is_finite() {
+        return "–".into();
+    }
+    if v != 0.0 && (v.abs() >= 1e7 || v.abs() < 1e-3) {
+        return format!("{v:.4e}");
+    }
+    let digits = if v == 0.0 {
+        0
+    } else {
+        (5 - v.abs().log10().floor() as i32).max(0) as usize
+    };
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// The design variables of a best point that sit on a bound of the study.
+fn on_bounds(studies: &Studies<'_>, study: &str, best: &PointReport) -> Vec<String> {
+    let Some((_, _, def)) = studies.iter().find(|(_, n, _)| n == study) else {
+        return Vec::new();
+    };
+    def.vars
+        .iter()
+        .filter_map(|v| {
+            let x = best.parameters.get(&v.name)?.as_f64()?;
+            let tol = 1e-9 * (v.hi - v.lo).abs().max(v.lo.abs().max(v.hi.abs()));
+            let side = if (x - v.lo).abs() <= tol {
+                "lower"
+            } else if (x - v.hi).abs() <= tol {
+                "upper"
+            } else {
+                return None;
+            };
+            Some(format!(
+                "`{}` = {} is on its {side} bound",
+                v.name,
+                human(x)
+            ))
+        })
+        .collect()
+}
+
+/// The reasons of infeasible points, most frequent first, as
+/// `N × reason` lines.
+fn reasons<'a>(points: impl Iterator<Item = &'a PointReport>) -> Vec<String> {
+    let mut tally: Vec<(String, usize)> = Vec::new();
+    for p in points.filter(|p| p.cost.is_none()) {
+        let r = p.infeasible.clone().unwrap_or_else(|| "no cost".into());
+        match tally.iter_mut().find(|(q, _)| *q == r) {
+            Some(e) => e.1 += 1,
+            None => tally.push((r, 1)),
+        }
+    }
+    tally.sort_by_key(|t| std::cmp::Reverse(t.1));
+    tally
+        .into_iter()
+        .map(|(r, n)| format!("{n} × {r}"))
+        .collect()
+}
 
 type Studies<'m> = [(crate::model::StudyId, String, &'m StudyDef)];
 
@@ -44,18 +120,14 @@ fn unit_of(studies: &Studies<'_>, study: &str, var: &str) -> String {
         .unwrap_or_default()
 }
 
-fn num(v: f64) -> String {
-    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
-        format!("{v:.4e}")
-    } else {
-        format!("{v:.5}")
-    }
-}
-
 fn metric_cells(p: &PointReport) -> Vec<String> {
     TABLE_METRICS
         .iter()
-        .map(|m| p.metric(m).map(num).unwrap_or_else(|| "–".into()))
+        .map(|(m, _, f)| {
+            p.metric(m)
+                .map(|v| human(v * f))
+                .unwrap_or_else(|| "–".into())
+        })
         .collect()
 }
 
@@ -64,23 +136,31 @@ pub fn opt_text(reports: &[OptReport], studies: &Studies<'_>) -> String {
     let mut out = String::new();
     for r in reports {
         out.push_str(&format!(
-            "## {} — {}\n\n{} evaluations, {} iterations: {}{}\n\n",
+            "## {} — {}\n\n{}, {}: {}{}\n\n",
             r.name,
             r.method,
-            r.evaluations,
-            r.iterations,
+            count(r.evaluations, "evaluation"),
+            count(r.iterations, "iteration"),
             r.stop,
             if r.interrupted { " (interrupted)" } else { "" }
         ));
-        let infeasible = r.history.iter().filter(|p| p.cost.is_none()).count();
-        if infeasible > 0 {
-            out.push_str(&format!(
-                "{infeasible} infeasible points (reasons in the JSON history)\n\n"
-            ));
+        let why = reasons(r.history.iter());
+        if !why.is_empty() {
+            let n = r.history.iter().filter(|p| p.cost.is_none()).count();
+            out.push_str(&format!("{} infeasible:\n\n", count(n, "point")));
+            for line in why {
+                out.push_str(&format!("- {line}\n"));
+            }
+            out.push('\n');
         }
         match &r.best {
             None => out.push_str("no feasible point found\n\n"),
             Some(b) => {
+                for w in on_bounds(studies, &r.name, b) {
+                    out.push_str(&format!(
+                        "**warning:** {w}: the optimum may lie outside the box; widen it\n\n"
+                    ));
+                }
                 out.push_str("| parameter | value |\n| --- | --- |\n");
                 for v in &r.variables {
                     let x = b
@@ -89,14 +169,14 @@ pub fn opt_text(reports: &[OptReport], studies: &Studies<'_>) -> String {
                         .and_then(|x| x.as_f64())
                         .unwrap_or(f64::NAN);
                     let u = unit_of(studies, &r.name, v);
-                    out.push_str(&format!("| {v} | {} {u} |\n", num(x)));
+                    out.push_str(&format!("| {v} | {} {u} |\n", human(x)));
                 }
                 out.push_str(&format!(
                     "| **cost** | **{}** |\n",
-                    b.cost.map(num).unwrap_or_default()
+                    b.cost.map(human).unwrap_or_default()
                 ));
-                for (m, cell) in TABLE_METRICS.iter().zip(metric_cells(b)) {
-                    out.push_str(&format!("| {m} | {cell} |\n"));
+                for ((_, head, _), cell) in TABLE_METRICS.iter().zip(metric_cells(b)) {
+                    out.push_str(&format!("| {head} | {cell} |\n"));
                 }
                 out.push('\n');
             }
@@ -123,7 +203,7 @@ pub fn sweep_text(reports: &[SweepReport], studies: &Studies<'_>) -> String {
                 }
             })
             .chain(std::iter::once("cost".to_string()))
-            .chain(TABLE_METRICS.iter().map(|m| m.to_string()))
+            .chain(TABLE_METRICS.iter().map(|(_, head, _)| head.to_string()))
             .collect();
         out.push_str(&format!("| {} |\n", heads.join(" | ")));
         out.push_str(&format!("|{}\n", " --- |".repeat(heads.len())));
@@ -135,13 +215,13 @@ pub fn sweep_text(reports: &[SweepReport], studies: &Studies<'_>) -> String {
                     p.parameters
                         .get(v)
                         .and_then(|x| x.as_f64())
-                        .map(num)
+                        .map(human)
                         .unwrap_or_default()
                 })
                 .collect();
             match (&p.cost, &p.infeasible) {
                 (Some(c), _) => {
-                    cells.push(num(*c));
+                    cells.push(human(*c));
                     cells.extend(metric_cells(p));
                 }
                 (None, reason) => {
@@ -152,6 +232,14 @@ pub fn sweep_text(reports: &[SweepReport], studies: &Studies<'_>) -> String {
             out.push_str(&format!("| {} |\n", cells.join(" | ")));
         }
         out.push('\n');
+        let why = reasons(r.points.iter());
+        if !why.is_empty() {
+            out.push_str("infeasible points:\n\n");
+            for line in why {
+                out.push_str(&format!("- {line}\n"));
+            }
+            out.push('\n');
+        }
     }
     out
 }
@@ -163,7 +251,7 @@ pub fn sweeps_csv(reports: &[SweepReport]) -> String {
         let mut head = vec!["study".to_string()];
         head.extend(r.variables.iter().cloned());
         head.push("cost".into());
-        head.extend(TABLE_METRICS.iter().map(|m| m.to_string()));
+        head.extend(TABLE_METRICS.iter().map(|(m, _, _)| m.to_string()));
         head.push("infeasible".into());
         out.push_str(&head.join(","));
         out.push('\n');
@@ -178,7 +266,7 @@ pub fn sweeps_csv(reports: &[SweepReport]) -> String {
                 );
             }
             row.push(p.cost.map(|c| c.to_string()).unwrap_or_default());
-            for m in TABLE_METRICS {
+            for (m, _, _) in TABLE_METRICS {
                 row.push(p.metric(m).map(|c| c.to_string()).unwrap_or_default());
             }
             let reason = p.infeasible.clone().unwrap_or_default().replace('"', "'");
