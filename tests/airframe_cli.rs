@@ -104,3 +104,35 @@ fn bad_requests_are_clear_errors() {
     assert_eq!(code, 1);
     assert!(err.contains("not an aircraft or airframe"), "{err}");
 }
+
+/// One spelling of the middle flexibility level everywhere: the language's
+/// `wings_and_fuselage` is what every command prints; the other spellings
+/// are accepted by `sim` and `modes` alike.
+#[test]
+fn flexibility_has_one_spelling_and_accepts_the_others() {
+    for spelling in [
+        "wings_and_fuselage",
+        "wings+fuselage",
+        "wings-and-fuselage",
+        "wings_fuselage",
+    ] {
+        let (code, out, err) = lgnc(&["modes", "stdlib/a220_300.lgn", "--flexibility", spelling]);
+        assert_eq!(code, 0, "{spelling}: {err}");
+        assert!(out.contains("flexibility wings_and_fuselage,"), "{out}");
+        let (code, _, err) = lgnc(&[
+            "sim",
+            "examples/tail_down_op.lgn",
+            "--flexibility",
+            spelling,
+            "--duration",
+            "0.05s",
+        ]);
+        assert_eq!(code, 0, "{spelling}: {err}");
+    }
+    let (code, _, err) = lgnc(&["sim", "examples/tail_down_op.lgn", "--flexibility", "wing"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("rigid, wings, wings_and_fuselage, full"),
+        "{err}"
+    );
+}

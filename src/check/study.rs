@@ -915,14 +915,9 @@ impl Checker<'_> {
             ast::ExprKind::Path(segs) if segs.len() == 1 => segs[0].name.clone(),
             _ => String::new(),
         };
-        Some(match text.as_str() {
-            "rigid" => Flexibility::Rigid,
-            "wings" => Flexibility::Wings,
-            "wings+fuselage" | "wings_fuselage" | "wings_and_fuselage" => {
-                Flexibility::WingsAndFuselage
-            }
-            "full" => Flexibility::Full,
-            _ => {
+        Some(match Flexibility::parse(&text) {
+            Some(f) => f,
+            None => {
                 self.report(
                     Diagnostic::error(
                         "E0122",

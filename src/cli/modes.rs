@@ -16,6 +16,13 @@ use crate::model::{AircraftDef, AirframeDef, Flexibility, ItemDef, ItemId, Model
 pub enum FlexArg {
     Rigid,
     Wings,
+    /// One spelling everywhere ([`Flexibility::name`]); the others accepted.
+    #[value(
+        name = "wings_and_fuselage",
+        alias = "wings-and-fuselage",
+        alias = "wings+fuselage",
+        alias = "wings_fuselage"
+    )]
     WingsAndFuselage,
     Full,
 }

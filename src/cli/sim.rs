@@ -1,5 +1,5 @@
 //! `lgnc sim FILE [--study NAME] [--case NAME] [--tolerance 1e-3]
-//! [--cutoff 100Hz] [--flexibility full|rigid|wings|wings+fuselage] [-o DIR]
+//! [--cutoff 100Hz] [--flexibility full|rigid|wings|wings_and_fuselage] [-o DIR]
 //! [--set NAME=VALUE…] [--format json]`: one touchdown simulation of a
 //! study, at one design point when it has design variables.
 
@@ -91,15 +91,8 @@ fn parse_tolerance(s: &str) -> Result<f64, String> {
 }
 
 fn parse_flexibility(s: &str) -> Result<Flexibility, String> {
-    match s {
-        "full" => Ok(Flexibility::Full),
-        "rigid" => Ok(Flexibility::Rigid),
-        "wings" => Ok(Flexibility::Wings),
-        "wings+fuselage" => Ok(Flexibility::WingsAndFuselage),
-        _ => Err(format!(
-            "`{s}` is not one of full, rigid, wings, wings+fuselage"
-        )),
-    }
+    Flexibility::parse(s)
+        .ok_or_else(|| format!("`{s}` is not one of rigid, wings, wings_and_fuselage, full"))
 }
 
 /// Runs `lgnc sim`.

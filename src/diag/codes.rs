@@ -197,7 +197,7 @@ codes! {
     "E0715", "flexibility not available",
         "A modal-form airframe (a `modal` block) gives its rigid-body properties and modes \
          directly; its modes carry no component labels, so `flexibility = wings` or \
-         `wings+fuselage` cannot select some of them. Use `rigid` or `full`, or a stick-model \
+         `wings_and_fuselage` cannot select some of them. Use `rigid` or `full`, or a stick-model \
          airframe.";
     "E0716", "network has no simulation form",
         "A network with nonlinear elements (orifice, gas spring) has no rational admittance; \

@@ -206,13 +206,34 @@ pub enum Flexibility {
 }
 
 impl Flexibility {
-    /// The level as a study writes it (`flexibility = wings+fuselage;`).
+    /// Every level, stiffest first.
+    pub const ALL: [Flexibility; 4] = [
+        Flexibility::Rigid,
+        Flexibility::Wings,
+        Flexibility::WingsAndFuselage,
+        Flexibility::Full,
+    ];
+
+    /// The level's one spelling, in the language and on the command line
+    /// alike (`flexibility = wings_and_fuselage;`, `--flexibility
+    /// wings_and_fuselage`), and as every output prints it.
     pub fn name(self) -> &'static str {
         match self {
             Flexibility::Rigid => "rigid",
             Flexibility::Wings => "wings",
-            Flexibility::WingsAndFuselage => "wings+fuselage",
+            Flexibility::WingsAndFuselage => "wings_and_fuselage",
             Flexibility::Full => "full",
+        }
+    }
+
+    /// A level from its name or an accepted alias of the middle level
+    /// (`wings+fuselage`, `wings-and-fuselage`, `wings_fuselage`).
+    pub fn parse(s: &str) -> Option<Flexibility> {
+        match s {
+            "wings+fuselage" | "wings-and-fuselage" | "wings_fuselage" => {
+                Some(Flexibility::WingsAndFuselage)
+            }
+            _ => Flexibility::ALL.into_iter().find(|f| f.name() == s),
         }
     }
 }
