@@ -85,7 +85,7 @@ enum Plan {
 }
 
 fn plan_of(study: &StudyDef) -> Option<Plan> {
-    let grid = !study.vars.is_empty() && study.vars.iter().all(|v| v.points.is_some());
+    let grid = super::study::is_grid(study);
     match &study.method {
         Method::MultiStart { .. } => Some(Plan::Starts),
         Method::GridRefine(_) if grid => Some(Plan::SweepThenRefine),

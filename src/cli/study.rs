@@ -376,7 +376,7 @@ fn select<'m>(model: &'m Model, names: &[String], mode: Mode) -> Result<Selected
         .map(|(id, it, s)| (id, it.name.clone(), s))
         .collect();
     let fits = |s: &StudyDef| match mode {
-        Mode::Sweep => !s.vars.is_empty() && s.vars.iter().all(|v| v.points.is_some()),
+        Mode::Sweep => is_grid(s),
         Mode::Opt => !s.vars.is_empty(),
     };
     let what = match mode {
@@ -457,7 +457,13 @@ fn method_name(m: &Method) -> String {
     }
 }
 
-fn var_names(study: &StudyDef) -> Vec<String> {
+/// Whether a study is a grid: every variable has `points` (what `lgnc
+/// sweep` runs and `--shard` slices by points).
+pub(super) fn is_grid(study: &StudyDef) -> bool {
+    !study.vars.is_empty() && study.vars.iter().all(|v| v.points.is_some())
+}
+
+pub(super) fn var_names(study: &StudyDef) -> Vec<String> {
     study.vars.iter().map(|v| v.name.clone()).collect()
 }
 
@@ -595,7 +601,7 @@ fn start_lines(
 }
 
 /// The grid size of a sweep, per variable.
-fn grid_shape(study: &StudyDef) -> Vec<usize> {
+pub(super) fn grid_shape(study: &StudyDef) -> Vec<usize> {
     study.vars.iter().map(|v| v.points.unwrap_or(1)).collect()
 }
 

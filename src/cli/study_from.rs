@@ -67,8 +67,8 @@ pub(super) fn grid_of(
     let Some(sweep) = grids.iter().find(|s| s.name == name) else {
         return Err(refuse(path, format!("`{file}` has no sweep of `{name}`")));
     };
-    let shape: Vec<usize> = study.vars.iter().map(|v| v.points.unwrap_or(1)).collect();
-    let names: Vec<String> = study.vars.iter().map(|v| v.name.clone()).collect();
+    let shape = super::study::grid_shape(study);
+    let names = super::study::var_names(study);
     if sweep.variables != names || sweep.shape != shape {
         return Err(refuse(
             path,
