@@ -320,3 +320,36 @@ fn the_error_falls_with_the_tolerance_as_before() {
         );
     }
 }
+
+/// The thesis study's optima as they were before the speed work.
+const OPTIMA: &str = "tests/golden/accuracy/thesis_optima.json";
+
+/// Each committed optimum of the thesis study, evaluated again with today's
+/// solver, costs what it cost within 1e-3 relative.
+#[test]
+fn the_thesis_optima_cost_what_they_cost() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(OPTIMA);
+    let text = std::fs::read_to_string(&path).expect("the thesis optima");
+    let doc: Value = serde_json::from_str(&text).expect("optima JSON");
+    let optima = doc["optima"].as_array().expect("optima");
+    assert!(optima.len() >= 10, "{} optima", optima.len());
+    let mut problems = Vec::new();
+    for o in optima {
+        let study = o["study"].as_str().expect("study");
+        let sets: Vec<String> = o["parameters"]
+            .as_object()
+            .expect("parameters")
+            .iter()
+            .map(|(k, v)| format!("{k}={}", number(v).expect("a value")))
+            .collect();
+        let sets = sets.join(",");
+        let file = o["file"].as_str().expect("file");
+        let m = sim(&[file, "--study", study, "--set", &sets], TOLERANCE);
+        let (was, now) = (number(&o["cost"]).expect("cost"), number(&m["cost"]));
+        match now {
+            Some(now) if (now - was).abs() <= 1e-3 * was.abs() => {}
+            _ => problems.push(format!("{study}: cost {now:?}, was {was}")),
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}

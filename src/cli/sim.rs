@@ -40,6 +40,11 @@ pub struct SimArgs {
     /// Simulated time after touchdown, e.g. `0.7s`.
     #[arg(long, value_parser = parse_s)]
     pub duration: Option<f64>,
+    /// Evaluate every 1 kHz output sample in full (a mass-matrix solve at
+    /// the interpolated state) instead of from the integrator's Hermite
+    /// output: slower, for checking the output's accuracy.
+    #[arg(long)]
+    pub exact_output: bool,
     /// Directory for timeseries.csv, metrics.json and the SVG plots.
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
@@ -137,8 +142,8 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
     if let Err(f) = driver::point::passive_at(&c.model, &bound, &point.x) {
         return face.fail(f, &c.sources);
     }
-    let result = sim::prepare_def(&c.model, &bound, &options, None)
-        .and_then(|p| sim::run(&p).map(|r| (p, r)));
+    let result = sim::study_basis(&c.model, &bound, &options)
+        .and_then(|basis| sim::design_point(&c.model, &bound, &options, &basis));
     let (p, r) = match result {
         Ok(x) => x,
         Err(e) => return face.fail_unlocated(sim_failure(&e)),
@@ -183,6 +188,7 @@ fn flags(args: &SimArgs) -> SimFlags<'_> {
         cutoff_hz: args.cutoff,
         flexibility: args.flexibility,
         duration_s: args.duration,
+        exact_output: args.exact_output,
     }
 }
 

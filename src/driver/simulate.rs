@@ -20,6 +20,8 @@ pub struct SimFlags<'a> {
     pub cutoff_hz: Option<f64>,
     pub flexibility: Option<Flexibility>,
     pub duration_s: Option<f64>,
+    /// See [`SimOptions::exact_output`].
+    pub exact_output: bool,
 }
 
 /// The options of one simulation of `study`, or the refusal of a flag.
@@ -40,6 +42,7 @@ pub fn options(model: &Model, study: StudyId, flags: &SimFlags<'_>) -> Result<Si
         cutoff_hz: flags.cutoff_hz,
         flexibility: flags.flexibility,
         duration_s: flags.duration_s,
+        exact_output: flags.exact_output,
         ..SimOptions::default()
     })
 }

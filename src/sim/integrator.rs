@@ -122,11 +122,13 @@ const D: f64 = 0.292_893_218_813_452_5; // 1/(2 + √2)
 const HOLD: std::ops::RangeInclusive<f64> = 0.95..=1.15;
 const E32: f64 = 7.414_213_562_373_095; // 6 + √2
 
-/// One accepted step with its continuous extension.
+/// One accepted step with its continuous extensions.
 pub struct Dense<'a> {
     pub t0: f64,
     pub h: f64,
     pub y0: &'a [f64],
+    /// The state at the step's end, t0 + h.
+    pub y1: &'a [f64],
     k1: &'a [f64],
     k2: &'a [f64],
 }
@@ -152,7 +154,7 @@ pub fn integrate<S: OdeSystem>(
     p: &IntegratorParams,
     mut observe: impl FnMut(&Dense<'_>),
 ) -> Result<(Vec<f64>, IntegratorInfo), IntegratorError> {
-    integrate_while(sys, t0, y0, t1, p, |d| {
+    integrate_while(sys, t0, y0, t1, p, |d, _| {
         observe(d);
         true
     })
@@ -160,13 +162,15 @@ pub fn integrate<S: OdeSystem>(
 
 /// As [`integrate`], but stops after the first accepted step for which
 /// `observe` returns false (the state returned is the one at its end).
+/// `observe` also gets the system, as the step left it: its last
+/// evaluation was f at the step's end.
 pub fn integrate_while<S: OdeSystem>(
     sys: &mut S,
     t0: f64,
     y0: &[f64],
     t1: f64,
     p: &IntegratorParams,
-    mut observe: impl FnMut(&Dense<'_>) -> bool,
+    mut observe: impl FnMut(&Dense<'_>, &mut S) -> bool,
 ) -> Result<(Vec<f64>, IntegratorInfo), IntegratorError> {
     let n = sys.dim();
     let nc = sys.coupled().min(n);
@@ -314,6 +318,7 @@ pub fn integrate_while<S: OdeSystem>(
             t0: t,
             h,
             y0: &y,
+            y1: &ynew,
             k1: &k1,
             k2: &k2,
         };
@@ -333,7 +338,7 @@ pub fn integrate_while<S: OdeSystem>(
             .iter()
             .zip(&g_new)
             .any(|(a, b)| (*a < 0.0) != (*b < 0.0));
-        let go_on = observe(&dense);
+        let go_on = observe(&dense, sys);
         info.steps += 1;
         t = if final_step { t1 } else { t + h };
         y.copy_from_slice(&ynew);
@@ -543,6 +548,7 @@ mod tests {
             t0: 0.0,
             h: 1.0,
             y0: &[0.0],
+            y1: &one,
             k1: &one,
             k2: &one,
         };

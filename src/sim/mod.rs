@@ -46,6 +46,10 @@ pub struct SimOptions {
     /// its full stroke (an optimiser discards such a design anyway, and the
     /// stiff stop would make it the slowest landing to integrate).
     pub stop_at_bottoming: bool,
+    /// Evaluate every output sample in full (mass solve included) at the
+    /// integrator's order-2 continuous extension, instead of taking the
+    /// accelerations from its Hermite output: slower, for checking.
+    pub exact_output: bool,
 }
 
 /// Why a simulation could not run.
@@ -79,4 +83,21 @@ pub enum SimError {
 /// Runs a prepared simulation.
 pub fn run(p: &Prepared) -> Result<SimResult, SimError> {
     result::simulate(p)
+}
+
+/// One design point with its airframe's modal basis given: the set-up
+/// (gears, static equilibrium), the landing, its output and metrics. Kept
+/// out of line so that `valgrind --tool=callgrind
+/// --toggle-collect='lgnc::sim::design_point'` counts exactly this
+/// (`docs/simulator.md`, "Cost").
+#[inline(never)]
+pub fn design_point(
+    model: &crate::model::Model,
+    sd: &crate::model::StudyDef,
+    o: &SimOptions,
+    basis: &(crate::airframe::ModalBasis, Vec<String>),
+) -> Result<(Prepared, SimResult), SimError> {
+    let p = prepare_def(model, sd, o, Some(basis))?;
+    let r = run(&p)?;
+    Ok((p, r))
 }

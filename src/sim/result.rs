@@ -14,9 +14,10 @@
 
 use serde::Serialize;
 
+use super::integrator::RhsError;
 use super::integrator::{integrate_while, IntegratorInfo};
 use super::setup::Prepared;
-use super::system::{Probe, G};
+use super::system::{Aircraft, Probe, G};
 use super::SimError;
 use crate::model::GearRole;
 
@@ -160,70 +161,14 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
     let dt = 1.0 / p.sample_hz;
     let n_samples = (p.duration_s * p.sample_hz).floor() as usize + 1;
     let times: Vec<f64> = (0..n_samples).map(|i| i as f64 * dt).collect();
-    let mut states: Vec<Vec<f64>> = Vec::with_capacity(n_samples);
-    states.push(p.y0.clone());
-    let mut buf = vec![0.0; p.y0.len()];
     let t_end = times[n_samples - 1];
-    let mut bottomed: Option<(usize, f64)> = None;
-    let (y_end, info) = integrate_while(&mut sys, 0.0, &p.y0, t_end, &p.params, |d| {
-        while states.len() < n_samples && times[states.len()] <= d.t0 + d.h * (1.0 + 1e-12) {
-            d.at(times[states.len()], &mut buf);
-            states.push(buf.clone());
-        }
-        if p.stop_at_bottoming {
-            d.at(d.t0 + d.h, &mut buf);
-            bottomed = p
-                .aircraft
-                .gears
-                .iter()
-                .enumerate()
-                .find(|(gi, g)| buf[p.aircraft.s_index(*gi)] > g.gear.strut.stroke_m)
-                .map(|(gi, _)| (gi, d.t0 + d.h));
-        }
-        bottomed.is_none()
-    })
-    .map_err(SimError::Integration)?;
-    if let Some((gi, t_s)) = bottomed {
-        return Err(SimError::Bottomed {
-            gear: p.aircraft.gears[gi].gear.name.clone(),
-            t_s,
-        });
-    }
-    while states.len() < n_samples {
-        states.push(y_end.clone());
-    }
-    let ng = sys.gears.len();
-    let mut series = vec![GearSeries::default(); ng];
-    let mut stations: Vec<(String, [Vec<f64>; 3])> = sys
-        .stations
-        .iter()
-        .map(|s| (s.name.clone(), [Vec::new(), Vec::new(), Vec::new()]))
-        .collect();
-    let mut dy = vec![0.0; sys.n];
-    let mut probe = Probe::default();
-    let mut peak_strain: f64 = 0.0;
-    let (strain0, _) = sys.elastic_energy(&p.y0);
-    for y in &states {
-        sys.eval(y, &mut dy, Some(&mut probe))
-            .map_err(|e| SimError::Integration(super::IntegratorError { t: 0.0, cause: e.0 }))?;
-        for gi in 0..ng {
-            let si = sys.s_index(gi);
-            let gs = &mut series[gi];
-            gs.stroke_m.push(y[si]);
-            gs.angle_deg.push(y[si + 1].to_degrees());
-            gs.strut_force_n.push(probe.strut_n[gi]);
-            gs.attach_force_z_n.push(probe.attach_n[gi][2]);
-            gs.tyre_fz_n.push(probe.tyre_fz_n[gi]);
-            gs.tyre_fx_n.push(probe.tyre_fx_n[gi]);
-            gs.wheel_speed_rad_s.push(y[sys.gears[gi].tyre_at]);
-        }
-        for (k, st) in stations.iter_mut().enumerate() {
-            for c in 0..3 {
-                st.1[c].push(probe.station_accel[k][c]);
-            }
-        }
-        peak_strain = peak_strain.max(sys.elastic_energy(y).0 - strain0);
-    }
+    let (rec, y_end, info) = integrate_sampled(p, &mut sys, &times)?;
+    let Recorder {
+        series,
+        stations,
+        peak_strain,
+        ..
+    } = rec;
     let all_finite = series.iter().all(|g| {
         g.strut_force_n
             .iter()
@@ -303,6 +248,148 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
         max_stroke_m,
         stroke_efficiency,
     })
+}
+
+/// The sampled series of one landing, filled a sample at a time.
+struct Recorder {
+    series: Vec<GearSeries>,
+    /// Station name and x, y, z acceleration, as [`SimResult::stations`].
+    stations: Vec<(String, [Vec<f64>; 3])>,
+    /// What the system saw at the sample being recorded.
+    probe: Probe,
+    strain0: f64,
+    peak_strain: f64,
+}
+
+impl Recorder {
+    fn new(sys: &Aircraft, y0: &[f64], samples: usize) -> Recorder {
+        let series = GearSeries {
+            stroke_m: Vec::with_capacity(samples),
+            strut_force_n: Vec::with_capacity(samples),
+            attach_force_z_n: Vec::with_capacity(samples),
+            tyre_fz_n: Vec::with_capacity(samples),
+            tyre_fx_n: Vec::with_capacity(samples),
+            wheel_speed_rad_s: Vec::with_capacity(samples),
+            angle_deg: Vec::with_capacity(samples),
+        };
+        let empty = || std::array::from_fn(|_| Vec::with_capacity(samples));
+        Recorder {
+            series: vec![series; sys.gears.len()],
+            stations: sys
+                .stations
+                .iter()
+                .map(|s| (s.name.clone(), empty()))
+                .collect(),
+            probe: Probe::default(),
+            strain0: sys.elastic_energy(y0).0,
+            peak_strain: 0.0,
+        }
+    }
+
+    /// Records the sample at state `y`, whose output quantities are in `self.probe`.
+    fn push(&mut self, sys: &Aircraft, y: &[f64]) {
+        let probe = &self.probe;
+        for (gi, gs) in self.series.iter_mut().enumerate() {
+            let si = sys.s_index(gi);
+            gs.stroke_m.push(y[si]);
+            gs.angle_deg.push(y[si + 1].to_degrees());
+            gs.strut_force_n.push(probe.strut_n[gi]);
+            gs.attach_force_z_n.push(probe.attach_n[gi][2]);
+            gs.tyre_fz_n.push(probe.tyre_fz_n[gi]);
+            gs.tyre_fx_n.push(probe.tyre_fx_n[gi]);
+            gs.wheel_speed_rad_s.push(y[sys.gears[gi].tyre_at]);
+        }
+        for (st, a) in self.stations.iter_mut().zip(&probe.station_accel) {
+            for (series, v) in st.1.iter_mut().zip(a) {
+                series.push(*v);
+            }
+        }
+        let strain = sys.elastic_energy(y).0 - self.strain0;
+        self.peak_strain = self.peak_strain.max(strain);
+    }
+}
+
+/// A failed output evaluation, as an integration failure at time `t`.
+fn output_failure(t: f64, e: RhsError) -> SimError {
+    SimError::Integration(super::IntegratorError { t, cause: e.0 })
+}
+
+/// Integrates the landing and records it at `times`; stops with
+/// [`SimError::Bottomed`] when the run asks to stop there.
+///
+/// A sample's state is the step's order-2 continuous extension. Its output
+/// quantities are evaluated in the step, as it ends: the forces at the
+/// sample's state, the accelerations with the mass-matrix factor of the
+/// step's end ([`Aircraft::probe_in_step`]), so that a sample costs no
+/// factorisation. With [`Prepared::exact_output`] every sample is
+/// evaluated in full after the integration instead (`docs/simulator.md`,
+/// "Output").
+fn integrate_sampled(
+    p: &Prepared,
+    sys: &mut Aircraft,
+    times: &[f64],
+) -> Result<(Recorder, Vec<f64>, IntegratorInfo), SimError> {
+    let n_samples = times.len();
+    let t_end = times[n_samples - 1];
+    let mut rec = Recorder::new(sys, &p.y0, n_samples);
+    let mut states: Vec<Vec<f64>> = Vec::new();
+    let mut taken = 0;
+    let mut buf = vec![0.0; p.y0.len()];
+    let mut bottomed: Option<(usize, f64)> = None;
+    let mut failed: Option<SimError> = None;
+    let exact = p.exact_output;
+    let (y_end, info) = integrate_while(sys, 0.0, &p.y0, t_end, &p.params, |d, sys| {
+        while taken < n_samples && times[taken] <= d.t0 + d.h * (1.0 + 1e-12) {
+            d.at(times[taken], &mut buf);
+            if exact {
+                states.push(buf.clone());
+            } else if let Err(e) = sys.probe_in_step(&buf, &mut rec.probe) {
+                failed = Some(output_failure(times[taken], e));
+                return false;
+            } else {
+                rec.push(sys, &buf);
+            }
+            taken += 1;
+        }
+        if p.stop_at_bottoming {
+            bottomed = p
+                .aircraft
+                .gears
+                .iter()
+                .enumerate()
+                .find(|(gi, g)| d.y1[p.aircraft.s_index(*gi)] > g.gear.strut.stroke_m)
+                .map(|(gi, _)| (gi, d.t0 + d.h));
+        }
+        bottomed.is_none()
+    })
+    .map_err(SimError::Integration)?;
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    if let Some((gi, t_s)) = bottomed {
+        return Err(SimError::Bottomed {
+            gear: p.aircraft.gears[gi].gear.name.clone(),
+            t_s,
+        });
+    }
+    let mut dy = vec![0.0; p.y0.len()];
+    for (k, y) in states.iter().enumerate() {
+        sys.eval(y, &mut dy, Some(&mut rec.probe))
+            .map_err(|e| output_failure(times[k], e))?;
+        rec.push(sys, y);
+    }
+    // Samples past the last step (rounding at the end) repeat its state.
+    while taken < n_samples {
+        let probed = if exact {
+            sys.eval(&y_end, &mut dy, Some(&mut rec.probe))
+        } else {
+            sys.probe_in_step(&y_end, &mut rec.probe)
+        };
+        probed.map_err(|e| output_failure(t_end, e))?;
+        rec.push(sys, &y_end);
+        taken += 1;
+    }
+    Ok((rec, y_end, info))
 }
 
 /// What pushes a strut at full extension, in words.

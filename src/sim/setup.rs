@@ -34,6 +34,8 @@ pub struct Prepared {
     pub cutoff_hz: f64,
     /// See [`SimOptions::stop_at_bottoming`].
     pub stop_at_bottoming: bool,
+    /// See [`SimOptions::exact_output`].
+    pub exact_output: bool,
     /// The strut preloads of the study's `static_stroke` (empty without).
     pub preloads: Vec<GearPreload>,
 }
@@ -263,6 +265,7 @@ pub fn prepare_def(
         flexibility,
         cutoff_hz,
         stop_at_bottoming: o.stop_at_bottoming,
+        exact_output: o.exact_output,
         preloads,
     })
 }

@@ -134,6 +134,19 @@ struct Scratch {
     attach: Vec<Attachment>,
     /// With a probe: the external force on each gear point, gear by gear.
     ext_forces: Vec<[f64; 3]>,
+    /// The derivative [`Aircraft::probe_in_step`] computes and discards.
+    probe_dy: Vec<f64>,
+}
+
+/// Where an evaluation's accelerations u̇ come from.
+#[derive(Debug, Clone, Copy)]
+enum Accel {
+    /// The mass matrix assembled and factored at the state: f itself.
+    Solve,
+    /// The factor of the last [`Accel::Solve`] evaluation (assembled here
+    /// only if there is none): the Jacobian's difference columns and the
+    /// output samples.
+    Frozen,
 }
 
 /// What the right-hand side saw at one state (for output).
@@ -507,24 +520,35 @@ impl Aircraft {
         dy: &mut [f64],
         probe: Option<&mut Probe>,
     ) -> Result<(), RhsError> {
-        self.eval_with(y, dy, probe, false)
+        self.eval_with(y, dy, probe, Accel::Solve)
     }
 
-    /// The right-hand side; with `frozen`, the accelerations come from the
-    /// mass-matrix factor of the last full evaluation instead of one
-    /// assembled at `y`: the cheap evaluation the Jacobian's difference
-    /// columns use (the mass matrix changes slowly with the state, and a
-    /// W-method keeps its order with any Jacobian).
+    /// The output quantities at `y` inside the integrator's last accepted
+    /// step, with the mass-matrix factor of the last full evaluation (the
+    /// step's end) instead of one assembled at `y`: the forces are exact,
+    /// the mass matrix is the step's. It leaves that factor as it was, so
+    /// the integration does not depend on whether its output is sampled.
+    pub fn probe_in_step(&mut self, y: &[f64], probe: &mut Probe) -> Result<(), RhsError> {
+        let mut sc = std::mem::take(&mut self.scratch);
+        let mut dy = std::mem::take(&mut sc.probe_dy);
+        dy.resize(self.n, 0.0);
+        let result = self.eval_in(&mut sc, y, &mut dy, Some(probe), Accel::Frozen);
+        sc.probe_dy = dy;
+        self.scratch = sc;
+        result
+    }
+
+    /// The right-hand side, its accelerations found as `accel` says (see
+    /// [`Accel`]). The scratch (with the mass matrix's fixed part) survives errors.
     fn eval_with(
         &mut self,
         y: &[f64],
         dy: &mut [f64],
         probe: Option<&mut Probe>,
-        frozen: bool,
+        accel: Accel,
     ) -> Result<(), RhsError> {
-        // The scratch (with the mass matrix's fixed part) survives errors.
         let mut sc = std::mem::take(&mut self.scratch);
-        let result = self.eval_in(&mut sc, y, dy, probe, frozen);
+        let result = self.eval_in(&mut sc, y, dy, probe, accel);
         self.scratch = sc;
         result
     }
@@ -535,9 +559,12 @@ impl Aircraft {
         y: &[f64],
         dy: &mut [f64],
         mut probe: Option<&mut Probe>,
-        frozen: bool,
+        accel: Accel,
     ) -> Result<(), RhsError> {
-        let assemble = !frozen || !sc.factored;
+        let assemble = match accel {
+            Accel::Solve => true,
+            Accel::Frozen => !sc.factored,
+        };
         let nq = self.nq;
         let e = [y[3], y[4], y[5]];
         let r = rotation(e);
@@ -703,10 +730,9 @@ impl Aircraft {
             sc.factored = true;
         }
         mass.solve(&mut sc.f);
-        let f = &sc.f;
         let mut ud = std::mem::take(&mut sc.ud);
         ud.clear();
-        ud.extend_from_slice(f);
+        ud.extend_from_slice(&sc.f);
         if !ud.iter().all(|x| x.is_finite()) {
             return Err(RhsError("non-finite accelerations".into()));
         }
@@ -847,7 +873,7 @@ impl Aircraft {
     /// The Jacobian at y, where `f0 = f(y)`.
     ///
     /// The mass matrix is factored once, at y; the difference columns then
-    /// reuse that factor ([`Aircraft::eval_with`] frozen), so each costs the
+    /// reuse that factor ([`Accel::Frozen`]), so each costs the
     /// forces only. What this leaves out is ∂M/∂y · u̇, small next to the
     /// force derivatives.
     ///
@@ -906,7 +932,7 @@ impl OdeSystem for Aircraft {
         self.eval(y, dy, None)
     }
     fn rhs_for_jacobian(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
-        self.eval_with(y, dy, None, true)
+        self.eval_with(y, dy, None, Accel::Frozen)
     }
     fn integrators(&self) -> Vec<(usize, usize)> {
         // Position (ẋ = V) and the modal and gear coordinates (q̇ = u); the
