@@ -6,6 +6,7 @@
 /// LU with partial pivoting of a row-major n × n matrix: factored by faer,
 /// then kept as row-major factors, so that a solve is two substitutions over
 /// contiguous rows (faer's general solve costs as much again at n ≈ 80).
+#[derive(Debug, Clone)]
 pub(crate) struct Lu {
     n: usize,
     /// L (unit, strictly below the diagonal) and U, row-major.
@@ -60,11 +61,61 @@ impl Lu {
         Some(Lu { n, lu, perm: fwd })
     }
 
+    /// Factors the row-major n × n matrix `a` row by row (right-looking,
+    /// partial pivoting): below n ≈ 60, faster than faer's blocked kernels,
+    /// whose set-up dominates there. `None` when singular or not finite.
+    pub(crate) fn factor_rows(mut a: Vec<f64>, n: usize) -> Option<Lu> {
+        let mut perm: Vec<usize> = (0..n).collect();
+        for k in 0..n {
+            let mut p = k;
+            let mut big = a[k * n + k].abs();
+            for i in k + 1..n {
+                let v = a[i * n + k].abs();
+                if v > big {
+                    (p, big) = (i, v);
+                }
+            }
+            if big.is_nan() || big <= 0.0 || !big.is_finite() {
+                return None;
+            }
+            if p != k {
+                let (top, bottom) = a.split_at_mut(p * n);
+                top[k * n..(k + 1) * n].swap_with_slice(&mut bottom[..n]);
+                perm.swap(k, p);
+            }
+            let (top, below) = a.split_at_mut((k + 1) * n);
+            let pivot = &top[k * n + k..(k + 1) * n];
+            let inv = 1.0 / pivot[0];
+            for row in below.chunks_exact_mut(n) {
+                let l = row[k] * inv;
+                row[k] = l;
+                if l != 0.0 {
+                    for (v, u) in row[k + 1..].iter_mut().zip(&pivot[1..]) {
+                        *v -= l * u;
+                    }
+                }
+            }
+        }
+        Some(Lu { n, lu: a, perm })
+    }
+
+    /// The factor's storage, for the next matrix of the same size.
+    pub(crate) fn into_storage(self) -> Vec<f64> {
+        self.lu
+    }
+
     /// Overwrites `x` with A⁻¹ x.
     pub(crate) fn solve(&self, x: &mut [f64]) {
+        let mut buf = Vec::new();
+        self.solve_with(x, &mut buf);
+    }
+
+    /// [`Lu::solve`] with a buffer of the caller's.
+    pub(crate) fn solve_with(&self, x: &mut [f64], buf: &mut Vec<f64>) {
         let n = self.n;
-        let b: Vec<f64> = self.perm.iter().map(|&p| x[p]).collect();
-        x.copy_from_slice(&b);
+        buf.clear();
+        buf.extend(self.perm.iter().map(|&p| x[p]));
+        x.copy_from_slice(buf);
         for i in 1..n {
             x[i] -= dot(&self.lu[i * n..i * n + i], &x[..i]);
         }
@@ -181,5 +232,29 @@ mod tests {
     #[test]
     fn lu_refuses_a_singular_matrix() {
         assert!(Lu::new(&[1.0, 2.0, 2.0, 4.0], 2).is_none());
+        assert!(Lu::factor_rows(vec![1.0, 2.0, 2.0, 4.0], 2).is_none());
+    }
+
+    #[test]
+    fn the_row_lu_solves_what_faer_solves() {
+        let n = 45;
+        let mut st = 17u64;
+        let mut a: Vec<f64> = (0..n * n).map(|_| lcg(&mut st)).collect();
+        a[0] = 0.0; // a zero leading pivot
+        let x: Vec<f64> = (0..n).map(|_| lcg(&mut st)).collect();
+        let b: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| a[i * n + j] * x[j]).sum())
+            .collect();
+        let (mut by_rows, mut by_faer) = (b.clone(), b);
+        Lu::factor_rows(a.clone(), n)
+            .expect("regular")
+            .solve(&mut by_rows);
+        Lu::new(&a, n).expect("regular").solve(&mut by_faer);
+        for ((r, f), xi) in by_rows.iter().zip(&by_faer).zip(&x) {
+            assert!(
+                (r - xi).abs() < 1e-10 && (r - f).abs() < 1e-11,
+                "{r} {f} {xi}"
+            );
+        }
     }
 }

@@ -57,6 +57,34 @@ pub trait OdeSystem {
     fn scale(&self, _i: usize) -> f64 {
         1.0
     }
+    /// An iteration matrix of the system's own, exploiting its structure
+    /// (e.g. a modal airframe's diagonal plus interface coupling), if it
+    /// has one for its current Jacobian; the dense [`IterationMatrix`]
+    /// otherwise. Asked again at every use, after [`OdeSystem::jacobian`].
+    fn iteration(&mut self) -> Option<&mut dyn Iteration> {
+        None
+    }
+}
+
+/// W = I − hγJ for a Jacobian J, ready to solve W x = b.
+pub trait Iteration {
+    /// Takes a new row-major n × n Jacobian; the next factor uses it.
+    fn set_jacobian(&mut self, jac: &[f64]);
+    /// Factors W for hγ; `false` when it is singular.
+    fn factor(&mut self, hg: f64) -> bool;
+    /// Overwrites `x` with W⁻¹ x, after a successful factor.
+    fn solve(&mut self, x: &mut [f64]);
+}
+
+/// The system's own iteration matrix if it has one, else `dense`.
+fn iteration<'a, S: OdeSystem>(
+    sys: &'a mut S,
+    dense: &'a mut IterationMatrix,
+) -> &'a mut dyn Iteration {
+    match sys.iteration() {
+        Some(own) => own,
+        None => dense,
+    }
 }
 
 /// Integrator settings.
@@ -230,12 +258,12 @@ pub fn integrate_while<S: OdeSystem>(
             info.rhs_evals += evals;
             info.jacobians += 1;
             jac_age = 0;
-            lu.set_jacobian(&jac);
+            iteration(sys, &mut lu).set_jacobian(&jac);
             lu_h = None;
         }
         // W = I − h d J, refactored only when h or J changed.
         if lu_h != Some(h) {
-            lu_h = lu.factor(h * D).then_some(h);
+            lu_h = iteration(sys, &mut lu).factor(h * D).then_some(h);
             info.factorisations += 1;
         }
         if lu_h.is_none() {
@@ -246,7 +274,7 @@ pub fn integrate_while<S: OdeSystem>(
         }
         // Stages.
         k1.copy_from_slice(&f0);
-        lu.solve(&mut k1);
+        iteration(sys, &mut lu).solve(&mut k1);
         for i in 0..n {
             ytmp[i] = y[i] + 0.5 * h * k1[i];
         }
@@ -254,7 +282,7 @@ pub fn integrate_while<S: OdeSystem>(
             for i in 0..n {
                 k2[i] = f1[i] - k1[i];
             }
-            lu.solve(&mut k2);
+            iteration(sys, &mut lu).solve(&mut k2);
             for i in 0..n {
                 k2[i] += k1[i];
                 ynew[i] = y[i] + h * k2[i];
@@ -271,7 +299,7 @@ pub fn integrate_while<S: OdeSystem>(
         for i in 0..n {
             k3[i] = f2[i] - E32 * (k2[i] - f1[i]) - 2.0 * (k1[i] - f0[i]);
         }
-        lu.solve(&mut k3);
+        iteration(sys, &mut lu).solve(&mut k3);
         let mut err = 0.0;
         for i in 0..n {
             let e = h / 6.0 * (k1[i] - 2.0 * k2[i] + k3[i]);

@@ -8,6 +8,37 @@
 //! factorisation's work.
 
 use super::dense::{dot, dot2, Lu};
+use super::integrator::Iteration;
+
+/// The states kept in the reduced system, in order, and the eliminated
+/// ones as (state i, position in the kept states of its j), for n states of
+/// which those from `coupled` on influence none, and pure-integrator rows
+/// `integrators` (see [`IterationMatrix::new`]).
+pub(crate) fn reduction(
+    n: usize,
+    coupled: usize,
+    integrators: &[(usize, usize)],
+) -> (Vec<usize>, Vec<(usize, usize)>) {
+    let mut declared = vec![false; n];
+    for &(i, _) in integrators {
+        declared[i] = true;
+    }
+    let mut eliminated = vec![None; n];
+    for &(i, j) in integrators {
+        if !declared[j] {
+            eliminated[i] = Some(j);
+        }
+    }
+    let kept: Vec<usize> = (0..coupled).filter(|&i| eliminated[i].is_none()).collect();
+    let mut pos = vec![usize::MAX; n];
+    for (p, &i) in kept.iter().enumerate() {
+        pos[i] = p;
+    }
+    let elim = (0..n)
+        .filter_map(|i| eliminated[i].map(|j| (i, pos[j])))
+        .collect();
+    (kept, elim)
+}
 
 /// W = I − hγJ, ready to solve W x = b.
 pub(crate) struct IterationMatrix {
@@ -51,24 +82,7 @@ impl IterationMatrix {
     /// the buffers are kept across factorisations.
     pub(crate) fn new(n: usize, coupled: usize, integrators: &[(usize, usize)]) -> IterationMatrix {
         let coupled = coupled.min(n);
-        let mut declared = vec![false; n];
-        for &(i, _) in integrators {
-            declared[i] = true;
-        }
-        let mut eliminated = vec![None; n];
-        for &(i, j) in integrators {
-            if !declared[j] {
-                eliminated[i] = Some(j);
-            }
-        }
-        let kept: Vec<usize> = (0..coupled).filter(|&i| eliminated[i].is_none()).collect();
-        let mut pos = vec![usize::MAX; n];
-        for (p, &i) in kept.iter().enumerate() {
-            pos[i] = p;
-        }
-        let elim: Vec<(usize, usize)> = (0..n)
-            .filter_map(|i| eliminated[i].map(|j| (i, pos[j])))
-            .collect();
+        let (kept, elim) = reduction(n, coupled, integrators);
         let nk = kept.len();
         IterationMatrix {
             n,
@@ -87,10 +101,12 @@ impl IterationMatrix {
             xe: Vec::new(),
         }
     }
+}
 
+impl Iteration for IterationMatrix {
     /// Takes a new row-major n × n Jacobian `jac`; the next
     /// [`IterationMatrix::factor`] uses it.
-    pub(crate) fn set_jacobian(&mut self, jac: &[f64]) {
+    fn set_jacobian(&mut self, jac: &[f64]) {
         let n = self.n;
         self.j_kk.clear();
         for &j in &self.kept {
@@ -117,7 +133,7 @@ impl IterationMatrix {
 
     /// Factors W = I − hγJ for the last [`IterationMatrix::set_jacobian`];
     /// `false` when the reduced matrix is singular.
-    pub(crate) fn factor(&mut self, hg: f64) -> bool {
+    fn factor(&mut self, hg: f64) -> bool {
         let nk = self.kept.len();
         self.hg = hg;
         if self.j_kk.len() != nk * nk {
@@ -145,7 +161,7 @@ impl IterationMatrix {
 
     /// Overwrites `x` with W⁻¹ x, using the last successful
     /// [`IterationMatrix::factor`].
-    pub(crate) fn solve(&mut self, x: &mut [f64]) {
+    fn solve(&mut self, x: &mut [f64]) {
         let Some(lu) = &self.lu else {
             return;
         };

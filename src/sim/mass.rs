@@ -27,6 +27,9 @@
 
 use super::dense::{dot, dot2};
 
+/// Gears whose attachment motion [`MassFactor::apply`] keeps on the stack.
+const APPLY_GEARS: usize = 8;
+
 /// The modal part of a point's partial velocities: at gear g, mode k moves
 /// a point at gear-frame offset d by tₖ + rₖ × d, so its rows are
 /// √m (T_g − [d×] R_g) with T_g, R_g the attachment's mode shapes (3 × modes).
@@ -55,8 +58,40 @@ struct Point {
     t: f64,
     /// Rows of Ũ over the rigid speeds (3 × 6).
     rigid: [[f64; 6]; 3],
+    /// The same rows unscaled: U over the rigid speeds.
+    rigid_raw: [[f64; 6]; 3],
     /// Its two gear coordinates and their mass-weighted columns.
     gear_cols: [(usize, [f64; 3]); 2],
+}
+
+impl Point {
+    /// The point's modal rows applied to its gear's attachment motion
+    /// (translation t, rotation r): Pₚ (t, r) = √m (w t + r × d), with w its
+    /// translation weight.
+    fn modal_row(&self, t: [f64; 3], r: [f64; 3]) -> [f64; 3] {
+        scale3(add3(scale3(t, self.t), cross3(r, self.d)), self.sqrt_m)
+    }
+
+    /// Pₚᵀ v: the (translation, rotation) parts, √m (w v, d × v).
+    fn transpose(&self, v: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+        (
+            scale3(v, self.sqrt_m * self.t),
+            scale3(cross3(self.d, v), self.sqrt_m),
+        )
+    }
+}
+
+/// How the modes couple to everything through the gear attachments: with
+/// Φ the attachments' mode shapes (six rows per gear: the translations T_g,
+/// then the rotations R_g, over the modes), the mass matrix's modal block
+/// is I + Φᵀ Q Φ, and its modal rows over the other coordinates are Φᵀ C.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Interface {
+    /// Per gear, Q_g = Σₚ Pₚᵀ Pₚ (6 × 6) over its points' modal rows.
+    pub(crate) q: Vec<[[f64; 6]; 6]>,
+    /// C (6 per gear × the 6 rigid and then the gear coordinates),
+    /// row-major: Σₚ Pₚᵀ Vₚ over each gear's points.
+    pub(crate) c: Vec<f64>,
 }
 
 /// The mass matrix in its structured form (see the module docs).
@@ -67,6 +102,9 @@ pub(crate) struct MassFactor {
     ng: usize,
     /// Φ: √m of the translation, the Cholesky factor L of the inertia.
     sqrt_m: f64,
+    /// The airframe's mass and inertia themselves (for products with M).
+    mass_kg: f64,
+    inertia: M3,
     l: M3,
     points: Vec<Point>,
     /// B: the inerters on the gear coordinates.
@@ -87,6 +125,9 @@ pub(crate) struct MassFactor {
     w: Vec<f64>,
     /// Buffer of [`MassFactor::factor`].
     col: Vec<f64>,
+    /// Φ: the attachments' shapes as rows (T_g then R_g per gear, each
+    /// over the modes), for products by rows instead of by 3-vectors.
+    phi: Vec<f64>,
 }
 
 impl MassFactor {
@@ -143,11 +184,22 @@ impl MassFactor {
                 ]);
             }
         }
+        let mut phi = Vec::with_capacity(6 * shapes.len() * nm);
+        for (tg, rg) in t.iter().zip(&r) {
+            for part in [tg, rg] {
+                for i in 0..3 {
+                    phi.extend(part.iter().map(|v| v[i]));
+                }
+            }
+        }
         Some(MassFactor {
+            phi,
             shapes: ShapeProducts { pair, t, r },
             nm,
             ng: 2 * shapes.len(),
             sqrt_m: mass_kg.sqrt(),
+            mass_kg,
+            inertia: *inertia,
             l: [[l[0], 0.0, 0.0], [l[3], l[4], 0.0], [l[6], l[7], l[8]]],
             ..MassFactor::default()
         })
@@ -178,9 +230,11 @@ impl MassFactor {
     ) {
         let sm = m.sqrt();
         let mut rows = [[0.0; 6]; 3];
+        let mut raw = [[0.0; 6]; 3];
         for (c, row) in rows.iter_mut().enumerate() {
             for (a, col) in rigid.iter().enumerate() {
                 row[a] = sm * col[c];
+                raw[c][a] = sm * col[c];
             }
             // Ũ = U Φ⁻ᵀ: translation over √m, rotation through L⁻¹.
             for v in &mut row[0..3] {
@@ -198,6 +252,7 @@ impl MassFactor {
             d,
             t: 1.0,
             rigid: rows,
+            rigid_raw: raw,
             gear_cols,
         });
     }
@@ -435,6 +490,100 @@ impl MassFactor {
         self.unscale(x);
     }
 
+    /// `out` = M x over the coordinates (6 rigid, the modal, then the gear
+    /// coordinates) of the last assembly, through its structure: D x plus
+    /// Σ Vₚᵀ (Vₚ x) over the point rows, the modes entering only through
+    /// each gear's attachment motion (T x, R x).
+    pub(crate) fn apply(&self, x: &[f64], out: &mut [f64]) {
+        let nm = self.nm;
+        let (rigid, rest) = x.split_at(6);
+        let (modal, gear) = rest.split_at(nm);
+        for i in 0..3 {
+            out[i] = self.mass_kg * x[i];
+            out[3 + i] = (0..3).map(|j| self.inertia[i][j] * x[3 + j]).sum();
+        }
+        out[6..6 + nm].copy_from_slice(modal);
+        for (j, b) in self.b.iter().enumerate() {
+            out[6 + nm + j] = b * gear[j];
+        }
+        // The attachments' motion Φ x_m, and what the points push back.
+        let gears = self.shapes.t.len();
+        let (mut motion_s, mut back_s) = ([0.0; 6 * APPLY_GEARS], [0.0; 6 * APPLY_GEARS]);
+        let mut heap;
+        let (motion, back): (&mut [f64], &mut [f64]) = if gears <= APPLY_GEARS {
+            (&mut motion_s[..6 * gears], &mut back_s[..6 * gears])
+        } else {
+            heap = (vec![0.0; 6 * gears], vec![0.0; 6 * gears]);
+            (&mut heap.0, &mut heap.1)
+        };
+        for (m, row) in motion.iter_mut().zip(self.phi.chunks_exact(nm.max(1))) {
+            *m = dot(row, modal);
+        }
+        for p in &self.points {
+            let g = 6 * p.gear;
+            let t = [motion[g], motion[g + 1], motion[g + 2]];
+            let r = [motion[g + 3], motion[g + 4], motion[g + 5]];
+            let mut v = p.modal_row(t, r);
+            for (c, vc) in v.iter_mut().enumerate() {
+                *vc += (0..6).map(|a| p.rigid_raw[c][a] * rigid[a]).sum::<f64>();
+            }
+            for (j, col) in p.gear_cols {
+                v = add3(v, scale3(col, gear[j]));
+            }
+            for (a, o) in out[..6].iter_mut().enumerate() {
+                *o += (0..3).map(|c| p.rigid_raw[c][a] * v[c]).sum::<f64>();
+            }
+            for (j, col) in p.gear_cols {
+                out[6 + nm + j] += col[0] * v[0] + col[1] * v[1] + col[2] * v[2];
+            }
+            let (bt, br) = p.transpose(v);
+            for i in 0..3 {
+                back[g + i] += bt[i];
+                back[g + 3 + i] += br[i];
+            }
+        }
+        let om = &mut out[6..6 + nm];
+        for (bk, row) in back.iter().zip(self.phi.chunks_exact(nm.max(1))) {
+            for (o, p) in om.iter_mut().zip(row) {
+                *o += p * bk;
+            }
+        }
+    }
+
+    /// The modes' coupling through the gear attachments (see [`Interface`]).
+    pub(crate) fn interface(&self) -> Interface {
+        let gears = self.shapes.t.len();
+        let nc = 6 + self.ng;
+        let mut q = vec![[[0.0; 6]; 6]; gears];
+        let mut c = vec![0.0; 6 * gears * nc];
+        for p in &self.points {
+            let qg = &mut q[p.gear];
+            for j in 0..6 {
+                let mut e = [0.0; 6];
+                e[j] = 1.0;
+                let (t, r) = p.transpose(p.modal_row([e[0], e[1], e[2]], [e[3], e[4], e[5]]));
+                for i in 0..3 {
+                    qg[i][j] += t[i];
+                    qg[3 + i][j] += r[i];
+                }
+            }
+            let mut col = |k: usize, v: [f64; 3]| {
+                let (t, r) = p.transpose(v);
+                for i in 0..3 {
+                    c[(6 * p.gear + i) * nc + k] += t[i];
+                    c[(6 * p.gear + 3 + i) * nc + k] += r[i];
+                }
+            };
+            for a in 0..6 {
+                col(a, [p.rigid_raw[0][a], p.rigid_raw[1][a], p.rigid_raw[2][a]]);
+            }
+            for (j, v) in p.gear_cols {
+                col(6 + j, v);
+            }
+        }
+        Interface { q, c }
+    }
+
     /// M⁻¹ e_{6+k} for every mode k, one column after another in `out`
     /// (each `6 + modes + gear coordinates` long): the Jacobian's modal
     /// columns. It is [`MassFactor::solve`] on all of them at once — the
@@ -669,10 +818,150 @@ fn backward(l: &[f64], n: usize, x: &mut [f64]) {
     }
 }
 
+/// Per mode, an attachment's (translation, rotation).
+#[cfg(test)]
+pub(crate) type GearShapes = Vec<([f64; 3], [f64; 3])>;
+
+/// A random assembled (not yet factored) mass matrix of `gears` gears and
+/// `nm` modes, three point row sets per gear (the third a lateral spread),
+/// with its dense form (row-major) and the shapes; for tests.
+#[cfg(test)]
+pub(crate) fn random_mass(
+    nm: usize,
+    gears: usize,
+    st: &mut u64,
+) -> (MassFactor, Vec<f64>, Vec<GearShapes>) {
+    use super::dense::lcg;
+    let (na, ng) = (6 + nm, 2 * gears);
+    let n = na + ng;
+    let inertia = [[3.0e6, 0.0, 2.0e5], [0.0, 5.0e6, 0.0], [2.0e5, 0.0, 7.0e6]];
+    let mass = 5.0e4;
+    let shapes: Vec<Vec<([f64; 3], [f64; 3])>> = (0..gears)
+        .map(|_| {
+            (0..nm)
+                .map(|_| ([lcg(st), lcg(st), lcg(st)], [lcg(st), lcg(st), lcg(st)]))
+                .collect()
+        })
+        .collect();
+    let refs: Vec<&[([f64; 3], [f64; 3])]> = shapes.iter().map(|s| s.as_slice()).collect();
+    let mut mf = MassFactor::new(mass, &inertia, &refs).expect("spd inertia");
+    mf.begin();
+    // Dense reference: D + Σ m JᵀJ + B.
+    let mut m = vec![0.0; n * n];
+    for i in 0..3 {
+        m[i * n + i] = mass;
+        for j in 0..3 {
+            m[(3 + i) * n + 3 + j] = inertia[i][j];
+        }
+    }
+    for k in 6..na {
+        m[k * n + k] = 1.0;
+    }
+    for gi in 0..gears {
+        mf.add_inerter(2 * gi, 40.0 * (gi as f64));
+        m[(na + 2 * gi) * n + na + 2 * gi] += 40.0 * (gi as f64);
+        for _point in 0..3 {
+            let pm = 200.0 + 1000.0 * lcg(st).abs();
+            let d = [lcg(st), lcg(st), 2.0 * lcg(st)];
+            // A point of the airframe at ρ (metres from the CG): the
+            // rigid speeds move it by eₐ and eₐ × ρ.
+            let rho = [20.0 * lcg(st), 15.0 * lcg(st), 3.0 * lcg(st)];
+            let axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+            let mut rigid = [[0.0; 3]; 6];
+            for a in 0..3 {
+                rigid[a] = axes[a];
+                rigid[3 + a] = cross3(axes[a], rho);
+            }
+            let gc = [
+                (2 * gi, [lcg(st), lcg(st), 1.0]),
+                (2 * gi + 1, [1.0 + lcg(st), lcg(st), lcg(st)]),
+            ];
+            // Every third row set is a lateral spread (no translation
+            // in the modes, no gear columns).
+            let spread = _point == 2;
+            if spread {
+                mf.add_spread(pm, gi, d, &rigid);
+            } else {
+                mf.add_point(pm, gi, d, &rigid, gc);
+            }
+            let mut full = vec![[0.0; 3]; n];
+            full[..6].copy_from_slice(&rigid);
+            let tw = if spread { 0.0 } else { 1.0 };
+            for (k, (t, r)) in shapes[gi].iter().enumerate() {
+                full[6 + k] = add3(scale3(*t, tw), cross3(*r, d));
+            }
+            if !spread {
+                for (j, c) in gc {
+                    full[na + j] = c;
+                }
+            }
+            for a in 0..n {
+                for b in 0..n {
+                    m[a * n + b] += pm
+                        * (full[a][0] * full[b][0]
+                            + full[a][1] * full[b][1]
+                            + full[a][2] * full[b][2]);
+                }
+            }
+        }
+    }
+    (mf, m, shapes)
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::dense::lcg;
     use super::*;
+
+    #[test]
+    fn products_and_interface_equal_the_dense_mass_matrix() {
+        let (nm, gears) = (12, 3);
+        let mut st = 5u64;
+        let (mf, m, shapes) = random_mass(nm, gears, &mut st);
+        let n = 6 + nm + 2 * gears;
+        let close = |a: f64, b: f64, what: &str| {
+            assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{what}: {a} vs {b}");
+        };
+        let x: Vec<f64> = (0..n).map(|_| lcg(&mut st)).collect();
+        let mut mx = vec![0.0; n];
+        mf.apply(&x, &mut mx);
+        for (i, v) in mx.iter().enumerate() {
+            let want: f64 = (0..n).map(|j| m[i * n + j] * x[j]).sum();
+            close(*v, want, &format!("(M x)[{i}]"));
+        }
+        // The modal block is I + Φᵀ Q Φ, the modal rows elsewhere Φᵀ C.
+        let iface = mf.interface();
+        let phi = |g: usize, a: usize, k: usize| {
+            let (t, r) = shapes[g][k];
+            if a < 3 {
+                t[a]
+            } else {
+                r[a - 3]
+            }
+        };
+        for k in 0..nm {
+            for l in 0..nm {
+                let mut v = if k == l { 1.0 } else { 0.0 };
+                for (g, q) in iface.q.iter().enumerate() {
+                    for (a, qa) in q.iter().enumerate() {
+                        for (b, qab) in qa.iter().enumerate() {
+                            v += phi(g, a, k) * qab * phi(g, b, l);
+                        }
+                    }
+                }
+                close(v, m[(6 + k) * n + 6 + l], &format!("M[{k}, {l}]"));
+            }
+            let nc = 6 + 2 * gears;
+            for c in 0..nc {
+                let coord = if c < 6 { c } else { 6 + nm + (c - 6) };
+                let v: f64 = (0..gears)
+                    .flat_map(|g| (0..6).map(move |a| (g, a)))
+                    .map(|(g, a)| phi(g, a, k) * iface.c[(6 * g + a) * nc + c])
+                    .sum();
+                close(v, m[(6 + k) * n + coord], &format!("M[mode {k}, {coord}]"));
+            }
+        }
+    }
 
     #[test]
     fn both_solves_equal_the_dense_mass_matrix() {
@@ -684,80 +973,8 @@ mod tests {
 
     fn solve_equals_the_dense_mass_matrix(nm: usize) {
         let mut st = 7u64;
-        let gears = 3;
-        let (na, ng) = (6 + nm, 2 * gears);
-        let n = na + ng;
-        let inertia = [[3.0e6, 0.0, 2.0e5], [0.0, 5.0e6, 0.0], [2.0e5, 0.0, 7.0e6]];
-        let mass = 5.0e4;
-        let shapes: Vec<Vec<([f64; 3], [f64; 3])>> = (0..gears)
-            .map(|_| {
-                (0..nm)
-                    .map(|_| {
-                        (
-                            [lcg(&mut st), lcg(&mut st), lcg(&mut st)],
-                            [lcg(&mut st), lcg(&mut st), lcg(&mut st)],
-                        )
-                    })
-                    .collect()
-            })
-            .collect();
-        let refs: Vec<&[([f64; 3], [f64; 3])]> = shapes.iter().map(|s| s.as_slice()).collect();
-        let mut mf = MassFactor::new(mass, &inertia, &refs).expect("spd inertia");
-        mf.begin();
-        // Dense reference: D + Σ m JᵀJ + B.
-        let mut m = vec![0.0; n * n];
-        for i in 0..3 {
-            m[i * n + i] = mass;
-            for j in 0..3 {
-                m[(3 + i) * n + 3 + j] = inertia[i][j];
-            }
-        }
-        for k in 6..na {
-            m[k * n + k] = 1.0;
-        }
-        for gi in 0..gears {
-            mf.add_inerter(2 * gi, 40.0 * (gi as f64));
-            m[(na + 2 * gi) * n + na + 2 * gi] += 40.0 * (gi as f64);
-            for _point in 0..3 {
-                let pm = 200.0 + 1000.0 * lcg(&mut st).abs();
-                let d = [lcg(&mut st), lcg(&mut st), 2.0 * lcg(&mut st)];
-                let mut rigid = [[0.0; 3]; 6];
-                for c in &mut rigid {
-                    *c = [lcg(&mut st), lcg(&mut st), lcg(&mut st)];
-                }
-                let gc = [
-                    (2 * gi, [lcg(&mut st), lcg(&mut st), 1.0]),
-                    (2 * gi + 1, [1.0 + lcg(&mut st), lcg(&mut st), lcg(&mut st)]),
-                ];
-                // Every third row set is a lateral spread (no translation
-                // in the modes, no gear columns).
-                let spread = _point == 2;
-                if spread {
-                    mf.add_spread(pm, gi, d, &rigid);
-                } else {
-                    mf.add_point(pm, gi, d, &rigid, gc);
-                }
-                let mut full = vec![[0.0; 3]; n];
-                full[..6].copy_from_slice(&rigid);
-                let tw = if spread { 0.0 } else { 1.0 };
-                for (k, (t, r)) in shapes[gi].iter().enumerate() {
-                    full[6 + k] = add3(scale3(*t, tw), cross3(*r, d));
-                }
-                if !spread {
-                    for (j, c) in gc {
-                        full[na + j] = c;
-                    }
-                }
-                for a in 0..n {
-                    for b in 0..n {
-                        m[a * n + b] += pm
-                            * (full[a][0] * full[b][0]
-                                + full[a][1] * full[b][1]
-                                + full[a][2] * full[b][2]);
-                    }
-                }
-            }
-        }
+        let (mut mf, m, _) = random_mass(nm, 3, &mut st);
+        let n = 6 + nm + 6;
         assert!(mf.factor());
         assert_eq!(mf.dense.is_some(), n <= 27, "path for {nm} modes");
         let x: Vec<f64> = (0..n).map(|_| lcg(&mut st)).collect();

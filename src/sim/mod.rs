@@ -13,6 +13,7 @@ mod dense;
 pub mod integrator;
 mod iteration;
 mod mass;
+mod modal_iteration;
 pub mod output;
 pub mod result;
 pub mod setup;

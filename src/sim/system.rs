@@ -15,8 +15,9 @@
 use crate::gear::{Gear, GearPoint};
 use crate::tyre::{self, Contact, TyreOptions};
 
-use super::integrator::{fd_columns, OdeSystem, RhsError};
+use super::integrator::{fd_columns, Iteration, OdeSystem, RhsError};
 use super::mass::MassFactor;
+use super::modal_iteration::ModalIteration;
 
 /// Standard gravity used by the thesis (m/s²).
 pub const G: f64 = 9.81;
@@ -68,6 +69,9 @@ pub struct Aircraft {
     pub quad_at: usize,
     pub n: usize,
     scratch: Scratch,
+    /// The structured iteration matrix, once a Jacobian has been taken
+    /// (with more modes than attachment rows, see [`Aircraft::modal_w`]).
+    modal_w: Option<Box<ModalIteration>>,
 }
 
 /// Points of a gear that move as one body along the gear frame's y axis
@@ -341,7 +345,15 @@ impl Aircraft {
             mode_reach,
             mass_groups,
             scratch,
+            modal_w: None,
         }
+    }
+
+    /// Whether the iteration matrix is solved through the modal structure
+    /// ([`ModalIteration`]): when the modes outnumber the attachments' six
+    /// rows per gear, below which the dense matrix is as small.
+    fn modal_w(&self) -> bool {
+        self.modes.len() > 6 * self.gears.len()
     }
 
     /// Index of gear `g`'s stroke among the generalised coordinates.
@@ -884,6 +896,10 @@ impl Aircraft {
     /// stiffness. Every other column is a forward difference, so the
     /// Jacobian costs ~40 force evaluations instead of ~150 full ones on the
     /// A220 stick model (57 modes), at a few more steps (docs/simulator.md).
+    /// With more modes than attachment rows ([`Aircraft::modal_w`]) the
+    /// modal columns are not written: the structured iteration matrix
+    /// ([`ModalIteration`]) has them in closed form, with the mass matrix
+    /// at y handed to it here.
     fn frozen_jacobian(
         &mut self,
         y: &[f64],
@@ -896,6 +912,32 @@ impl Aircraft {
         self.eval(y, &mut vec![0.0; n], None)?;
         let modal = |j: usize| (6..6 + nm).contains(&j) || (nq + 6..nq + 6 + nm).contains(&j);
         let evals = 1 + fd_columns(self, y, f0, (0..nc).filter(|&j| !modal(j)), jac)?;
+        if self.modal_w() {
+            // The structured matrix has the modal columns in closed form.
+            if self.modal_w.is_none() {
+                let integrators = self.integrators();
+                let shapes: Vec<&[([f64; 3], [f64; 3])]> =
+                    self.gears.iter().map(|g| g.shape.as_slice()).collect();
+                self.modal_w = Some(Box::new(ModalIteration::new(
+                    n,
+                    nc,
+                    nq,
+                    &integrators,
+                    &self.modes,
+                    &shapes,
+                )));
+            }
+            let (true, Some(mass), Some(w)) =
+                (self.scratch.factored, &self.scratch.mass, &mut self.modal_w)
+            else {
+                return Err(RhsError("no mass matrix factor".into()));
+            };
+            w.set_mass(mass);
+            for k in 0..nm {
+                jac[(6 + k) * n + nq + 6 + k] = 1.0;
+            }
+            return Ok(evals);
+        }
         let (true, Some(mass)) = (self.scratch.factored, &mut self.scratch.mass) else {
             return Err(RhsError("no mass matrix factor".into()));
         };
@@ -924,6 +966,12 @@ impl OdeSystem for Aircraft {
     }
     fn dim(&self) -> usize {
         self.n
+    }
+    fn iteration(&mut self) -> Option<&mut dyn Iteration> {
+        if !self.modal_w() {
+            return None;
+        }
+        self.modal_w.as_deref_mut().map(|w| w as &mut dyn Iteration)
     }
     fn coupled(&self) -> usize {
         self.quad_at
