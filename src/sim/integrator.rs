@@ -59,7 +59,7 @@ pub trait OdeSystem {
     }
     /// An iteration matrix of the system's own, exploiting its structure
     /// (e.g. a modal airframe's diagonal plus interface coupling), if it
-    /// has one for its current Jacobian; the dense [`IterationMatrix`]
+    /// has one for its current Jacobian; the dense `IterationMatrix`
     /// otherwise. Asked again at every use, after [`OdeSystem::jacobian`].
     fn iteration(&mut self) -> Option<&mut dyn Iteration> {
         None

@@ -1,13 +1,14 @@
 //! The Rosenbrock iteration matrix of a modal airframe, solved through its
-//! structure: a Jacobian (row-major, with the shape of
-//! [`super::system::Aircraft`]'s) and the mass matrix at its state →
-//! W⁻¹ b, equal to the dense [`super::iteration::IterationMatrix`]'s to
+//! structure: the Jacobian's difference columns taken on the forces (the
+//! generalised forces F of M u̇ = F, each gear's attachment wrench, and
+//! J's other rows) and the mass matrix at their state → W⁻¹ b, equal to the
+//! dense [`super::iteration::IterationMatrix`]'s for J = M⁻¹ ∂F/∂y to
 //! rounding, at a cost that grows linearly with the number of modes.
 //!
 //! The airframe's accelerations are u̇ = M⁻¹ F, and the Jacobian's modal
 //! columns are those of the linear modes, ∂u̇/∂η_k = −ω_k² M⁻¹ e_k and
 //! ∂u̇/∂η̇_k = −2ζ_kω_k M⁻¹ e_k (nothing else depends on a mode in the
-//! Jacobian). Multiplying W's velocity rows by M (the *mass form*) and
+//! Jacobian). Multiplying W's speed rows by M (the *mass form*) and
 //! substituting the positions η = b_η + hγ η̇ as the dense matrix does, the
 //! modal block becomes
 //!
@@ -18,24 +19,41 @@
 //! with Φ the gear attachments' mode shapes (6 rows per gear) and Q the
 //! gear points' mass seen at the attachments ([`super::mass::Interface`]).
 //! The other kept states r (Euler angles, rigid and gear speeds, tyre and
-//! strut states: ~27) couple to the modes through Φ as well: A_rm = Yᵀ Φ.
-//! With μ = Φ x_m (the attachments' motion, 6 per gear), the modal unknowns
-//! drop out:
+//! strut states: ~27) reach the modes only through the attachments too: the
+//! modal rows of a column are Φᵀ Ȳ_j, with Ȳ = Y − hγ (W₁ + hγ W₂) from the
+//! mass coupling Y and the wrench derivatives W₁ (of the column's state)
+//! and W₂ (of its eliminated position); the rest rows see the modes as
+//! Yᵀ Φ. With μ = Φ x_m (the attachments' motion, 6 per gear), the modal
+//! unknowns drop out:
 //!
 //! ```text
-//! [ I + E Q   Φ Λ⁻¹ A_mr ] [ μ   ]   [ Φ Λ⁻¹ c_m ]      E = Φ Λ⁻¹ Φᵀ
-//! [ Yᵀ        A_rr       ] [ x_r ] = [ c_r       ]
-//! x_m = Λ⁻¹ (c_m − Φᵀ Q μ − A_mr x_r)
+//! [ I + E Q   E Ȳ  ] [ μ   ]   [ Φ Λ⁻¹ c_m + E d ]      E = Φ Λ⁻¹ Φᵀ
+//! [ Yᵀ        A_rr ] [ x_r ] = [ c_r             ]
+//! x_m = Λ⁻¹ (c_m − Φᵀ (Q μ + Ȳ x_r − d))
 //! ```
 //!
-//! one LU of 6·gears + 27 unknowns (45 on the A220) instead of 83, and
-//! solves that touch each mode a few times. Invariant: the solution is the
-//! dense one's for the same Jacobian (unit test below, ≤ 1e-12).
+//! where c is the right-hand side in mass form and Φᵀ d its part from the
+//! eliminated positions. One LU of 6·gears + 27 unknowns (45 on the A220)
+//! instead of 83, and solves that touch each mode twice. Invariant: the
+//! solution is the dense one's for the same Jacobian (unit test below).
 
 use super::dense::{dot, Lu};
 use super::integrator::Iteration;
 use super::iteration::reduction;
 use super::mass::MassFactor;
+
+/// The Jacobian's difference columns on the forces, for
+/// [`ModalIteration::set_forces`]: per column (a state), ∂F/∂y over the
+/// generalised coordinates and ∂wrench/∂y over the attachment rows.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ForceColumns {
+    /// The state of each column.
+    pub(crate) states: Vec<usize>,
+    /// ∂F/∂y, `nq` per column.
+    pub(crate) force: Vec<f64>,
+    /// ∂wrench/∂y, 6 per gear per column.
+    pub(crate) wrench: Vec<f64>,
+}
 
 /// W for a modal airframe (see the module docs).
 #[derive(Debug, Clone)]
@@ -55,38 +73,34 @@ pub(crate) struct ModalIteration {
     /// The kept states other than the modal speeds, in order, each with
     /// its eliminated position (if any).
     rest: Vec<(usize, Option<usize>)>,
-    /// The mass matrix at the Jacobian's state.
+    /// The mass matrix and the force columns at the Jacobian's state.
     mass: Option<MassFactor>,
-    /// Per Jacobian, by rest column j (each `nm` resp. `nr` long): the mass
-    /// form of W's column at hγ = 0 (t0), of J's column (t1) and of J's
-    /// column of j's eliminated position (t2), over the modal and the rest
-    /// rows.
-    t0_m: Vec<f64>,
-    t1_m: Vec<f64>,
-    t2_m: Vec<f64>,
+    forces: ForceColumns,
+    /// Per Jacobian, by rest column j (`nr` long each): the mass form of
+    /// W's column at hγ = 0 (t0), of J's column (t1) and of J's column of
+    /// j's eliminated position (t2), over the rest rows, scaled by
+    /// `row_scale`; and (na long each) Y, W₁ and W₂.
     t0_r: Vec<f64>,
     t1_r: Vec<f64>,
     t2_r: Vec<f64>,
-    /// Y (na × nr, by columns) and Q per gear.
     y: Vec<f64>,
+    w1: Vec<f64>,
+    w2: Vec<f64>,
     /// The rest rows' scaling, 1 / their diagonal at hγ = 0 (M_cc on a
     /// speed): the mass form multiplies W's rows by M, whose condition
     /// (kg next to kg·m² next to unit modal masses) the residual would
     /// otherwise inherit.
     row_scale: Vec<f64>,
-
+    /// Q per gear.
     q: Vec<[[f64; 6]; 6]>,
     /// The rows of J of the uncoupled states over the coupled ones.
     j_down: Vec<f64>,
-    /// Per factorisation: hγ, A_mr (nm × nr, by columns) and the LU of
-    /// the bordered system (Λ and the rest in `buf`).
+    /// Per factorisation: hγ, Ȳ (na × nr, by columns) and the LU of the
+    /// bordered system (Λ, Φ Λ⁻¹ and E in `buf`).
     hg: f64,
-    a_mr: Vec<f64>,
+    ybar: Vec<f64>,
     lu: Option<Lu>,
     buf: Buffers,
-    /// Buffers.
-    full: Vec<f64>,
-    mx: Vec<f64>,
 }
 
 impl ModalIteration {
@@ -132,23 +146,20 @@ impl ModalIteration {
             elim,
             rest,
             mass: None,
-            t0_m: Vec::new(),
-            t1_m: Vec::new(),
-            t2_m: Vec::new(),
+            forces: ForceColumns::default(),
             t0_r: Vec::new(),
             t1_r: Vec::new(),
             t2_r: Vec::new(),
             y: Vec::new(),
+            w1: Vec::new(),
+            w2: Vec::new(),
             row_scale: Vec::new(),
-
             q: Vec::new(),
             j_down: Vec::new(),
             hg: 0.0,
-            a_mr: Vec::new(),
+            ybar: Vec::new(),
             lu: None,
             buf: Buffers::default(),
-            full: Vec::new(),
-            mx: Vec::new(),
         }
     }
 
@@ -161,12 +172,18 @@ impl ModalIteration {
         }
     }
 
+    /// The next Jacobian's difference columns on the forces; its rows
+    /// other than the speeds' come with [`Iteration::set_jacobian`].
+    pub(crate) fn set_forces(&mut self, forces: &ForceColumns) {
+        self.forces.clone_from(forces);
+    }
+
     /// The mass form of a full-length vector v over the kept rows: M v on
     /// the speeds, v itself elsewhere; appended to `m` (modal rows) and
     /// `r` (rest rows).
     fn mass_form(&mut self, v: &[f64], m: &mut Vec<f64>, r: &mut Vec<f64>) {
         let (nq, nm) = (self.nq, self.nm);
-        let mut mx = std::mem::take(&mut self.mx);
+        let mut mx = std::mem::take(&mut self.buf.mx);
         mx.resize(nq, 0.0);
         if let Some(mass) = &self.mass {
             mass.apply(&v[nq..2 * nq], &mut mx);
@@ -179,47 +196,56 @@ impl ModalIteration {
                 v[s]
             }
         }));
-        self.mx = mx;
+        self.buf.mx = mx;
     }
 
-    /// Column `col` of the row-major Jacobian into `self.full`.
-    fn column(&mut self, jac: &[f64], col: Option<usize>) {
-        let n = self.n;
-        self.full.clear();
-        match col {
-            Some(c) => self.full.extend((0..n).map(|i| jac[i * n + c])),
-            None => self.full.resize(n, 0.0),
-        }
+    /// The mass form of J's column of state `s` over the rest rows (the
+    /// speeds' rows are ∂F/∂y itself), appended to `r`, and its wrench
+    /// derivative, appended to `w`; zeros for `None`.
+    fn force_column(&self, jac: &[f64], s: Option<usize>, r: &mut Vec<f64>, w: &mut Vec<f64>) {
+        let (n, nq, na) = (self.n, self.nq, self.na);
+        let col = s.and_then(|s| self.forces.states.iter().position(|&c| c == s));
+        let (Some(s), Some(col)) = (s, col) else {
+            r.resize(r.len() + self.rest.len(), 0.0);
+            w.resize(w.len() + na, 0.0);
+            return;
+        };
+        let force = &self.forces.force[col * nq..(col + 1) * nq];
+        r.extend(self.rest.iter().map(|&(i, _)| {
+            if (nq..2 * nq).contains(&i) {
+                force[i - nq]
+            } else {
+                jac[i * n + s]
+            }
+        }));
+        w.extend_from_slice(&self.forces.wrench[col * na..(col + 1) * na]);
     }
 }
 
 impl Iteration for ModalIteration {
     fn set_jacobian(&mut self, jac: &[f64]) {
-        let (n, nq, na) = (self.n, self.nq, self.na);
-        let (mut t0_m, mut t1_m, mut t2_m) = (Vec::new(), Vec::new(), Vec::new());
-        let (mut t0_r, mut t1_r, mut t2_r) = (Vec::new(), Vec::new(), Vec::new());
-        std::mem::swap(&mut t0_m, &mut self.t0_m);
-        std::mem::swap(&mut t1_m, &mut self.t1_m);
-        std::mem::swap(&mut t2_m, &mut self.t2_m);
-        std::mem::swap(&mut t0_r, &mut self.t0_r);
-        std::mem::swap(&mut t1_r, &mut self.t1_r);
-        std::mem::swap(&mut t2_r, &mut self.t2_r);
-        for v in [
-            &mut t0_m, &mut t1_m, &mut t2_m, &mut t0_r, &mut t1_r, &mut t2_r,
-        ] {
-            v.clear();
-        }
+        let (n, nq, na, nr) = (self.n, self.nq, self.na, self.rest.len());
         let iface = self
             .mass
             .as_ref()
             .map(MassFactor::interface)
             .unwrap_or_default();
         let nc = 6 + (nq - 6 - self.nm);
+        let mut t = [
+            std::mem::take(&mut self.t0_r),
+            std::mem::take(&mut self.t1_r),
+            std::mem::take(&mut self.t2_r),
+        ];
+        let (mut w1, mut w2) = (std::mem::take(&mut self.w1), std::mem::take(&mut self.w2));
+        for v in t.iter_mut().chain([&mut w1, &mut w2]) {
+            v.clear();
+        }
         self.y.clear();
-        for j in 0..self.rest.len() {
+        let (mut unit, mut modal) = (vec![0.0; n], Vec::new());
+        for j in 0..nr {
             let (s, pos) = self.rest[j];
+            // Y: the rest speed's mass coupling to the attachments.
             let coord = (nq..2 * nq).contains(&s).then(|| s - nq);
-            // Y: the rest speed's coupling to the attachments.
             let c = coord.and_then(|c| match c {
                 0..=5 => Some(c),
                 c if c >= 6 + self.nm => Some(c - self.nm),
@@ -229,47 +255,28 @@ impl Iteration for ModalIteration {
                 let v = c.map_or(0.0, |c| iface.c.get(a * nc + c).copied().unwrap_or(0.0));
                 self.y.push(v);
             }
-            self.full.clear();
-            self.full.resize(n, 0.0);
-            self.full[s] = 1.0;
-            let unit = std::mem::take(&mut self.full);
-            self.mass_form(&unit, &mut t0_m, &mut t0_r);
-            self.full = unit;
-            self.column(jac, Some(s));
-            let col = std::mem::take(&mut self.full);
-            self.mass_form(&col, &mut t1_m, &mut t1_r);
-            self.full = col;
-            if pos.is_some() {
-                self.column(jac, pos);
-                let col = std::mem::take(&mut self.full);
-                self.mass_form(&col, &mut t2_m, &mut t2_r);
-                self.full = col;
-            } else {
-                t2_m.resize(t2_m.len() + self.nm, 0.0);
-                t2_r.resize(t2_r.len() + self.rest.len(), 0.0);
-            }
+            unit[s] = 1.0;
+            self.mass_form(&unit, &mut modal, &mut t[0]);
+            unit[s] = 0.0;
+            modal.clear();
+            self.force_column(jac, Some(s), &mut t[1], &mut w1);
+            self.force_column(jac, pos, &mut t[2], &mut w2);
         }
-        let nr = self.rest.len();
         self.row_scale.clear();
+        let t0 = &t[0];
         self.row_scale
-            .extend((0..nr).map(|i| 1.0 / t0_r[i * nr + i].abs().max(f64::MIN_POSITIVE)));
-        for t in [&mut t0_r, &mut t1_r, &mut t2_r] {
-            for col in t.chunks_exact_mut(nr) {
+            .extend((0..nr).map(|i| 1.0 / t0[i * nr + i].abs().max(f64::MIN_POSITIVE)));
+        for tk in &mut t {
+            for col in tk.chunks_exact_mut(nr) {
                 for (v, r) in col.iter_mut().zip(&self.row_scale) {
                     *v *= r;
                 }
             }
         }
-        for (col, r) in self.y.chunks_exact_mut(na).zip(&self.row_scale) {
-            col.iter_mut().for_each(|v| *v *= r);
-        }
+        let [t0, t1, t2] = t;
+        (self.t0_r, self.t1_r, self.t2_r) = (t0, t1, t2);
+        (self.w1, self.w2) = (w1, w2);
         self.q = iface.q;
-        self.t0_m = t0_m;
-        self.t1_m = t1_m;
-        self.t2_m = t2_m;
-        self.t0_r = t0_r;
-        self.t1_r = t1_r;
-        self.t2_r = t2_r;
         let c = self.coupled;
         self.j_down.clear();
         for i in c..n {
@@ -291,19 +298,13 @@ impl Iteration for ModalIteration {
                 .iter()
                 .map(|&(w, z)| 1.0 + hg * 2.0 * z * w + hg * hg * w * w),
         );
-        combine(&mut self.a_mr, &self.t0_m, &self.t1_m, &self.t2_m, hg);
         combine(&mut bf.a_rr, &self.t0_r, &self.t1_r, &self.t2_r, hg);
-        // Φ Λ⁻¹ (na × nm).
+        combine(&mut self.ybar, &self.y, &self.w1, &self.w2, hg);
+        // Φ Λ⁻¹ (na × nm) and E = Φ Λ⁻¹ Φᵀ.
         bf.pl.clear();
         for row in self.phi.chunks_exact(nm) {
             bf.pl.extend(row.iter().zip(&bf.lam).map(|(p, l)| p / l));
         }
-        // The bordered system, row-major: [I + E Q, Φ Λ⁻¹ A_mr; Yᵀ, A_rr].
-        let ns = na + nr;
-        let mut small = std::mem::take(&mut bf.small);
-        small.clear();
-        small.resize(ns * ns, 0.0);
-        // E = Φ Λ⁻¹ Φᵀ.
         bf.e.clear();
         bf.e.resize(na * na, 0.0);
         for a in 0..na {
@@ -316,6 +317,11 @@ impl Iteration for ModalIteration {
                 bf.e[b * na + a] = v;
             }
         }
+        // The bordered system, row-major: [I + E Q, E Ȳ; Yᵀ, A_rr].
+        let ns = na + nr;
+        let mut small = std::mem::take(&mut bf.small);
+        small.clear();
+        small.resize(ns * ns, 0.0);
         for a in 0..na {
             let row = &mut small[a * ns..(a + 1) * ns];
             let e = &bf.e[a * na..(a + 1) * na];
@@ -326,14 +332,16 @@ impl Iteration for ModalIteration {
                 }
             }
             row[a] += 1.0;
-            let pla = &bf.pl[a * nm..(a + 1) * nm];
             for (j, out) in row[na..].iter_mut().enumerate() {
-                *out = dot(pla, &self.a_mr[j * nm..(j + 1) * nm]);
+                *out = dot(e, &self.ybar[j * na..(j + 1) * na]);
             }
         }
         for i in 0..nr {
             let row = &mut small[(na + i) * ns..(na + i + 1) * ns];
-            row[..na].copy_from_slice(&self.y[i * na..(i + 1) * na]);
+            let scale = self.row_scale[i];
+            for (out, y) in row[..na].iter_mut().zip(&self.y[i * na..(i + 1) * na]) {
+                *out = scale * y;
+            }
             for (j, out) in row[na..].iter_mut().enumerate() {
                 *out = bf.a_rr[j * nr + i];
             }
@@ -355,22 +363,27 @@ impl Iteration for ModalIteration {
         bf.b.extend_from_slice(x);
         let b = &bf.b;
         // The right-hand side in mass form, with the eliminated positions
-        // substituted: c = T (b + hγ Σ_e J_e b_e).
+        // substituted: c = T (b + hγ Σ_e J_e b_e), its modal part from the
+        // wrenches kept apart as Φᵀ d.
         bf.cm.clear();
         bf.cr.clear();
+        self.buf.mx = std::mem::take(&mut bf.mx);
         self.mass_form(b, &mut bf.cm, &mut bf.cr);
+        bf.mx = std::mem::take(&mut self.buf.mx);
         let (cm, cr) = (&mut bf.cm, &mut bf.cr);
         for (c, r) in cr.iter_mut().zip(&self.row_scale) {
             *c *= r;
         }
+        bf.d.clear();
+        bf.d.resize(na, 0.0);
         for (j, &(_, pos)) in self.rest.iter().enumerate() {
             if let Some(e) = pos {
                 let be = hg * b[e];
-                for (c, t) in cm.iter_mut().zip(&self.t2_m[j * nm..(j + 1) * nm]) {
-                    *c += be * t;
-                }
                 for (c, t) in cr.iter_mut().zip(&self.t2_r[j * nr..(j + 1) * nr]) {
                     *c += be * t;
+                }
+                for (d, w) in bf.d.iter_mut().zip(&self.w2[j * na..(j + 1) * na]) {
+                    *d += be * w;
                 }
             }
         }
@@ -380,31 +393,33 @@ impl Iteration for ModalIteration {
         // The bordered system: [μ; x_r].
         bf.z.clear();
         for a in 0..na {
-            bf.z.push(dot(&bf.pl[a * nm..(a + 1) * nm], cm));
+            let top =
+                dot(&bf.pl[a * nm..(a + 1) * nm], cm) + dot(&bf.e[a * na..(a + 1) * na], &bf.d);
+            bf.z.push(top);
         }
         bf.z.extend_from_slice(cr);
         lu.solve_with(&mut bf.z, &mut bf.perm);
         let (mu, xr) = bf.z.split_at(na);
-        // x_m = Λ⁻¹ (c_m − Φᵀ Q μ − A_mr x_r).
+        // v = Q μ + Ȳ x_r − d, then x_m = Λ⁻¹ (c_m − Φᵀ v).
+        let v = &mut bf.d;
+        v.iter_mut().for_each(|d| *d = -*d);
         for (g, q) in self.q.iter().enumerate() {
-            let m = &mu[6 * g..6 * g + 6];
             for (i, qi) in q.iter().enumerate() {
-                let qmu: f64 = (0..6).map(|c| qi[c] * m[c]).sum();
-                for (v, p) in cm
-                    .iter_mut()
-                    .zip(&self.phi[(6 * g + i) * nm..(6 * g + i + 1) * nm])
-                {
-                    *v -= p * qmu;
-                }
+                v[6 * g + i] += (0..6).map(|c| qi[c] * mu[6 * g + c]).sum::<f64>();
             }
         }
         for (j, xj) in xr.iter().enumerate() {
-            for (v, a) in cm.iter_mut().zip(&self.a_mr[j * nm..(j + 1) * nm]) {
-                *v -= a * xj;
+            for (va, y) in v.iter_mut().zip(&self.ybar[j * na..(j + 1) * na]) {
+                *va += y * xj;
             }
         }
-        for (k, (v, l)) in cm.iter().zip(&bf.lam).enumerate() {
-            x[nq + 6 + k] = v / l;
+        for (va, row) in v.iter().zip(self.phi.chunks_exact(nm)) {
+            for (c, p) in cm.iter_mut().zip(row) {
+                *c -= p * va;
+            }
+        }
+        for (k, (c, l)) in cm.iter().zip(&bf.lam).enumerate() {
+            x[nq + 6 + k] = c / l;
         }
         for (&(s, _), v) in self.rest.iter().zip(xr) {
             x[s] = *v;
@@ -445,29 +460,32 @@ struct Buffers {
     b: Vec<f64>,
     cm: Vec<f64>,
     cr: Vec<f64>,
+    d: Vec<f64>,
     z: Vec<f64>,
     perm: Vec<f64>,
+    mx: Vec<f64>,
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::dense::lcg;
     use super::super::iteration::IterationMatrix;
-    use super::super::mass::random_mass;
+    use super::super::mass::{random_mass, GearShapes};
     use super::*;
 
     /// A Jacobian with the airframe's shape: q̇ = u, the Euler angles' rows
     /// over the angles and body rates, every other coupled row dense over
-    /// the non-modal columns, the modal columns M⁻¹(−ω² e_k) and
-    /// M⁻¹(−2ζω e_k) on the speeds, and quadratures last.
+    /// the non-modal columns (the speeds' rows M⁻¹ ∂F/∂y, with the modal
+    /// forces Φᵀ ∂wrench/∂y), the modal columns M⁻¹(−ω² e_k) and
+    /// M⁻¹(−2ζω e_k) on the speeds, and quadratures last; with its force
+    /// columns.
     fn airframe_jacobian(
         mass: &mut MassFactor,
         modes: &[(f64, f64)],
-        nq: usize,
-        n: usize,
-        coupled: usize,
+        shapes: &[GearShapes],
+        (nq, n, coupled): (usize, usize, usize),
         st: &mut u64,
-    ) -> Vec<f64> {
+    ) -> (Vec<f64>, ForceColumns) {
         let nm = modes.len();
         let modal = |j: usize| (6..6 + nm).contains(&j) || (nq + 6..nq + 6 + nm).contains(&j);
         let mut jac = vec![0.0; n * n];
@@ -479,10 +497,30 @@ mod tests {
                 jac[i * n + j] = lcg(st);
             }
         }
-        for i in nq..n {
-            for j in (0..coupled).filter(|&j| !modal(j)) {
+        let mut forces = ForceColumns::default();
+        for j in (0..coupled).filter(|&j| !modal(j)) {
+            let wrench: Vec<f64> = (0..6 * shapes.len()).map(|_| 1e3 * lcg(st)).collect();
+            let mut force: Vec<f64> = (0..nq).map(|_| 1e4 * lcg(st)).collect();
+            for (k, fk) in force[6..6 + nm].iter_mut().enumerate() {
+                *fk = 0.0;
+                for (g, shape) in shapes.iter().enumerate() {
+                    let (t, r) = shape[k];
+                    for i in 0..3 {
+                        *fk += t[i] * wrench[6 * g + i] + r[i] * wrench[6 * g + 3 + i];
+                    }
+                }
+            }
+            let mut acc = force.clone();
+            mass.solve(&mut acc);
+            for i in 2 * nq..n {
                 jac[i * n + j] = 50.0 * lcg(st);
             }
+            for (i, a) in acc.iter().enumerate() {
+                jac[(nq + i) * n + j] = *a;
+            }
+            forces.states.push(j);
+            forces.force.extend_from_slice(&force);
+            forces.wrench.extend_from_slice(&wrench);
         }
         for (k, &(w, z)) in modes.iter().enumerate() {
             let mut e = vec![0.0; nq];
@@ -493,7 +531,7 @@ mod tests {
                 jac[(nq + i) * n + nq + 6 + k] = -2.0 * z * w * v;
             }
         }
-        jac
+        (jac, forces)
     }
 
     /// T W (row-major) for the Jacobian of [`airframe_jacobian`], its
@@ -545,12 +583,14 @@ mod tests {
         let modes: Vec<(f64, f64)> = (0..nm)
             .map(|k| (5.0 + 15.0 * k as f64, 0.02 + 0.001 * k as f64))
             .collect();
-        let jac = airframe_jacobian(&mut mass, &modes, nq, n, coupled, &mut st);
+        let (jac, forces) =
+            airframe_jacobian(&mut mass, &modes, &shapes, (nq, n, coupled), &mut st);
         let integrators: Vec<(usize, usize)> = (0..3).chain(6..nq).map(|i| (i, nq + i)).collect();
         let refs: Vec<&[([f64; 3], [f64; 3])]> = shapes.iter().map(|s| s.as_slice()).collect();
         let mut dense = IterationMatrix::new(n, coupled, &integrators);
         let mut modal = ModalIteration::new(n, coupled, nq, &integrators, &modes, &refs);
         modal.set_mass(&mass);
+        modal.set_forces(&forces);
         dense.set_jacobian(&jac);
         modal.set_jacobian(&jac);
         for hg in [1e-6, 1e-4, 3e-3, 2e-2] {

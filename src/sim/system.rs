@@ -17,7 +17,7 @@ use crate::tyre::{self, Contact, TyreOptions};
 
 use super::integrator::{fd_columns, Iteration, OdeSystem, RhsError};
 use super::mass::MassFactor;
-use super::modal_iteration::ModalIteration;
+use super::modal_iteration::{ForceColumns, ModalIteration};
 
 /// Standard gravity used by the thesis (m/s²).
 pub const G: f64 = 9.81;
@@ -140,6 +140,10 @@ struct Scratch {
     ext_forces: Vec<[f64; 3]>,
     /// The derivative [`Aircraft::probe_in_step`] computes and discards.
     probe_dy: Vec<f64>,
+    /// Per gear: the force and moment its points put on the attachment
+    /// (gear frame, 6), whose products with the mode shapes are the modal
+    /// forces.
+    wrench: Vec<f64>,
 }
 
 /// Where an evaluation's accelerations u̇ come from.
@@ -151,6 +155,10 @@ enum Accel {
     /// only if there is none): the Jacobian's difference columns and the
     /// output samples.
     Frozen,
+    /// None: the speeds' rows of dy get the generalised forces F of
+    /// M u̇ = F instead, and the quadratures take u̇ = 0 (the structured
+    /// Jacobian's difference columns, [`Aircraft::force_columns`]).
+    Forces,
 }
 
 /// What the right-hand side saw at one state (for output).
@@ -576,7 +584,9 @@ impl Aircraft {
         let assemble = match accel {
             Accel::Solve => true,
             Accel::Frozen => !sc.factored,
+            Accel::Forces => false,
         };
+        let forces_only = matches!(accel, Accel::Forces);
         let nq = self.nq;
         let e = [y[3], y[4], y[5]];
         let r = rotation(e);
@@ -584,6 +594,7 @@ impl Aircraft {
         let w = [y[nq + 3], y[nq + 4], y[nq + 5]];
         sc.f.clear();
         sc.f.resize(nq, 0.0);
+        sc.wrench.clear();
         if assemble {
             sc.factored = false;
             match &mut sc.mass {
@@ -731,6 +742,7 @@ impl Aircraft {
             for (fk, (t, rt)) in f[6..].iter_mut().zip(&slot.shape) {
                 *fk += dot(*t, gear_force) + dot(*rt, gear_moment);
             }
+            sc.wrench.extend(gear_force.iter().chain(&gear_moment));
         }
         let Some(mass) = &mut sc.mass else {
             return Err(RhsError("no mass matrix".into()));
@@ -741,12 +753,18 @@ impl Aircraft {
             }
             sc.factored = true;
         }
-        mass.solve(&mut sc.f);
+        if !forces_only {
+            mass.solve(&mut sc.f);
+        }
+        if !sc.f.iter().all(|x| x.is_finite()) {
+            return Err(RhsError("non-finite accelerations".into()));
+        }
         let mut ud = std::mem::take(&mut sc.ud);
         ud.clear();
-        ud.extend_from_slice(&sc.f);
-        if !ud.iter().all(|x| x.is_finite()) {
-            return Err(RhsError("non-finite accelerations".into()));
+        if forces_only {
+            ud.resize(nq, 0.0);
+        } else {
+            ud.extend_from_slice(&sc.f);
         }
         // Coordinates.
         dy[0..3].copy_from_slice(&v);
@@ -760,7 +778,7 @@ impl Aircraft {
         dy[4] = c1 * w[1] - s1 * w[2];
         dy[5] = (s1 * w[1] + c1 * w[2]) / c2;
         dy[6..nq].copy_from_slice(&y[nq + 6..2 * nq]);
-        dy[nq..2 * nq].copy_from_slice(&ud);
+        dy[nq..2 * nq].copy_from_slice(&sc.f);
         // Quadratures: strut work, tyre work, structural dissipation.
         for gi in 0..ng {
             let si = self.s_index(gi);
@@ -911,9 +929,11 @@ impl Aircraft {
         // been elsewhere, e.g. an output sample).
         self.eval(y, &mut vec![0.0; n], None)?;
         let modal = |j: usize| (6..6 + nm).contains(&j) || (nq + 6..nq + 6 + nm).contains(&j);
-        let evals = 1 + fd_columns(self, y, f0, (0..nc).filter(|&j| !modal(j)), jac)?;
+        let cols = (0..nc).filter(|&j| !modal(j));
         if self.modal_w() {
-            // The structured matrix has the modal columns in closed form.
+            // The structured matrix: columns on the forces, the modal
+            // columns in closed form.
+            let forces = self.force_columns(y, f0, cols, jac)?;
             if self.modal_w.is_none() {
                 let integrators = self.integrators();
                 let shapes: Vec<&[([f64; 3], [f64; 3])]> =
@@ -933,11 +953,13 @@ impl Aircraft {
                 return Err(RhsError("no mass matrix factor".into()));
             };
             w.set_mass(mass);
+            w.set_forces(&forces);
             for k in 0..nm {
                 jac[(6 + k) * n + nq + 6 + k] = 1.0;
             }
-            return Ok(evals);
+            return Ok(2 + forces.states.len());
         }
+        let evals = 1 + fd_columns(self, y, f0, cols, jac)?;
         let (true, Some(mass)) = (self.scratch.factored, &mut self.scratch.mass) else {
             return Err(RhsError("no mass matrix factor".into()));
         };
@@ -953,6 +975,78 @@ impl Aircraft {
         }
         Ok(evals)
     }
+}
+
+impl Aircraft {
+    /// Forward differences of the forces at y for the columns `cols`
+    /// ([`Accel::Forces`]: no mass solve): ∂F/∂y and each gear's
+    /// ∂wrench/∂y into the returned columns, the other rows of J into `jac`.
+    /// The strut-work quadratures, whose rate is (F_s + b∞ s̈) ṡ, get their
+    /// s̈ part from the mass matrix at y as the frozen difference would:
+    /// ∂s̈/∂y = (M⁻¹ e_s)ᵀ ∂F/∂y, with `f0 = f(y)` for s̈ itself.
+    fn force_columns(
+        &mut self,
+        y: &[f64],
+        f0: &[f64],
+        cols: impl Iterator<Item = usize>,
+        jac: &mut [f64],
+    ) -> Result<ForceColumns, RhsError> {
+        let (n, nq) = (self.n, self.nq);
+        let mut base = vec![0.0; n];
+        self.eval_with(y, &mut base, None, Accel::Forces)?;
+        let w0 = self.scratch.wrench.clone();
+        let Some(mass) = &mut self.scratch.mass else {
+            return Err(RhsError("no mass matrix".into()));
+        };
+        let rows: Vec<Vec<f64>> = (0..self.gears.len())
+            .map(|gi| {
+                let mut e = vec![0.0; nq];
+                e[6 + self.modes.len() + 2 * gi] = 1.0;
+                mass.solve(&mut e);
+                e
+            })
+            .collect();
+        let mut out = ForceColumns::default();
+        let (mut yp, mut fp) = (y.to_vec(), vec![0.0; n]);
+        for j in cols {
+            let dj = 1.5e-8 * y[j].abs().max(self.scale(j)).max(1e-6);
+            yp[j] = y[j] + dj;
+            self.eval_with(&yp, &mut fp, None, Accel::Forces)?;
+            yp[j] = y[j];
+            let at = out.force.len();
+            for i in 0..n {
+                let d = (fp[i] - base[i]) / dj;
+                if (nq..2 * nq).contains(&i) {
+                    out.force.push(d);
+                } else {
+                    jac[i * n + j] = d;
+                }
+            }
+            let w = &self.scratch.wrench;
+            out.wrench
+                .extend(w.iter().zip(&w0).map(|(a, b)| (a - b) / dj));
+            for (gi, row) in rows.iter().enumerate() {
+                let binf = self.gears[gi].gear.strut.binf;
+                if binf == 0.0 {
+                    continue;
+                }
+                let si = self.s_index(gi);
+                let dsdd = dot_n(row, &out.force[at..at + nq]);
+                let mut d = binf * y[nq + si] * dsdd;
+                if j == nq + si {
+                    d += binf * f0[nq + si];
+                }
+                jac[(self.quad_at + gi) * n + j] += d;
+            }
+            out.states.push(j);
+        }
+        Ok(out)
+    }
+}
+
+/// Σ aᵢ bᵢ.
+fn dot_n(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 impl OdeSystem for Aircraft {
