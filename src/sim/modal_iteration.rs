@@ -40,7 +40,7 @@
 use super::dense::{dot, Lu};
 use super::integrator::Iteration;
 use super::iteration::reduction;
-use super::mass::MassFactor;
+use super::mass::{Interface, MassFactor};
 
 /// The Jacobian's difference columns on the forces, for
 /// [`ModalIteration::set_forces`]: per column (a state), ∂F/∂y over the
@@ -180,13 +180,12 @@ impl ModalIteration {
 
     /// The mass form of a full-length vector v over the kept rows: M v on
     /// the speeds, v itself elsewhere; appended to `m` (modal rows) and
-    /// `r` (rest rows).
-    fn mass_form(&mut self, v: &[f64], m: &mut Vec<f64>, r: &mut Vec<f64>) {
+    /// `r` (rest rows), with `mx` a buffer.
+    fn mass_form(&self, v: &[f64], mx: &mut Vec<f64>, m: &mut Vec<f64>, r: &mut Vec<f64>) {
         let (nq, nm) = (self.nq, self.nm);
-        let mut mx = std::mem::take(&mut self.buf.mx);
         mx.resize(nq, 0.0);
         if let Some(mass) = &self.mass {
-            mass.apply(&v[nq..2 * nq], &mut mx);
+            mass.apply(&v[nq..2 * nq], mx);
         }
         m.extend_from_slice(&mx[6..6 + nm]);
         r.extend(self.rest.iter().map(|&(s, _)| {
@@ -196,7 +195,24 @@ impl ModalIteration {
                 v[s]
             }
         }));
-        self.buf.mx = mx;
+    }
+
+    /// Appends to Y the mass coupling of rest state `s` to the attachments:
+    /// the interface's C column of its coordinate if `s` is a rigid or gear
+    /// speed, zeros otherwise.
+    fn push_coupling(&mut self, iface: &Interface, s: usize) {
+        let (nq, nm, na) = (self.nq, self.nm, self.na);
+        let nc = nq - nm;
+        let coord = (nq..2 * nq).contains(&s).then(|| s - nq);
+        let c = coord.and_then(|c| match c {
+            0..=5 => Some(c),
+            c if c >= 6 + nm => Some(c - nm),
+            _ => None,
+        });
+        for a in 0..na {
+            let v = c.map_or(0.0, |c| iface.c.get(a * nc + c).copied().unwrap_or(0.0));
+            self.y.push(v);
+        }
     }
 
     /// The mass form of J's column of state `s` over the rest rows (the
@@ -224,13 +240,12 @@ impl ModalIteration {
 
 impl Iteration for ModalIteration {
     fn set_jacobian(&mut self, jac: &[f64]) {
-        let (n, nq, na, nr) = (self.n, self.nq, self.na, self.rest.len());
+        let (n, nr) = (self.n, self.rest.len());
         let iface = self
             .mass
             .as_ref()
             .map(MassFactor::interface)
             .unwrap_or_default();
-        let nc = 6 + (nq - 6 - self.nm);
         let mut t = [
             std::mem::take(&mut self.t0_r),
             std::mem::take(&mut self.t1_r),
@@ -241,22 +256,12 @@ impl Iteration for ModalIteration {
             v.clear();
         }
         self.y.clear();
-        let (mut unit, mut modal) = (vec![0.0; n], Vec::new());
+        let (mut unit, mut modal, mut mx) = (vec![0.0; n], Vec::new(), Vec::new());
         for j in 0..nr {
             let (s, pos) = self.rest[j];
-            // Y: the rest speed's mass coupling to the attachments.
-            let coord = (nq..2 * nq).contains(&s).then(|| s - nq);
-            let c = coord.and_then(|c| match c {
-                0..=5 => Some(c),
-                c if c >= 6 + self.nm => Some(c - self.nm),
-                _ => None,
-            });
-            for a in 0..na {
-                let v = c.map_or(0.0, |c| iface.c.get(a * nc + c).copied().unwrap_or(0.0));
-                self.y.push(v);
-            }
+            self.push_coupling(&iface, s);
             unit[s] = 1.0;
-            self.mass_form(&unit, &mut modal, &mut t[0]);
+            self.mass_form(&unit, &mut mx, &mut modal, &mut t[0]);
             unit[s] = 0.0;
             modal.clear();
             self.force_column(jac, Some(s), &mut t[1], &mut w1);
@@ -317,9 +322,45 @@ impl Iteration for ModalIteration {
                 bf.e[b * na + a] = v;
             }
         }
-        // The bordered system, row-major: [I + E Q, E Ȳ; Yᵀ, A_rr].
+        let mut small = std::mem::take(&mut self.buf.small);
+        self.bordered(&mut small);
         let ns = na + nr;
-        let mut small = std::mem::take(&mut bf.small);
+        let old = self.lu.take();
+        self.lu = Lu::factor_rows(small, ns);
+        self.buf.small = old.map(Lu::into_storage).unwrap_or_default();
+        self.lu.is_some()
+    }
+
+    fn solve(&mut self, x: &mut [f64]) {
+        let Some(lu) = self.lu.take() else {
+            return;
+        };
+        let mut bf = std::mem::take(&mut self.buf);
+        bf.b.clear();
+        bf.b.extend_from_slice(x);
+        self.right_hand_side(&mut bf);
+        // The bordered system: [μ; x_r].
+        let (nm, na) = (self.nm, self.na);
+        bf.z.clear();
+        for a in 0..na {
+            let top =
+                dot(&bf.pl[a * nm..(a + 1) * nm], &bf.cm) + dot(&bf.e[a * na..(a + 1) * na], &bf.d);
+            bf.z.push(top);
+        }
+        bf.z.extend_from_slice(&bf.cr);
+        lu.solve_with(&mut bf.z, &mut bf.perm);
+        self.back_substitute(&mut bf, x);
+        self.lu = Some(lu);
+        self.buf = bf;
+    }
+}
+
+impl ModalIteration {
+    /// The bordered system of the last [`Iteration::factor`]'s Λ, E and Ȳ,
+    /// row-major into `small`: [I + E Q, E Ȳ; Yᵀ, A_rr].
+    fn bordered(&self, small: &mut Vec<f64>) {
+        let (na, nr, bf) = (self.na, self.rest.len(), &self.buf);
+        let ns = na + nr;
         small.clear();
         small.resize(ns * ns, 0.0);
         for a in 0..na {
@@ -346,43 +387,31 @@ impl Iteration for ModalIteration {
                 *out = bf.a_rr[j * nr + i];
             }
         }
-        let old = self.lu.take();
-        self.lu = Lu::factor_rows(small, ns);
-        bf.small = old.map(Lu::into_storage).unwrap_or_default();
-        self.lu.is_some()
     }
 
-    fn solve(&mut self, x: &mut [f64]) {
-        let Some(lu) = self.lu.take() else {
-            return;
-        };
-        let (nq, nm, na, nr) = (self.nq, self.nm, self.na, self.rest.len());
-        let hg = self.hg;
-        let mut bf = std::mem::take(&mut self.buf);
-        bf.b.clear();
-        bf.b.extend_from_slice(x);
-        let b = &bf.b;
-        // The right-hand side in mass form, with the eliminated positions
-        // substituted: c = T (b + hγ Σ_e J_e b_e), its modal part from the
-        // wrenches kept apart as Φᵀ d.
-        bf.cm.clear();
-        bf.cr.clear();
-        self.buf.mx = std::mem::take(&mut bf.mx);
-        self.mass_form(b, &mut bf.cm, &mut bf.cr);
-        bf.mx = std::mem::take(&mut self.buf.mx);
-        let (cm, cr) = (&mut bf.cm, &mut bf.cr);
+    /// The right-hand side `bf.b` in mass form, with the eliminated
+    /// positions substituted: c = T (b + hγ Σ_e J_e b_e) into `bf.cm` and
+    /// `bf.cr`, its modal part from the wrenches kept apart as Φᵀ `bf.d`.
+    fn right_hand_side(&self, bf: &mut Buffers) {
+        let (na, nr, hg) = (self.na, self.rest.len(), self.hg);
+        let Buffers {
+            b, cm, cr, d, mx, ..
+        } = bf;
+        cm.clear();
+        cr.clear();
+        self.mass_form(b, mx, cm, cr);
         for (c, r) in cr.iter_mut().zip(&self.row_scale) {
             *c *= r;
         }
-        bf.d.clear();
-        bf.d.resize(na, 0.0);
+        d.clear();
+        d.resize(na, 0.0);
         for (j, &(_, pos)) in self.rest.iter().enumerate() {
             if let Some(e) = pos {
                 let be = hg * b[e];
                 for (c, t) in cr.iter_mut().zip(&self.t2_r[j * nr..(j + 1) * nr]) {
                     *c += be * t;
                 }
-                for (d, w) in bf.d.iter_mut().zip(&self.w2[j * na..(j + 1) * na]) {
+                for (d, w) in d.iter_mut().zip(&self.w2[j * na..(j + 1) * na]) {
                     *d += be * w;
                 }
             }
@@ -390,18 +419,22 @@ impl Iteration for ModalIteration {
         for (k, (c, &(w, _))) in cm.iter_mut().zip(&self.modes).enumerate() {
             *c -= hg * w * w * b[6 + k];
         }
-        // The bordered system: [μ; x_r].
-        bf.z.clear();
-        for a in 0..na {
-            let top =
-                dot(&bf.pl[a * nm..(a + 1) * nm], cm) + dot(&bf.e[a * na..(a + 1) * na], &bf.d);
-            bf.z.push(top);
-        }
-        bf.z.extend_from_slice(cr);
-        lu.solve_with(&mut bf.z, &mut bf.perm);
-        let (mu, xr) = bf.z.split_at(na);
-        // v = Q μ + Ȳ x_r − d, then x_m = Λ⁻¹ (c_m − Φᵀ v).
-        let v = &mut bf.d;
+    }
+
+    /// From the bordered system's solution [μ; x_r] in `bf.z`: x_m =
+    /// Λ⁻¹ (c_m − Φᵀ v) with v = Q μ + Ȳ x_r − d, then the eliminated
+    /// positions and the quadratures, into `x`.
+    fn back_substitute(&self, bf: &mut Buffers, x: &mut [f64]) {
+        let (nq, nm, na, hg) = (self.nq, self.nm, self.na, self.hg);
+        let Buffers {
+            b,
+            cm,
+            d: v,
+            z,
+            lam,
+            ..
+        } = bf;
+        let (mu, xr) = z.split_at(na);
         v.iter_mut().for_each(|d| *d = -*d);
         for (g, q) in self.q.iter().enumerate() {
             for (i, qi) in q.iter().enumerate() {
@@ -418,7 +451,7 @@ impl Iteration for ModalIteration {
                 *c -= p * va;
             }
         }
-        for (k, (c, l)) in cm.iter().zip(&bf.lam).enumerate() {
+        for (k, (c, l)) in cm.iter().zip(lam.iter()).enumerate() {
             x[nq + 6 + k] = c / l;
         }
         for (&(s, _), v) in self.rest.iter().zip(xr) {
@@ -432,8 +465,6 @@ impl Iteration for ModalIteration {
             let s = dot(&self.j_down[k * c..(k + 1) * c], &x[..c]);
             x[i] = b[i] + hg * s;
         }
-        self.lu = Some(lu);
-        self.buf = bf;
     }
 }
 
