@@ -40,10 +40,49 @@ pub(crate) fn reduction(
     (kept, elim)
 }
 
+/// The rows of J of the states from `coupled` on (quadratures, which
+/// influence no state) over the coupled ones: W's solve gives them last, as
+/// x_i = b_i + hγ Σ_j J[i, j] x_j.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Quadratures {
+    n: usize,
+    coupled: usize,
+    /// Row-major, `coupled` long each.
+    rows: Vec<f64>,
+}
+
+impl Quadratures {
+    pub(crate) fn new(n: usize, coupled: usize) -> Quadratures {
+        Quadratures {
+            n,
+            coupled: coupled.min(n),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Gathers the rows from a row-major n × n Jacobian.
+    pub(crate) fn set_jacobian(&mut self, jac: &[f64]) {
+        let (n, c) = (self.n, self.coupled);
+        self.rows.clear();
+        for i in c..n {
+            self.rows.extend_from_slice(&jac[i * n..i * n + c]);
+        }
+    }
+
+    /// With `x` holding the solution on the coupled states and b on the
+    /// quadratures, adds hγ Σ_j J[i, j] x_j to each quadrature.
+    pub(crate) fn substitute(&self, hg: f64, x: &mut [f64]) {
+        let c = self.coupled;
+        for (k, i) in (c..self.n).enumerate() {
+            let s = dot(&self.rows[k * c..(k + 1) * c], &x[..c]);
+            x[i] += hg * s;
+        }
+    }
+}
+
 /// W = I − hγJ, ready to solve W x = b.
 pub(crate) struct IterationMatrix {
     n: usize,
-    coupled: usize,
     /// The states kept in the LU, in order.
     kept: Vec<usize>,
     /// The eliminated states: (state i, position in `kept` of its j).
@@ -58,9 +97,8 @@ pub(crate) struct IterationMatrix {
     j_ke: Vec<f64>,
     /// W[kept, eliminated] (kept × elim, row-major).
     w_ke: Vec<f64>,
-    /// The rows of J of the uncoupled states (`coupled..n`) over the
-    /// coupled ones (row-major, `coupled` long each).
-    j_down: Vec<f64>,
+    /// The rows of J of the uncoupled states (`coupled..n`).
+    quadratures: Quadratures,
     /// hγ.
     hg: f64,
     /// The reduced matrix, column-major; its factorisation overwrites it.
@@ -86,14 +124,13 @@ impl IterationMatrix {
         let nk = kept.len();
         IterationMatrix {
             n,
-            coupled,
             kept,
             elim,
             j_kk: Vec::new(),
             j_ke_cols: Vec::new(),
             j_ke: Vec::new(),
             w_ke: Vec::new(),
-            j_down: Vec::new(),
+            quadratures: Quadratures::new(n, coupled),
             hg: 0.0,
             reduced: faer::Mat::zeros(nk, nk),
             lu: None,
@@ -122,12 +159,7 @@ impl Iteration for IterationMatrix {
             self.j_ke
                 .extend(self.elim.iter().map(|&(e, _)| jac[i * n + e]));
         }
-        // The uncoupled rows: x_i = b_i + hγ Σ J[i, j] x_j over the others.
-        let c = self.coupled;
-        self.j_down.clear();
-        for i in c..n {
-            self.j_down.extend_from_slice(&jac[i * n..i * n + c]);
-        }
+        self.quadratures.set_jacobian(jac);
         self.lu = None;
     }
 
@@ -197,11 +229,7 @@ impl Iteration for IterationMatrix {
         }
         self.xk = xk;
         self.xe = xe;
-        let c = self.coupled;
-        for (k, i) in (c..self.n).enumerate() {
-            let s = dot(&self.j_down[k * c..(k + 1) * c], &x[..c]);
-            x[i] += self.hg * s;
-        }
+        self.quadratures.substitute(self.hg, x);
     }
 }
 

@@ -550,6 +550,12 @@ impl MassFactor {
         }
     }
 
+    /// Φ: the attachments' mode shapes as rows (per gear T_g, then R_g;
+    /// 6 × gears rows over the modes, row-major).
+    pub(crate) fn phi(&self) -> &[f64] {
+        &self.phi
+    }
+
     /// The modes' coupling through the gear attachments (see [`Interface`]).
     pub(crate) fn interface(&self) -> Interface {
         let gears = self.shapes.t.len();

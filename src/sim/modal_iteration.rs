@@ -39,7 +39,7 @@
 
 use super::dense::{dot, Lu};
 use super::integrator::Iteration;
-use super::iteration::reduction;
+use super::iteration::{reduction, Quadratures};
 use super::mass::{Interface, MassFactor};
 
 /// The Jacobian's difference columns on the forces, for
@@ -59,15 +59,12 @@ pub(crate) struct ForceColumns {
 #[derive(Debug, Clone)]
 pub(crate) struct ModalIteration {
     n: usize,
-    coupled: usize,
     /// Generalised coordinates, modes, attachment rows (6 per gear).
     nq: usize,
     nm: usize,
     na: usize,
     /// (ω rad/s, ζ) per mode.
     modes: Vec<(f64, f64)>,
-    /// Φ (na × nm, row-major).
-    phi: Vec<f64>,
     /// The eliminated states (state e, the state of its speed).
     elim: Vec<(usize, usize)>,
     /// The kept states other than the modal speeds, in order, each with
@@ -93,8 +90,8 @@ pub(crate) struct ModalIteration {
     row_scale: Vec<f64>,
     /// Q per gear.
     q: Vec<[[f64; 6]; 6]>,
-    /// The rows of J of the uncoupled states over the coupled ones.
-    j_down: Vec<f64>,
+    /// The rows of J of the uncoupled states.
+    quadratures: Quadratures,
     /// Per factorisation: hγ, Ȳ (na × nr, by columns) and the LU of the
     /// bordered system (Λ, Φ Λ⁻¹ and E in `buf`).
     hg: f64,
@@ -107,26 +104,17 @@ impl ModalIteration {
     /// The structure for `n` states of which those from `coupled` on are
     /// quadratures, `nq` generalised coordinates (6 rigid, the modes, then
     /// the gear coordinates) with their speeds from `nq` on, pure-integrator
-    /// rows `integrators`, the modes' (ω, ζ) and per gear its attachment's
-    /// (translation, rotation) in each mode.
+    /// rows `integrators`, the modes' (ω, ζ) and `gears` gears (the
+    /// attachments' shapes Φ come with the mass matrix).
     pub(crate) fn new(
         n: usize,
         coupled: usize,
         nq: usize,
         integrators: &[(usize, usize)],
         modes: &[(f64, f64)],
-        shapes: &[&[([f64; 3], [f64; 3])]],
+        gears: usize,
     ) -> ModalIteration {
-        let (nm, na) = (modes.len(), 6 * shapes.len());
-        let mut phi = vec![0.0; na * nm];
-        for (g, shape) in shapes.iter().enumerate() {
-            for (k, (t, r)) in shape.iter().enumerate() {
-                for i in 0..3 {
-                    phi[(6 * g + i) * nm + k] = t[i];
-                    phi[(6 * g + 3 + i) * nm + k] = r[i];
-                }
-            }
-        }
+        let (nm, na) = (modes.len(), 6 * gears);
         let (kept, elim) = reduction(n, coupled.min(n), integrators);
         let elim: Vec<(usize, usize)> = elim.into_iter().map(|(e, p)| (e, kept[p])).collect();
         let modal_speed = |s: usize| (nq + 6..nq + 6 + nm).contains(&s);
@@ -137,12 +125,10 @@ impl ModalIteration {
             .collect();
         ModalIteration {
             n,
-            coupled: coupled.min(n),
             nq,
             nm,
             na,
             modes: modes.to_vec(),
-            phi,
             elim,
             rest,
             mass: None,
@@ -155,7 +141,7 @@ impl ModalIteration {
             w2: Vec::new(),
             row_scale: Vec::new(),
             q: Vec::new(),
-            j_down: Vec::new(),
+            quadratures: Quadratures::new(n, coupled),
             hg: 0.0,
             ybar: Vec::new(),
             lu: None,
@@ -282,11 +268,7 @@ impl Iteration for ModalIteration {
         (self.t0_r, self.t1_r, self.t2_r) = (t0, t1, t2);
         (self.w1, self.w2) = (w1, w2);
         self.q = iface.q;
-        let c = self.coupled;
-        self.j_down.clear();
-        for i in c..n {
-            self.j_down.extend_from_slice(&jac[i * n..i * n + c]);
-        }
+        self.quadratures.set_jacobian(jac);
         self.lu = None;
     }
 
@@ -306,18 +288,16 @@ impl Iteration for ModalIteration {
         combine(&mut bf.a_rr, &self.t0_r, &self.t1_r, &self.t2_r, hg);
         combine(&mut self.ybar, &self.y, &self.w1, &self.w2, hg);
         // Φ Λ⁻¹ (na × nm) and E = Φ Λ⁻¹ Φᵀ.
+        let phi = self.mass.as_ref().map_or(&[][..], MassFactor::phi);
         bf.pl.clear();
-        for row in self.phi.chunks_exact(nm) {
+        for row in phi.chunks_exact(nm) {
             bf.pl.extend(row.iter().zip(&bf.lam).map(|(p, l)| p / l));
         }
         bf.e.clear();
         bf.e.resize(na * na, 0.0);
         for a in 0..na {
             for b in 0..=a {
-                let v = dot(
-                    &bf.pl[a * nm..(a + 1) * nm],
-                    &self.phi[b * nm..(b + 1) * nm],
-                );
+                let v = dot(&bf.pl[a * nm..(a + 1) * nm], &phi[b * nm..(b + 1) * nm]);
                 bf.e[a * na + b] = v;
                 bf.e[b * na + a] = v;
             }
@@ -446,7 +426,8 @@ impl ModalIteration {
                 *va += y * xj;
             }
         }
-        for (va, row) in v.iter().zip(self.phi.chunks_exact(nm)) {
+        let phi = self.mass.as_ref().map_or(&[][..], MassFactor::phi);
+        for (va, row) in v.iter().zip(phi.chunks_exact(nm)) {
             for (c, p) in cm.iter_mut().zip(row) {
                 *c -= p * va;
             }
@@ -460,11 +441,7 @@ impl ModalIteration {
         for &(e, v) in &self.elim {
             x[e] = b[e] + hg * x[v];
         }
-        let c = self.coupled;
-        for (k, i) in (c..self.n).enumerate() {
-            let s = dot(&self.j_down[k * c..(k + 1) * c], &x[..c]);
-            x[i] = b[i] + hg * s;
-        }
+        self.quadratures.substitute(hg, x);
     }
 }
 
@@ -617,9 +594,8 @@ mod tests {
         let (jac, forces) =
             airframe_jacobian(&mut mass, &modes, &shapes, (nq, n, coupled), &mut st);
         let integrators: Vec<(usize, usize)> = (0..3).chain(6..nq).map(|i| (i, nq + i)).collect();
-        let refs: Vec<&[([f64; 3], [f64; 3])]> = shapes.iter().map(|s| s.as_slice()).collect();
         let mut dense = IterationMatrix::new(n, coupled, &integrators);
-        let mut modal = ModalIteration::new(n, coupled, nq, &integrators, &modes, &refs);
+        let mut modal = ModalIteration::new(n, coupled, nq, &integrators, &modes, gears);
         modal.set_mass(&mass);
         modal.set_forces(&forces);
         dense.set_jacobian(&jac);

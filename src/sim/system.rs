@@ -140,9 +140,9 @@ struct Scratch {
     ext_forces: Vec<[f64; 3]>,
     /// The derivative [`Aircraft::probe_in_step`] computes and discards.
     probe_dy: Vec<f64>,
-    /// Per gear: the force and moment its points put on the attachment
-    /// (gear frame, 6), whose products with the mode shapes are the modal
-    /// forces.
+    /// Per gear, in an [`Accel::Forces`] evaluation: the force and moment
+    /// its points put on the attachment (gear frame, 6), whose products
+    /// with the mode shapes are the modal forces.
     wrench: Vec<f64>,
 }
 
@@ -742,7 +742,9 @@ impl Aircraft {
             for (fk, (t, rt)) in f[6..].iter_mut().zip(&slot.shape) {
                 *fk += dot(*t, gear_force) + dot(*rt, gear_moment);
             }
-            sc.wrench.extend(gear_force.iter().chain(&gear_moment));
+            if forces_only {
+                sc.wrench.extend(gear_force.iter().chain(&gear_moment));
+            }
         }
         let Some(mass) = &mut sc.mass else {
             return Err(RhsError("no mass matrix".into()));
@@ -936,15 +938,13 @@ impl Aircraft {
             let forces = self.force_columns(y, f0, cols, jac)?;
             if self.modal_w.is_none() {
                 let integrators = self.integrators();
-                let shapes: Vec<&[([f64; 3], [f64; 3])]> =
-                    self.gears.iter().map(|g| g.shape.as_slice()).collect();
                 self.modal_w = Some(Box::new(ModalIteration::new(
                     n,
                     nc,
                     nq,
                     &integrators,
                     &self.modes,
-                    &shapes,
+                    self.gears.len(),
                 )));
             }
             let (true, Some(mass), Some(w)) =
