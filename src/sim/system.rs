@@ -155,9 +155,9 @@ enum Accel {
     /// only if there is none): the Jacobian's difference columns and the
     /// output samples.
     Frozen,
-    /// None: the speeds' rows of dy get the generalised forces F of
-    /// M u̇ = F instead, and the quadratures take u̇ = 0 (the structured
-    /// Jacobian's difference columns, [`Aircraft::force_columns`]).
+    /// No mass matrix at all: the speeds' rows of dy get the generalised
+    /// forces F of M u̇ = F instead, and the quadratures take u̇ = 0 (the
+    /// structured Jacobian's difference columns, [`Aircraft::force_columns`]).
     Forces,
 }
 
