@@ -725,8 +725,13 @@ impl Checker<'_> {
             Some(None) => (Some(None), None),
             None => (None, None),
         };
+        let reserve_energy = match f.take(self, "reserve_energy") {
+            Some(x) => self.bool_value(&x.value, "`reserve_energy`"),
+            None => Some(false),
+        };
         f.finish(self);
         Some(LandingDef {
+            reserve_energy: reserve_energy?,
             mass_kg: mass?,
             forward_m_s: forward?,
             sink_m_s: sink?,

@@ -8,6 +8,7 @@
 
 mod airframe;
 mod blocks;
+mod cases;
 mod drop;
 mod error;
 mod expr;

@@ -185,7 +185,7 @@ impl Checker<'_> {
     }
 
     /// The items of a list value, or E0122 with `message` (and `hint`).
-    fn list<'v>(
+    pub(super) fn list<'v>(
         &mut self,
         v: &'v ast::Value,
         message: &str,

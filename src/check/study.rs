@@ -623,24 +623,22 @@ impl Checker<'_> {
         })
     }
 
-    /// What the study simulates: `aircraft` and `case`, or `rig` (a drop
-    /// test) alone.
+    /// What the study simulates: `aircraft` and `case` (or `cases`), or
+    /// `rig` (a drop test) alone.
     fn subject(&mut self, f: &mut Fields<'_>, scope: &Scope<'_>) -> Option<Subject> {
         let Some(rig) = f.take(self, "rig") else {
             let aircraft = f
                 .require(self, "aircraft", "a220_300")
                 .and_then(|x| self.aircraft_ref(&x.value, scope));
-            let case = f.require(self, "case", "case4").and_then(|x| {
-                let w = self.word(&x.value, "`case`")?;
-                self.item_ref(w, scope.module)
-            });
+            let (cases, aggregate) = self.study_cases(f, scope.module)?;
             return Some(Subject::Landing {
                 aircraft: aircraft?,
-                case: case?,
+                cases,
+                aggregate,
             });
         };
         let mut ok = true;
-        for key in ["aircraft", "case"] {
+        for key in ["aircraft", "case", "cases", "aggregate"] {
             if let Some(x) = f.take(self, key) {
                 self.report(
                     Diagnostic::error(

@@ -12,7 +12,7 @@ use crate::driver::errors::{self, Failure};
 use crate::driver::point::Margin;
 use crate::driver::simulate::SimFlags;
 use crate::driver::{self, lookup, DesignPoint, PointSource, Want};
-use crate::model::{Flexibility, StudyDef};
+use crate::model::{Flexibility, LandingId, StudyDef};
 use crate::optimise::bind_design;
 use crate::sim::{self, output, SimError};
 use crate::source::Span;
@@ -142,30 +142,21 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
     if let Err(f) = driver::point::passive_at(&c.model, &bound, &point.x) {
         return face.fail(f, &c.sources);
     }
-    let result = sim::study_basis(&c.model, &bound, &options)
-        .and_then(|basis| sim::design_point(&c.model, &bound, &options, &basis));
-    let (p, r) = match result {
+    let cases = runs_of(sd, &options);
+    if cases.len() > 1 {
+        return envelope(face, &c, sd, &bound, &options, &point, args, &cases);
+    }
+    let (p, r) = match run_one(&c.model, &bound, &options) {
         Ok(x) => x,
-        Err(e) => return face.fail_unlocated(sim_failure(&e)),
+        Err(f) => return face.fail_unlocated(f),
     };
-    let warnings: Vec<Diagnostic> = r
-        .warnings
-        .iter()
-        .map(|w| {
-            let title = match w.code {
-                "W0782" => "strut pushed past its extension stop",
-                _ => "simulation warning",
-            };
-            Diagnostic::warning(w.code, title, Span::DETACHED, &w.message)
-        })
-        .collect();
-    face.report(&warnings, &c.sources);
+    face.report(&run_warnings(&r, None), &c.sources);
     let mut metrics = output::metrics_json(&r, &p.case_name);
     metrics["preloads"] = preloads_json(&p.preloads);
     let study = StudyResult::new(sd, &point, &output::Metrics::of(&r));
     study.add_to(&mut metrics);
     if let Some(dir) = &args.output {
-        if let Err(f) = write_files(dir, &r, &metrics) {
+        if let Err(f) = case_files("", &r, &metrics).and_then(|files| write_files(dir, &files)) {
             return face.fail_unlocated(f);
         }
     }
@@ -179,6 +170,216 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
         }
     }
     EXIT_OK
+}
+
+/// The cases to run: every case of a multi-case study, unless `--case`
+/// names one (`None`: the study's only case, or a drop test).
+fn runs_of(sd: &StudyDef, options: &sim::SimOptions) -> Vec<Option<LandingId>> {
+    match (options.case, sd.cases()) {
+        (None, cases) if cases.len() > 1 => cases.iter().copied().map(Some).collect(),
+        (case, _) => vec![case],
+    }
+}
+
+/// One simulation of the bound study.
+fn run_one(
+    model: &crate::model::Model,
+    bound: &StudyDef,
+    options: &sim::SimOptions,
+) -> Result<(sim::Prepared, sim::SimResult), Failure> {
+    sim::study_basis(model, bound, options)
+        .and_then(|basis| sim::design_point(model, bound, options, &basis))
+        .map_err(|e| sim_failure(&e))
+}
+
+/// The run's warnings as diagnostics, prefixed by the case of a multi-case run.
+fn run_warnings(r: &sim::SimResult, case: Option<&str>) -> Vec<Diagnostic> {
+    r.warnings
+        .iter()
+        .map(|w| {
+            let title = match w.code {
+                "W0782" => "strut pushed past its extension stop",
+                _ => "simulation warning",
+            };
+            let message = match case {
+                Some(c) => format!("case `{c}`: {}", w.message),
+                None => w.message.clone(),
+            };
+            Diagnostic::warning(w.code, title, Span::DETACHED, message)
+        })
+        .collect()
+}
+
+/// One case of a multi-case run.
+struct CaseRun {
+    name: String,
+    r: sim::SimResult,
+    preloads: Vec<crate::gear::GearPreload>,
+    metrics: serde_json::Value,
+    study: StudyResult,
+}
+
+/// `lgnc sim` of a multi-case study: every case in turn, then the cases
+/// side by side with the aggregate and the critical case.
+#[allow(clippy::too_many_arguments)]
+fn envelope(
+    face: &mut Face,
+    c: &crate::Compilation,
+    sd: &StudyDef,
+    bound: &StudyDef,
+    options: &sim::SimOptions,
+    point: &DesignPoint,
+    args: &SimArgs,
+    cases: &[Option<LandingId>],
+) -> u8 {
+    let mut runs: Vec<CaseRun> = Vec::with_capacity(cases.len());
+    for case in cases {
+        let o = sim::SimOptions {
+            case: *case,
+            ..options.clone()
+        };
+        let name = case.map_or("", |id| c.model.name(id)).to_string();
+        let (p, r) = match run_one(&c.model, bound, &o) {
+            Ok(x) => x,
+            Err(f) => {
+                let note = format!("in case `{name}` of the study's {} cases", cases.len());
+                return face.fail_unlocated(Failure::new(f.diagnostic.with_note(note), f.exit));
+            }
+        };
+        face.report(&run_warnings(&r, Some(&name)), &c.sources);
+        let mut metrics = output::metrics_json(&r, &p.case_name);
+        metrics["preloads"] = preloads_json(&p.preloads);
+        let study = StudyResult::new(sd, point, &output::Metrics::of(&r));
+        study.add_case_to(&mut metrics);
+        runs.push(CaseRun {
+            name,
+            r,
+            preloads: p.preloads,
+            metrics,
+            study,
+        });
+    }
+    let typed: Vec<output::Metrics> = runs.iter().map(|k| output::Metrics::of(&k.r)).collect();
+    let refs: Vec<&dyn crate::optimise::MetricValues> =
+        typed.iter().map(|m| m as &dyn crate::optimise::MetricValues).collect();
+    let costs = driver::point::case_costs(sd, &point.x, &refs);
+    let doc = envelope_json(sd, &runs, &costs, &runs[0].study);
+    if let Some(dir) = &args.output {
+        let mut files = vec![(
+            "metrics.json".to_string(),
+            serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n",
+        )];
+        for k in &runs {
+            match case_files(&format!("{}/", k.name), &k.r, &k.metrics) {
+                Ok(f) => files.extend(f),
+                Err(f) => return face.fail_unlocated(f),
+            }
+        }
+        if let Err(f) = write_files(dir, &files) {
+            return face.fail_unlocated(f);
+        }
+    }
+    match args.format {
+        OutputFormat::Json => outln!("{doc}"),
+        OutputFormat::Text => {
+            runs[0].study.print_point();
+            for k in &runs {
+                outln!();
+                print_text(&k.r, &k.name);
+                print_preloads(&k.preloads);
+                k.study.print_outcome();
+            }
+            outln!();
+            print_envelope(sd, &runs, &costs);
+        }
+    }
+    EXIT_OK
+}
+
+/// `{"aggregate", "objective", "critical", "design_point", "cases": [...]}`.
+fn envelope_json(
+    sd: &StudyDef,
+    runs: &[CaseRun],
+    costs: &driver::point::CaseCosts,
+    first: &StudyResult,
+) -> serde_json::Value {
+    let mut doc = serde_json::json!({
+        "aggregate": sd.aggregate().name(),
+        "objective": costs.aggregate,
+        "critical": costs.critical.map(|k| runs[k].name.clone()),
+    });
+    if let crate::model::Aggregate::Weighted(w) = sd.aggregate() {
+        doc["weights"] = serde_json::json!(w);
+    }
+    first.add_point_to(&mut doc);
+    let cases: Vec<serde_json::Value> = runs
+        .iter()
+        .zip(&costs.costs)
+        .map(|(k, cost)| {
+            let mut m = k.metrics.clone();
+            m["case_cost"] = serde_json::json!(cost);
+            m
+        })
+        .collect();
+    doc["cases"] = cases.into();
+    doc
+}
+
+/// The cases side by side, the aggregate and the critical case.
+fn print_envelope(sd: &StudyDef, runs: &[CaseRun], costs: &driver::point::CaseCosts) {
+    let what = if sd.objective.is_some() {
+        "objective"
+    } else {
+        "cost (Eq. 3.36)"
+    };
+    outln!(
+        "envelope of {} cases (aggregate = {}):",
+        runs.len(),
+        sd.aggregate().name()
+    );
+    outln!(
+        "  {:<16} {:>14} {:>15} {:>8} {:>8} {:>16}",
+        "case",
+        "peak force kN",
+        "max stroke mm",
+        "η_s",
+        "DRI",
+        what
+    );
+    for (k, (run, cost)) in runs.iter().zip(&costs.costs).enumerate() {
+        let r = &run.r;
+        let dri = r.comfort.as_ref().map(|(_, m)| m.dri);
+        let mark = if costs.critical == Some(k) {
+            "  ← critical"
+        } else {
+            ""
+        };
+        outln!(
+            "  {:<16} {:>14.1} {:>15.1} {:>8} {:>8} {:>16}{mark}",
+            run.name,
+            r.peak_force_n / 1e3,
+            r.max_stroke_m * 1e3,
+            efficiency(r.stroke_efficiency),
+            dri.map_or_else(|| "—".to_string(), |d| format!("{d:.3}")),
+            cost.map_or_else(|| "—".to_string(), |c| format!("{c:.6}")),
+        );
+    }
+    match (costs.aggregate, costs.critical) {
+        (Some(v), Some(k)) => outln!(
+            "{what}, {} over the cases: {v:.6}; critical case: {}",
+            sd.aggregate().name(),
+            runs[k].name
+        ),
+        _ => outln!("{what}: not every case has one, so there is no aggregate and no critical case"),
+    }
+    let violated: Vec<&str> = runs
+        .iter()
+        .filter(|k| k.study.margins.iter().any(|m| !m.satisfied))
+        .map(|k| k.name.as_str())
+        .collect();
+    if !violated.is_empty() {
+        outln!("constraints violated in: {}", violated.join(", "));
+    }
 }
 
 fn flags(args: &SimArgs) -> SimFlags<'_> {
@@ -223,16 +424,17 @@ fn sim_failure(e: &SimError) -> Failure {
     }
 }
 
-/// timeseries.csv, metrics.json and the SVG plots into `dir`.
-fn write_files(
-    dir: &std::path::Path,
+/// timeseries.csv, metrics.json and the SVG plots of one run, under
+/// `prefix` (`""`, or `case4/` for one case of a multi-case run).
+fn case_files(
+    prefix: &str,
     r: &sim::SimResult,
     metrics: &serde_json::Value,
-) -> Result<(), Failure> {
+) -> Result<Vec<(String, String)>, Failure> {
     let mut files = vec![
-        ("timeseries.csv".to_string(), output::timeseries_csv(r)),
+        (format!("{prefix}timeseries.csv"), output::timeseries_csv(r)),
         (
-            "metrics.json".to_string(),
+            format!("{prefix}metrics.json"),
             serde_json::to_string_pretty(metrics).unwrap_or_default() + "\n",
         ),
     ];
@@ -243,8 +445,13 @@ fn write_files(
             e.to_string(),
         ))
     })?;
-    files.extend(plots);
-    crate::render::write::write_into_dir(dir, &files).map_err(|e| e.to_failure())
+    files.extend(plots.into_iter().map(|(n, b)| (format!("{prefix}{n}"), b)));
+    Ok(files)
+}
+
+/// Writes `files` into `dir`, all or none.
+fn write_files(dir: &std::path::Path, files: &[(String, String)]) -> Result<(), Failure> {
+    crate::render::write::write_into_dir(dir, files).map_err(|e| e.to_failure())
 }
 
 /// What a study with design variables, an objective or constraints adds to
@@ -269,6 +476,12 @@ impl StudyResult {
     /// Adds `design_point`, `objective` and `constraints`, each only when
     /// the study has them (so a study without keeps its output).
     fn add_to(&self, metrics: &mut serde_json::Value) {
+        self.add_point_to(metrics);
+        self.add_case_to(metrics);
+    }
+
+    /// Adds `design_point` when the study has design variables.
+    fn add_point_to(&self, metrics: &mut serde_json::Value) {
         if !self.names.is_empty() {
             let point: Vec<serde_json::Value> = self
                 .names
@@ -279,6 +492,10 @@ impl StudyResult {
                 .collect();
             metrics["design_point"] = point.into();
         }
+    }
+
+    /// Adds `objective` and `constraints` of one case, when the study has them.
+    fn add_case_to(&self, metrics: &mut serde_json::Value) {
         if let Some(v) = self.objective {
             metrics["objective"] = v.into();
         }
@@ -373,6 +590,22 @@ fn print_drop(d: &sim::DropMetrics) {
     );
 }
 
+/// The reserve-energy verdict (CS 25.723(b)).
+fn print_reserve(c: &sim::ReserveCheck) {
+    let verdict = if c.bottomed {
+        format!("gear {} bottoms: the shock absorber does not absorb the reserve energy", c.gear)
+    } else {
+        format!(
+            "no main-gear strut bottoms; least stroke left {:.4} m of {:.4} m ({:.1} %) at gear {}",
+            c.stroke_left_m, c.stroke_m, c.stroke_left_percent, c.gear
+        )
+    };
+    outln!(
+        "reserve energy (CS 25.723(b)): {verdict}; peak force (main gears summed) {:.0} N",
+        c.peak_force_n
+    );
+}
+
 /// A stroke efficiency to four places, or `—` for a gear that did not stroke.
 fn efficiency(eta: Option<f64>) -> String {
     eta.map_or_else(|| "—".to_string(), |e| format!("{e:.4}"))
@@ -423,6 +656,9 @@ fn print_text(r: &sim::SimResult, case: &str) {
     }
     if let Some(d) = &r.drop {
         print_drop(d);
+    }
+    if let Some(c) = &r.reserve {
+        print_reserve(c);
     }
     let e = &r.energy;
     outln!("energy budget, J:");

@@ -107,8 +107,8 @@ pub(super) fn grid_of(
                 format!("point {i} of `{name}` in `{file}` is not the study's grid point {i}"),
             ));
         }
-        if let Some(m) = &p.metrics {
-            objective.remember(&x, m.clone());
+        if let Some(d) = p.detail() {
+            objective.remember(&x, d);
         }
         records.push((
             u.clone(),

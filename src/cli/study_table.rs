@@ -175,13 +175,56 @@ pub fn opt_text(reports: &[OptReport], studies: &Studies<'_>) -> String {
                     "| **cost** | **{}** |\n",
                     b.cost.map(human).unwrap_or_default()
                 ));
+                let of = if b.critical.is_some() {
+                    " (critical case)"
+                } else {
+                    ""
+                };
                 for ((_, head, _), cell) in TABLE_METRICS.iter().zip(metric_cells(b)) {
-                    out.push_str(&format!("| {head} | {cell} |\n"));
+                    out.push_str(&format!("| {head}{of} | {cell} |\n"));
                 }
                 out.push('\n');
+                out.push_str(&cases_table(b, studies, &r.name));
             }
         }
     }
+    out
+}
+
+/// A multi-case best point's cases side by side, the critical one marked.
+fn cases_table(b: &PointReport, studies: &Studies<'_>, study: &str) -> String {
+    let Some(critical) = &b.critical else {
+        return String::new();
+    };
+    let aggregate = studies
+        .iter()
+        .find(|(_, n, _)| n == study)
+        .map_or("worst", |(_, _, s)| s.aggregate().name());
+    let mut out = format!(
+        "critical case: **{critical}** (the cost is the {aggregate} over {} cases)\n\n",
+        b.cases.len()
+    );
+    let heads: Vec<&str> = ["case", "cost"]
+        .into_iter()
+        .chain(TABLE_METRICS.iter().map(|(_, head, _)| *head))
+        .collect();
+    out.push_str(&format!("| {} |\n|{}\n", heads.join(" | "), " --- |".repeat(heads.len())));
+    for c in &b.cases {
+        let name = if &c.case == critical {
+            format!("**{}**", c.case)
+        } else {
+            c.case.clone()
+        };
+        let mut cells = vec![name, c.cost.map(human).unwrap_or_else(|| "–".into())];
+        cells.extend(TABLE_METRICS.iter().map(|(m, _, f)| {
+            c.metrics
+                .get(*m)
+                .and_then(serde_json::Value::as_f64)
+                .map_or_else(|| "–".into(), |v| human(v * f))
+        }));
+        out.push_str(&format!("| {} |\n", cells.join(" | ")));
+    }
+    out.push('\n');
     out
 }
 
@@ -191,6 +234,7 @@ pub fn sweep_text(reports: &[SweepReport], studies: &Studies<'_>) -> String {
     for r in reports {
         let shape: Vec<String> = r.shape.iter().map(usize::to_string).collect();
         out.push_str(&format!("## {} — grid {}\n\n", r.name, shape.join(" × ")));
+        let multi = r.points.iter().any(|p| p.critical.is_some());
         let heads: Vec<String> = r
             .variables
             .iter()
@@ -204,6 +248,7 @@ pub fn sweep_text(reports: &[SweepReport], studies: &Studies<'_>) -> String {
             })
             .chain(std::iter::once("cost".to_string()))
             .chain(TABLE_METRICS.iter().map(|(_, head, _)| head.to_string()))
+            .chain(multi.then(|| "critical case".to_string()))
             .collect();
         out.push_str(&format!("| {} |\n", heads.join(" | ")));
         out.push_str(&format!("|{}\n", " --- |".repeat(heads.len())));
@@ -229,6 +274,9 @@ pub fn sweep_text(reports: &[SweepReport], studies: &Studies<'_>) -> String {
                     cells.extend(TABLE_METRICS.iter().map(|_| String::new()));
                 }
             }
+            if multi {
+                cells.push(p.critical.clone().unwrap_or_default());
+            }
             out.push_str(&format!("| {} |\n", cells.join(" | ")));
         }
         out.push('\n');
@@ -252,6 +300,10 @@ pub fn sweeps_csv(reports: &[SweepReport]) -> String {
         head.extend(r.variables.iter().cloned());
         head.push("cost".into());
         head.extend(TABLE_METRICS.iter().map(|(m, _, _)| m.to_string()));
+        let multi = r.points.iter().any(|p| p.critical.is_some());
+        if multi {
+            head.push("critical".into());
+        }
         head.push("infeasible".into());
         out.push_str(&head.join(","));
         out.push('\n');
@@ -268,6 +320,9 @@ pub fn sweeps_csv(reports: &[SweepReport]) -> String {
             row.push(p.cost.map(|c| c.to_string()).unwrap_or_default());
             for (m, _, _) in TABLE_METRICS {
                 row.push(p.metric(m).map(|c| c.to_string()).unwrap_or_default());
+            }
+            if multi {
+                row.push(p.critical.clone().unwrap_or_default());
             }
             let reason = p.infeasible.clone().unwrap_or_default().replace('"', "'");
             row.push(if reason.is_empty() {

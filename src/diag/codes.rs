@@ -387,6 +387,10 @@ codes! {
         "Two `use ...::*` imports bring different items with the same name. The first \
          import wins; the warning points at both. Import the one you mean by name \
          (`use std::tyres::{nlg as nlg_tyre};`) or drop one glob.";
+    "W0004", "aggregate of one case",
+        "A study's `aggregate = worst | mean | weighted(...)` combines the costs of several \
+         landing cases (`cases = [case3, case4]`). With one case there is nothing to \
+         combine: the cost is that case's. List more cases or remove `aggregate`.";
     "W0700", "element value may leave its range",
         "An element value computed from design variables (`spring(k1 - k2)`) is passive at \
          some points of the study's `vary` box and active (negative) or not finite at others. \

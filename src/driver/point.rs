@@ -3,7 +3,9 @@
 //! value, else its `start`, else the normalised midpoint — the geometric
 //! mean for a `log` variable, as the optimiser starts) and the warnings of
 //! `--set` values outside the bounds (W0750); then, after the simulation,
-//! the study's objective and the margin of every `subject to` link.
+//! the study's objective and the margin of every `subject to` link, and for
+//! a multi-case study each case's cost, their aggregate and the critical
+//! case.
 
 use super::errors::Failure;
 use super::sets::{bind_sets_at, Slot};
@@ -153,6 +155,33 @@ impl Env for PointEnv<'_> {
 pub fn objective(study: &StudyDef, x: &[f64], metrics: &dyn MetricValues) -> Option<f64> {
     study.objective.as_ref()?;
     StudyProblem::new(study).cost(x, metrics)
+}
+
+/// A multi-case point's costs: each case's (the study's objective, else
+/// Eq. 3.36's cost; `None` where not a finite number), their aggregate and
+/// the critical case, both `None` unless every case has a cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseCosts {
+    pub costs: Vec<Option<f64>>,
+    pub aggregate: Option<f64>,
+    pub critical: Option<usize>,
+}
+
+/// The costs of the cases simulated at `x`, in case order, as `lgnc opt`
+/// aggregates them.
+pub fn case_costs(study: &StudyDef, x: &[f64], metrics: &[&dyn MetricValues]) -> CaseCosts {
+    let problem = StudyProblem::new(study);
+    let costs: Vec<Option<f64>> = metrics
+        .iter()
+        .map(|m| problem.cost(x, *m).filter(|c| c.is_finite()))
+        .collect();
+    let all: Option<Vec<f64>> = costs.iter().copied().collect();
+    let a = study.aggregate();
+    CaseCosts {
+        aggregate: all.as_ref().map(|c| a.combine(c)),
+        critical: all.as_ref().map(|c| a.critical(c)),
+        costs,
+    }
 }
 
 /// The margin of every link of every `subject to` chain at `x`.

@@ -32,8 +32,8 @@ pub fn options(model: &Model, study: StudyId, flags: &SimFlags<'_>) -> Result<Si
     let case = flags.case.map(|name| landing(model, name)).transpose()?;
     if case.is_some() || flags.flexibility.is_some() {
         let mut sd = model.get(study).clone();
-        if let (Subject::Landing { case: c, .. }, Some(given)) = (&mut sd.subject, case) {
-            *c = given;
+        if let (Subject::Landing { cases, .. }, Some(given)) = (&mut sd.subject, case) {
+            *cases = vec![given];
         }
         sd.flexibility = flags.flexibility.unwrap_or(sd.flexibility);
         let refused = crate::elaborate::check_study(model, study, &sd);

@@ -625,8 +625,10 @@ impl<'m> Elaborator<'m> {
         for ov in sd.overrides() {
             self.net(&ov.strut, &Scope { params: &[], vars });
         }
-        let (aircraft, case) = match &sd.subject {
-            Subject::Landing { aircraft, case } => (aircraft.aircraft, *case),
+        let (aircraft, cases) = match &sd.subject {
+            Subject::Landing {
+                aircraft, cases, ..
+            } => (aircraft.aircraft, cases),
             // A rig's leg is the main gear of its assembly.
             Subject::Drop(r) => {
                 let gear = self.model.get(r.rig).gear;
@@ -636,10 +638,14 @@ impl<'m> Elaborator<'m> {
         };
         let before = self.diags.iter().filter(|d| d.is_error()).count();
         let ac = self.aircraft(aircraft);
-        self.mass_config(item, case, ac.1);
+        for &case in cases {
+            self.mass_config(item, case, ac.1);
+        }
         self.modal_flexibility(item, sd, ac.1);
         if self.diags.iter().filter(|d| d.is_error()).count() == before {
-            self.stick_model(item, sd, aircraft, case);
+            for &case in cases {
+                self.stick_model(item, sd, aircraft, case);
+            }
             self.gears(item, sd, &ac.0);
         }
     }

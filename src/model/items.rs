@@ -124,6 +124,10 @@ pub struct LandingDef {
     pub config: Option<String>,
     /// Where `config` is written.
     pub config_span: Option<Span>,
+    /// `reserve_energy = true`: the case is the reserve-energy descent of
+    /// CS 25.723(b), and a run reports whether a strut bottoms and the
+    /// stroke left.
+    pub reserve_energy: bool,
 }
 
 /// How a drop test represents the wing lift of `lift` (the ratio L of
@@ -173,14 +177,78 @@ impl DropTestDef {
     }
 }
 
-/// What a study simulates: an aircraft landing in a case, or a drop test.
+/// What a study simulates: an aircraft landing in one or more cases, or a
+/// drop test.
 #[derive(Debug, Clone)]
 pub enum Subject {
     Landing {
         aircraft: AircraftRef,
-        case: LandingId,
+        /// `case = c` or `cases = [c1, c2, …]`: at least one, no repeats.
+        cases: Vec<LandingId>,
+        /// How the cases' costs make the study's cost (one case: itself).
+        aggregate: Aggregate,
     },
     Drop(RigRef),
+}
+
+/// How a multi-case study combines its cases' costs (`aggregate = …`).
+/// Constraints hold in every case whatever the aggregate.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Aggregate {
+    /// The largest cost (the default): the design is as good as its worst case.
+    Worst,
+    /// The mean of the costs.
+    Mean,
+    /// Σ w_k c_k / Σ w_k, one weight ≥ 0 per case, not all zero. A case of
+    /// weight 0 only constrains.
+    Weighted(Vec<f64>),
+}
+
+impl Aggregate {
+    /// Each case's share of the aggregate: c_k for `worst`, c_k / n for
+    /// `mean`, w_k c_k / Σ w for `weighted`.
+    fn contributions(&self, costs: &[f64]) -> Vec<f64> {
+        let n = costs.len() as f64;
+        match self {
+            Aggregate::Worst => costs.to_vec(),
+            Aggregate::Mean => costs.iter().map(|c| c / n).collect(),
+            Aggregate::Weighted(w) => {
+                let total: f64 = w.iter().sum();
+                costs.iter().zip(w).map(|(c, w)| w * c / total).collect()
+            }
+        }
+    }
+
+    /// The study's cost from the cases' costs (in case order).
+    pub fn combine(&self, costs: &[f64]) -> f64 {
+        let parts = self.contributions(costs);
+        match self {
+            Aggregate::Worst => parts.iter().fold(f64::NEG_INFINITY, |m, &c| m.max(c)),
+            Aggregate::Mean | Aggregate::Weighted(_) => parts.iter().sum(),
+        }
+    }
+
+    /// The critical case: the one with the largest share of the aggregate
+    /// (for `worst`, the one that sets it); ties go to the earlier case.
+    pub fn critical(&self, costs: &[f64]) -> usize {
+        let parts = self.contributions(costs);
+        let mut best = 0;
+        for (k, &c) in parts.iter().enumerate() {
+            if c > parts[best] {
+                best = k;
+            }
+        }
+        best
+    }
+
+    /// As written in a study (`worst`, `mean`, `weighted`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Aggregate::Worst => "worst",
+            Aggregate::Mean => "mean",
+            Aggregate::Weighted(_) => "weighted",
+        }
+    }
 }
 
 /// A drop-test reference with its strut override (`mlg_rig with mlg.strut = oleo(...)`).
@@ -376,11 +444,26 @@ impl StudyDef {
         }
     }
 
-    /// The aircraft and case of a landing study; `None` for a drop test.
-    pub fn landing(&self) -> Option<(&AircraftRef, LandingId)> {
+    /// The aircraft and cases of a landing study; `None` for a drop test.
+    pub fn landing(&self) -> Option<(&AircraftRef, &[LandingId])> {
         match &self.subject {
-            Subject::Landing { aircraft, case } => Some((aircraft, *case)),
+            Subject::Landing {
+                aircraft, cases, ..
+            } => Some((aircraft, cases)),
             Subject::Drop(_) => None,
+        }
+    }
+
+    /// The landing cases of the study (empty for a drop test).
+    pub fn cases(&self) -> &[LandingId] {
+        self.landing().map_or(&[], |(_, c)| c)
+    }
+
+    /// The cases' aggregate (`worst` for a drop test, which has no cases).
+    pub fn aggregate(&self) -> &Aggregate {
+        match &self.subject {
+            Subject::Landing { aggregate, .. } => aggregate,
+            Subject::Drop(_) => &Aggregate::Worst,
         }
     }
 }

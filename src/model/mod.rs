@@ -261,9 +261,11 @@ impl ItemDef {
             ItemDef::DropTest(d) => vec![d.gear.item()],
             ItemDef::Study(s) => {
                 let mut out = match &s.subject {
-                    Subject::Landing { aircraft, case } => {
-                        vec![aircraft.aircraft.item(), case.item()]
-                    }
+                    Subject::Landing {
+                        aircraft, cases, ..
+                    } => std::iter::once(aircraft.aircraft.item())
+                        .chain(cases.iter().map(|c| c.item()))
+                        .collect(),
                     Subject::Drop(r) => vec![r.rig.item()],
                 };
                 for o in s.overrides() {

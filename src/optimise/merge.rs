@@ -478,7 +478,9 @@ mod tests {
                 infeasible: None,
                 shortfall: None,
                 constraints: Vec::new(),
+                critical: None,
                 metrics: None,
+                cases: Vec::new(),
             },
         }
     }

@@ -44,11 +44,11 @@ pub use lsq::{levenberg_marquardt, LsqOptions, LsqResult, LsqStop};
 pub use merge::{merge_shards, parse_shard, Merged, ParsedShard, ShardFile};
 pub use multistart::{latin_hypercube, multi_start, multi_start_with, Run};
 pub use nelder_mead::{nelder_mead, NelderMeadOptions};
-pub use objective::{Failure, Landing, Simulate, StudyObjective};
+pub use objective::{Failure, Landing, PointDetail, Simulate, StudyObjective};
 pub use pattern::{pattern_search, PatternOptions};
 pub use plot::{marching_squares, sweep_svg};
 pub use report::{
-    aggregate_starts, json_number, OptReport, PointReport, RunReport, ShardHeader, ShardLine,
+    aggregate_starts, json_number, CaseReport, OptReport, PointReport, RunReport, ShardHeader, ShardLine,
     ShardStudy, ShardUnit, SweepReport, SHARD_FORMAT,
 };
 pub use rng::SplitMix64;

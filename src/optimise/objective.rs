@@ -11,20 +11,23 @@ use serde_json::{Map, Value};
 use crate::model::Metric;
 use crate::sim::output::Metrics;
 
-use super::{MetricValues, Objective, Outcome, StudyProblem};
+use super::{CaseReport, MetricValues, Objective, Outcome, StudyProblem};
 
-/// One simulated design point: the typed metrics the objective and
-/// constraints read, and `lgnc sim`'s JSON metrics object for reports.
+/// One simulated case of a design point: the typed metrics the objective
+/// and constraints read, and `lgnc sim`'s JSON metrics object for reports.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Landing {
+    /// The landing case (or drop test) it simulates.
+    pub case: String,
     pub metrics: Metrics,
     pub json: Map<String, Value>,
 }
 
-/// Simulates one design point: its [`Landing`], or why the point has no
-/// result (integrator failure, bottoming, ...).
+/// Simulates one design point in every case of its study: one [`Landing`]
+/// per case, in the study's case order, or why the point has no result
+/// (integrator failure, bottoming in some case, ...).
 pub trait Simulate: Sync {
-    fn simulate(&self, x: &[f64]) -> Result<Landing, Failure>;
+    fn simulate(&self, x: &[f64]) -> Result<Vec<Landing>, Failure>;
 }
 
 /// Why a design point has no metrics, and how far it fell short where that
@@ -44,10 +47,23 @@ impl From<String> for Failure {
     }
 }
 
+/// A closure simulating a single-case study.
 impl<F: Fn(&[f64]) -> Result<Landing, String> + Sync> Simulate for F {
-    fn simulate(&self, x: &[f64]) -> Result<Landing, Failure> {
-        self(x).map_err(Failure::from)
+    fn simulate(&self, x: &[f64]) -> Result<Vec<Landing>, Failure> {
+        self(x).map(|l| vec![l]).map_err(Failure::from)
     }
+}
+
+/// What a simulated point's report shows besides its outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointDetail {
+    /// The metrics of the point's case; of a multi-case study, those of
+    /// its critical case.
+    pub metrics: Map<String, Value>,
+    /// A multi-case study: the case with the largest share of the cost.
+    pub critical: Option<String>,
+    /// A multi-case study: every case's cost, constraints and metrics.
+    pub cases: Vec<CaseReport>,
 }
 
 impl MetricValues for Metrics {
@@ -64,7 +80,7 @@ pub struct StudyObjective<'a> {
     pub interrupted: &'a AtomicBool,
     /// Called after each simulation (progress).
     pub on_done: &'a (dyn Fn() + Sync),
-    metrics: Mutex<HashMap<Vec<u64>, Map<String, Value>>>,
+    metrics: Mutex<HashMap<Vec<u64>, PointDetail>>,
     pub simulations: AtomicUsize,
 }
 
@@ -89,15 +105,15 @@ impl<'a> StudyObjective<'a> {
         x.iter().map(|v| v.to_bits()).collect()
     }
 
-    /// Keeps `json` as the metrics simulated at `x` (a point simulated by
+    /// Keeps `detail` as what was simulated at `x` (a point simulated by
     /// an earlier run, for `lgnc opt --from`).
-    pub fn remember(&self, x: &[f64], json: Map<String, Value>) {
+    pub fn remember(&self, x: &[f64], detail: PointDetail) {
         let mut map = self.metrics.lock().unwrap_or_else(|e| e.into_inner());
-        map.insert(Self::key(x), json);
+        map.insert(Self::key(x), detail);
     }
 
-    /// The metrics simulated at `x`, if any.
-    pub fn metrics_at(&self, x: &[f64]) -> Option<Map<String, Value>> {
+    /// What was simulated at `x`, if anything.
+    pub fn detail_at(&self, x: &[f64]) -> Option<PointDetail> {
         let map = self.metrics.lock().unwrap_or_else(|e| e.into_inner());
         map.get(&Self::key(x)).cloned()
     }
@@ -124,32 +140,59 @@ impl Objective for StudyObjective<'_> {
 }
 
 impl StudyObjective<'_> {
-    /// One simulation and its cost and constraints.
+    /// One simulation per case, their costs aggregated and their
+    /// constraints required in every case (the largest value of each).
     fn simulate(&self, x: &[f64]) -> Outcome {
         let result = self.sim.simulate(x);
         self.simulations.fetch_add(1, Ordering::Relaxed);
         (self.on_done)();
-        let landing = match result {
+        let landings = match result {
             Ok(l) => l,
             Err(Failure { reason, shortfall }) => return Outcome::Infeasible { reason, shortfall },
         };
-        let cost = self.problem.cost(x, &landing.metrics);
-        let constraints = self.problem.constraints(x, Some(&landing.metrics));
+        let mut cases = Vec::with_capacity(landings.len());
+        for l in &landings {
+            let cost = self.problem.cost(x, &l.metrics).filter(|c| c.is_finite());
+            let constraints = self.problem.constraints(x, Some(&l.metrics));
+            if cost.is_none() || !constraints.iter().all(|g| g.is_finite()) {
+                let within = if landings.len() > 1 {
+                    format!(" in case `{}`", l.case)
+                } else {
+                    String::new()
+                };
+                return Outcome::Infeasible {
+                    reason: format!("the cost or a constraint is not a finite number{within}"),
+                    shortfall: None,
+                };
+            }
+            cases.push(CaseReport {
+                case: l.case.clone(),
+                cost,
+                constraints,
+                metrics: l.json.clone(),
+            });
+        }
+        let costs: Vec<f64> = cases.iter().filter_map(|c| c.cost).collect();
+        let aggregate = &self.problem.aggregate;
+        let critical = aggregate.critical(&costs);
+        let mut constraints = vec![f64::NEG_INFINITY; self.problem.nonlinear.len()];
+        for c in &cases {
+            for (m, g) in constraints.iter_mut().zip(&c.constraints) {
+                *m = m.max(*g);
+            }
+        }
+        let detail = PointDetail {
+            metrics: cases[critical].metrics.clone(),
+            critical: (cases.len() > 1).then(|| cases[critical].case.clone()),
+            cases: if cases.len() > 1 { cases } else { Vec::new() },
+        };
         {
             let mut map = self.metrics.lock().unwrap_or_else(|e| e.into_inner());
-            map.insert(Self::key(x), landing.json);
+            map.insert(Self::key(x), detail);
         }
-        match cost {
-            Some(c) if c.is_finite() && constraints.iter().all(|g| g.is_finite()) => {
-                Outcome::Feasible {
-                    cost: c,
-                    constraints,
-                }
-            }
-            _ => Outcome::Infeasible {
-                reason: "the cost or a constraint is not a finite number".into(),
-                shortfall: None,
-            },
+        Outcome::Feasible {
+            cost: aggregate.combine(&costs),
+            constraints,
         }
     }
 }

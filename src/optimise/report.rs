@@ -27,9 +27,30 @@ pub struct PointReport {
     /// Scaled nonlinear constraint values (`<= 0` satisfied).
     #[serde(skip_serializing_if = "Vec::is_empty", default)]
     pub constraints: Vec<f64>,
-    /// The simulation's metrics (as in `lgnc sim`'s JSON), when it ran.
+    /// A multi-case study: the case with the largest share of the cost
+    /// (for `aggregate = worst`, the one that sets it).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub critical: Option<String>,
+    /// The simulation's metrics (as in `lgnc sim`'s JSON), when it ran; of
+    /// a multi-case study, those of the critical case.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub metrics: Option<Map<String, Value>>,
+    /// A multi-case study: each case's cost, constraints and metrics, in
+    /// the study's case order.
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub cases: Vec<CaseReport>,
+}
+
+/// One case of a multi-case study's design point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseReport {
+    pub case: String,
+    /// The case's own cost, before aggregation.
+    pub cost: Option<f64>,
+    /// The scaled constraint values in this case (`<= 0` satisfied).
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub constraints: Vec<f64>,
+    pub metrics: Map<String, Value>,
 }
 
 impl PointReport {
@@ -48,13 +69,16 @@ impl PointReport {
                 (None, Some(reason.clone()), *shortfall, Vec::new())
             }
         };
+        let detail = objective.detail_at(&r.x);
         PointReport {
             parameters,
             cost,
             infeasible,
             shortfall,
             constraints,
-            metrics: objective.metrics_at(&r.x),
+            critical: detail.as_ref().and_then(|d| d.critical.clone()),
+            metrics: detail.as_ref().map(|d| d.metrics.clone()),
+            cases: detail.map(|d| d.cases).unwrap_or_default(),
         }
     }
 
@@ -79,6 +103,15 @@ impl PointReport {
                 shortfall: self.shortfall,
             },
         }
+    }
+
+    /// What the report says was simulated (for `lgnc opt --from`).
+    pub fn detail(&self) -> Option<super::PointDetail> {
+        Some(super::PointDetail {
+            metrics: self.metrics.clone()?,
+            critical: self.critical.clone(),
+            cases: self.cases.clone(),
+        })
     }
 
     /// A metric as a number.

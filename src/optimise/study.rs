@@ -3,7 +3,9 @@
 //! the design variables and free of metrics, so the poll set can respect
 //! them) or scaled nonlinear constraints, and `minimize` becomes the cost.
 
-use crate::model::{ArithOp, CmpOp, Constraint, Env, Expr, ExprKind, Metric, StudyDef, Var};
+use crate::model::{
+    Aggregate, ArithOp, CmpOp, Constraint, Env, Expr, ExprKind, Metric, StudyDef, Var,
+};
 
 use super::{LinearConstraint, Space, Variable};
 
@@ -73,6 +75,8 @@ pub struct StudyProblem {
     pub nonlinear: Vec<NonlinearConstraint>,
     /// `None`: the cost of Eq. 3.36 (the `cost` metric).
     pub objective: Option<Expr>,
+    /// How the costs of the study's cases combine (one case: itself).
+    pub aggregate: Aggregate,
 }
 
 impl StudyProblem {
@@ -106,6 +110,7 @@ impl StudyProblem {
             space,
             nonlinear,
             objective: study.objective.clone(),
+            aggregate: study.aggregate().clone(),
         }
     }
 

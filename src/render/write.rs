@@ -80,14 +80,26 @@ pub fn write_file(path: &Path, bytes: impl AsRef<[u8]>) -> Result<(), WriteError
     write_files(&[(path.to_path_buf(), bytes.as_ref())])
 }
 
-/// Writes `files` into `dir`, creating it (and its missing parents) when
-/// needed, all or nothing; on failure the directories it created are
-/// removed again.
+/// Writes `files` into `dir`, creating it (and its missing parents, and
+/// the subdirectories of names such as `case4/metrics.json`) when needed,
+/// all or nothing; on failure the directories it created are removed again.
 pub fn write_into_dir<S: AsRef<[u8]>>(dir: &Path, files: &[(String, S)]) -> Result<(), WriteError> {
-    let created = create_dirs(dir).map_err(|source| WriteError::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    let mut created = Vec::new();
+    let subdirs = files
+        .iter()
+        .filter_map(|(name, _)| Path::new(name).parent())
+        .filter(|p| !p.as_os_str().is_empty());
+    for d in std::iter::once(dir.to_path_buf()).chain(subdirs.map(|p| dir.join(p))) {
+        match create_dirs(&d) {
+            Ok(c) => created.extend(c),
+            Err(source) => {
+                for d in created.iter().rev() {
+                    let _ = fs::remove_dir(d);
+                }
+                return Err(WriteError::Io { path: d, source });
+            }
+        }
+    }
     let list: Vec<(PathBuf, &[u8])> = files
         .iter()
         .map(|(name, text)| (dir.join(name), text.as_ref()))

@@ -71,6 +71,9 @@ pub fn metrics_json(r: &SimResult, case: &str) -> Value {
     if let Some(d) = &r.drop {
         out["drop"] = json!(d);
     }
+    if let Some(c) = &r.reserve {
+        out["reserve_energy"] = json!(c);
+    }
     out
 }
 

@@ -164,6 +164,28 @@ pub struct SimResult {
     pub carriage_z_m: Vec<f64>,
     /// A drop test's results (`None` for a landing).
     pub drop: Option<DropMetrics>,
+    /// The verdict of a reserve-energy case (`reserve_energy = true`;
+    /// `None` otherwise).
+    pub reserve: Option<ReserveCheck>,
+}
+
+/// The reserve-energy check of CS 25.723(b): whether a main-gear strut
+/// bottoms in the 3.7 m/s descent, and the stroke the least-margin main
+/// gear has left.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReserveCheck {
+    /// Some main-gear strut reached its full stroke.
+    pub bottomed: bool,
+    /// The main gear with the least stroke left.
+    pub gear: String,
+    /// Its usable stroke and largest stroke (m).
+    pub stroke_m: f64,
+    pub max_stroke_m: f64,
+    /// Stroke left (m, ≥ 0) and as a share of the stroke (%).
+    pub stroke_left_m: f64,
+    pub stroke_left_percent: f64,
+    /// The main gears' peak force, summed (N).
+    pub peak_force_n: f64,
 }
 
 /// What a drop test measures, beside the gear's metrics.
@@ -260,6 +282,11 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
         .drop
         .as_ref()
         .map(|setup| drop_metrics(setup, &series, &carriage_z));
+    let reserve = p
+        .case
+        .reserve_energy
+        .then(|| reserve_check(&sys, &gears, peak_force_n))
+        .flatten();
     warnings.extend(comfort_warnings.into_iter().map(RunWarning::run));
     let cost = comfort.as_ref().and_then(|(_, mean)| {
         stroke_efficiency.map(|eta| crate::metrics::cost_eq_3_36(peak_force_n, mean.dri, eta))
@@ -284,6 +311,27 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
         stroke_efficiency,
         carriage_z_m: carriage_z,
         drop,
+        reserve,
+    })
+}
+
+/// The reserve-energy verdict from the main gears' strokes (`None`
+/// without a main gear).
+fn reserve_check(sys: &Aircraft, gears: &[GearMetrics], peak_force_n: f64) -> Option<ReserveCheck> {
+    let left = |gi: usize| sys.gears[gi].gear.strut.stroke_m - gears[gi].max_stroke_m;
+    let least = (0..gears.len())
+        .filter(|&gi| gears[gi].role == GearRole::Main)
+        .reduce(|a, b| if left(b) < left(a) { b } else { a })?;
+    let stroke_m = sys.gears[least].gear.strut.stroke_m;
+    let stroke_left_m = left(least).max(0.0);
+    Some(ReserveCheck {
+        bottomed: gears.iter().any(|g| g.role == GearRole::Main && g.bottomed),
+        gear: gears[least].name.clone(),
+        stroke_m,
+        max_stroke_m: gears[least].max_stroke_m,
+        stroke_left_m,
+        stroke_left_percent: 100.0 * stroke_left_m / stroke_m,
+        peak_force_n,
     })
 }
 

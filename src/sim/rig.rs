@@ -175,6 +175,7 @@ fn prepare_at(
         yaw_rad: 0.0,
         config: None,
         config_span: None,
+        reserve_energy: false,
     };
     let y0 = touchdown_state(&mut a, &case)?;
     let tol = o.tolerance.or(sd.tolerance).unwrap_or(1e-3);

@@ -48,9 +48,11 @@ pub fn prepare(model: &Model, study: StudyId, o: &SimOptions) -> Result<Prepared
 }
 
 /// The aircraft and landing case a run uses: the options' case
-/// (`--case`), else the study's; `None` for a drop test.
+/// (`--case`, or one case of a multi-case study), else the study's first;
+/// `None` for a drop test.
 fn landing_of<'s>(sd: &'s StudyDef, o: &SimOptions) -> Option<(&'s AircraftRef, LandingId)> {
-    sd.landing().map(|(a, case)| (a, o.case.unwrap_or(case)))
+    sd.landing()
+        .map(|(a, cases)| (a, o.case.unwrap_or(cases[0])))
 }
 
 /// The airframe's modal basis for a study's settings, with warnings: the
@@ -85,7 +87,9 @@ pub fn prepare_def(
 ) -> Result<Prepared, SimError> {
     let (aircraft_ref, case_id) = match &sd.subject {
         crate::model::Subject::Drop(r) => return super::rig::prepare_drop(model, sd, r, o),
-        crate::model::Subject::Landing { aircraft, case } => (aircraft, o.case.unwrap_or(*case)),
+        crate::model::Subject::Landing {
+            aircraft, cases, ..
+        } => (aircraft, o.case.unwrap_or(cases[0])),
     };
     let case = model.get(case_id);
     let flexibility = o.flexibility.unwrap_or(sd.flexibility);
