@@ -57,7 +57,7 @@ fn studies(path: &str) -> Vec<String> {
 
 #[test]
 fn every_shipped_study_simulates_rigid() {
-    let (mut n, mut drops) = (0, 0);
+    let (mut n, mut drops, mut envelopes) = (0, 0, 0);
     for dir in ["examples", "examples/thesis"] {
         let mut files: Vec<_> = std::fs::read_dir(dir)
             .expect("dir")
@@ -81,6 +81,11 @@ fn every_shipped_study_simulates_rigid() {
                 if drop {
                     assert!(v["drop"]["ground_load_factor"].as_f64().is_some());
                     drops += 1;
+                } else if v.get("cases").is_some() {
+                    // An envelope: an objective over its cases, a critical case.
+                    assert!(v["objective"].as_f64().is_some(), "{f} {s}: {out}");
+                    assert!(v["critical"].as_str().is_some(), "{f} {s}: {out}");
+                    envelopes += 1;
                 } else {
                     assert!(v["cost"].as_f64().is_some(), "{f} {s}: {out}");
                     n += 1;
@@ -90,6 +95,7 @@ fn every_shipped_study_simulates_rigid() {
     }
     assert_eq!(n, 33, "the shipped landing studies");
     assert_eq!(drops, 3, "the shipped drop tests");
+    assert_eq!(envelopes, 1, "the shipped envelope studies");
 }
 
 #[test]

@@ -86,7 +86,9 @@ impl Checker<'_> {
                         "this case is listed twice",
                     )
                     .with_secondary(*first, "first listed here")
-                    .with_hint("remove one of them; to count a case more, use `aggregate = weighted(...)`"),
+                    .with_hint(
+                        "remove one of them; to count a case more, use `aggregate = weighted(...)`",
+                    ),
                 );
                 ok = false;
                 continue;
@@ -139,7 +141,9 @@ impl Checker<'_> {
             "`aggregate` must be `worst`, `mean` or `weighted(w1, w2, …)`",
         )
         .with_note("it combines the costs of the study's cases into one");
-        if let Some(s) = name.and_then(|n| crate::diag::did_you_mean(n, ["worst", "mean", "weighted"])) {
+        if let Some(s) =
+            name.and_then(|n| crate::diag::did_you_mean(n, ["worst", "mean", "weighted"]))
+        {
             d = d.with_hint(format!("did you mean `{s}`?"));
         }
         self.report(d);
@@ -177,9 +181,16 @@ impl Checker<'_> {
             let w = self.constant(&x)?;
             if !(w.is_finite() && w >= 0.0) {
                 self.report(
-                    Diagnostic::error("E0203", "value out of range", a.value.span, format!("the weight is {w}"))
-                        .with_note("weights must be finite and not negative")
-                        .with_hint("a case of weight 0 is only constrained; it adds nothing to the cost"),
+                    Diagnostic::error(
+                        "E0203",
+                        "value out of range",
+                        a.value.span,
+                        format!("the weight is {w}"),
+                    )
+                    .with_note("weights must be finite and not negative")
+                    .with_hint(
+                        "a case of weight 0 is only constrained; it adds nothing to the cost",
+                    ),
                 );
                 return None;
             }

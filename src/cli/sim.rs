@@ -260,9 +260,12 @@ fn envelope(
         });
     }
     let typed: Vec<output::Metrics> = runs.iter().map(|k| output::Metrics::of(&k.r)).collect();
-    let refs: Vec<&dyn crate::optimise::MetricValues> =
-        typed.iter().map(|m| m as &dyn crate::optimise::MetricValues).collect();
-    let costs = driver::point::case_costs(sd, &point.x, &refs);
+    let refs: Vec<&dyn crate::optimise::MetricValues> = typed
+        .iter()
+        .map(|m| m as &dyn crate::optimise::MetricValues)
+        .collect();
+    let reserve: Vec<bool> = runs.iter().map(|k| k.r.reserve.is_some()).collect();
+    let costs = driver::point::case_costs(sd, &point.x, &refs, &reserve);
     let doc = envelope_json(sd, &runs, &costs, &runs[0].study);
     if let Some(dir) = &args.output {
         let mut files = vec![(
@@ -361,7 +364,12 @@ fn print_envelope(sd: &StudyDef, runs: &[CaseRun], costs: &driver::point::CaseCo
             r.max_stroke_m * 1e3,
             efficiency(r.stroke_efficiency),
             dri.map_or_else(|| "—".to_string(), |d| format!("{d:.3}")),
-            cost.map_or_else(|| "—".to_string(), |c| format!("{c:.6}")),
+            match (&r.reserve, cost) {
+                (Some(c), _) if c.bottomed => "bottoms".to_string(),
+                (Some(c), _) => format!("{:.1} % left", c.stroke_left_percent),
+                (None, Some(c)) => format!("{c:.6}"),
+                (None, None) => "—".to_string(),
+            },
         );
     }
     match (costs.aggregate, costs.critical) {
@@ -370,10 +378,16 @@ fn print_envelope(sd: &StudyDef, runs: &[CaseRun], costs: &driver::point::CaseCo
             sd.aggregate().name(),
             runs[k].name
         ),
-        _ => outln!("{what}: not every case has one, so there is no aggregate and no critical case"),
+        _ => {
+            outln!("{what}: not every case has one, so there is no aggregate and no critical case")
+        }
     }
+    let reserve: Vec<bool> = runs.iter().map(|k| k.r.reserve.is_some()).collect();
     let violated: Vec<&str> = runs
         .iter()
+        .zip(crate::model::Aggregate::scored(&reserve))
+        .filter(|(_, scored)| *scored)
+        .map(|(k, _)| k)
         .filter(|k| k.study.margins.iter().any(|m| !m.satisfied))
         .map(|k| k.name.as_str())
         .collect();
@@ -593,7 +607,10 @@ fn print_drop(d: &sim::DropMetrics) {
 /// The reserve-energy verdict (CS 25.723(b)).
 fn print_reserve(c: &sim::ReserveCheck) {
     let verdict = if c.bottomed {
-        format!("gear {} bottoms: the shock absorber does not absorb the reserve energy", c.gear)
+        format!(
+            "gear {} bottoms: the shock absorber does not absorb the reserve energy",
+            c.gear
+        )
     } else {
         format!(
             "no main-gear strut bottoms; least stroke left {:.4} m of {:.4} m ({:.1} %) at gear {}",

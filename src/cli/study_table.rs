@@ -208,14 +208,23 @@ fn cases_table(b: &PointReport, studies: &Studies<'_>, study: &str) -> String {
         .into_iter()
         .chain(TABLE_METRICS.iter().map(|(_, head, _)| *head))
         .collect();
-    out.push_str(&format!("| {} |\n|{}\n", heads.join(" | "), " --- |".repeat(heads.len())));
+    out.push_str(&format!(
+        "| {} |\n|{}\n",
+        heads.join(" | "),
+        " --- |".repeat(heads.len())
+    ));
     for c in &b.cases {
         let name = if &c.case == critical {
             format!("**{}**", c.case)
         } else {
             c.case.clone()
         };
-        let mut cells = vec![name, c.cost.map(human).unwrap_or_else(|| "–".into())];
+        let cost = match (c.reserve_energy, c.cost) {
+            (true, _) => reserve_cell(&c.metrics),
+            (false, Some(v)) => human(v),
+            (false, None) => "–".into(),
+        };
+        let mut cells = vec![name, cost];
         cells.extend(TABLE_METRICS.iter().map(|(m, _, f)| {
             c.metrics
                 .get(*m)
@@ -226,6 +235,19 @@ fn cases_table(b: &PointReport, studies: &Studies<'_>, study: &str) -> String {
     }
     out.push('\n');
     out
+}
+
+/// A reserve-energy case's cell: the stroke it leaves (a point where it
+/// bottoms has no report).
+fn reserve_cell(metrics: &serde_json::Map<String, serde_json::Value>) -> String {
+    let left = metrics
+        .get("reserve_energy")
+        .and_then(|r| r.get("stroke_left_percent"))
+        .and_then(serde_json::Value::as_f64);
+    match left {
+        Some(p) => format!("reserve check: {p:.1} % stroke left"),
+        None => "reserve check".into(),
+    }
 }
 
 /// A Markdown table of every sweep point.

@@ -168,18 +168,27 @@ pub struct CaseCosts {
 }
 
 /// The costs of the cases simulated at `x`, in case order, as `lgnc opt`
-/// aggregates them.
-pub fn case_costs(study: &StudyDef, x: &[f64], metrics: &[&dyn MetricValues]) -> CaseCosts {
+/// aggregates them; `reserve[k]`: case k is a reserve-energy check, which
+/// has no cost beside others ([`crate::model::Aggregate::scored`]).
+pub fn case_costs(
+    study: &StudyDef,
+    x: &[f64],
+    metrics: &[&dyn MetricValues],
+    reserve: &[bool],
+) -> CaseCosts {
     let problem = StudyProblem::new(study);
+    let scored = crate::model::Aggregate::scored(reserve);
     let costs: Vec<Option<f64>> = metrics
         .iter()
-        .map(|m| problem.cost(x, *m).filter(|c| c.is_finite()))
+        .zip(&scored)
+        .map(|(m, s)| s.then(|| problem.cost(x, *m)).flatten())
+        .map(|c| c.filter(|c| c.is_finite()))
         .collect();
-    let all: Option<Vec<f64>> = costs.iter().copied().collect();
+    let complete = costs.iter().zip(&scored).all(|(c, s)| c.is_some() || !s);
     let a = study.aggregate();
     CaseCosts {
-        aggregate: all.as_ref().map(|c| a.combine(c)),
-        critical: all.as_ref().map(|c| a.critical(c)),
+        aggregate: complete.then(|| a.combine(&costs)),
+        critical: complete.then(|| a.critical(&costs)).flatten(),
         costs,
     }
 }

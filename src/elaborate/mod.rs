@@ -641,6 +641,7 @@ impl<'m> Elaborator<'m> {
         for &case in cases {
             self.mass_config(item, case, ac.1);
         }
+        self.scored_weights(item, sd);
         self.modal_flexibility(item, sd, ac.1);
         if self.diags.iter().filter(|d| d.is_error()).count() == before {
             for &case in cases {
@@ -648,6 +649,33 @@ impl<'m> Elaborator<'m> {
             }
             self.gears(item, sd, &ac.0);
         }
+    }
+
+    /// A weighted aggregate gives some case it counts a positive weight:
+    /// reserve-energy cases, only checked beside others, count for nothing
+    /// (E0203).
+    fn scored_weights(&mut self, item: &Item, sd: &StudyDef) {
+        let crate::model::Aggregate::Weighted(w) = sd.aggregate() else {
+            return;
+        };
+        let reserve: Vec<bool> = sd
+            .cases()
+            .iter()
+            .map(|c| self.model.get(*c).reserve_energy)
+            .collect();
+        let counted = crate::model::Aggregate::scored(&reserve);
+        if w.iter().zip(&counted).any(|(w, c)| *c && *w > 0.0) {
+            return;
+        }
+        let d = Diagnostic::error(
+            "E0203",
+            "value out of range",
+            item.name_span,
+            format!("every case of study `{}` with a positive weight is a reserve-energy case", item.name),
+        )
+        .with_note("beside other cases, a reserve-energy case (`reserve_energy = true`) is only checked: it adds nothing to the cost")
+        .with_hint("give one of the other cases a positive weight");
+        self.push("E0203", item.name_span, d);
     }
 
     /// The study's stick-model airframe builds in its case's configuration

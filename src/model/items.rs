@@ -205,40 +205,65 @@ pub enum Aggregate {
 }
 
 impl Aggregate {
-    /// Each case's share of the aggregate: c_k for `worst`, c_k / n for
-    /// `mean`, w_k c_k / Σ w for `weighted`.
-    fn contributions(&self, costs: &[f64]) -> Vec<f64> {
-        let n = costs.len() as f64;
+    /// Each case's share of the aggregate, `None` for a case left out
+    /// (`costs[k]` is `None`): c_k for `worst`, c_k / n for `mean`, and
+    /// w_k c_k / Σ w for `weighted`, n and Σ w over the cases counted.
+    fn contributions(&self, costs: &[Option<f64>]) -> Vec<Option<f64>> {
+        let n = costs.iter().flatten().count() as f64;
         match self {
             Aggregate::Worst => costs.to_vec(),
-            Aggregate::Mean => costs.iter().map(|c| c / n).collect(),
+            Aggregate::Mean => costs.iter().map(|c| c.map(|c| c / n)).collect(),
             Aggregate::Weighted(w) => {
-                let total: f64 = w.iter().sum();
-                costs.iter().zip(w).map(|(c, w)| w * c / total).collect()
+                let total: f64 = costs
+                    .iter()
+                    .zip(w)
+                    .filter(|(c, _)| c.is_some())
+                    .map(|(_, w)| w)
+                    .sum();
+                costs
+                    .iter()
+                    .zip(w)
+                    .map(|(c, w)| c.map(|c| w * c / total))
+                    .collect()
             }
         }
     }
 
-    /// The study's cost from the cases' costs (in case order).
-    pub fn combine(&self, costs: &[f64]) -> f64 {
-        let parts = self.contributions(costs);
+    /// The study's cost from the cases' costs (in case order; `None`: a
+    /// case the cost does not count).
+    pub fn combine(&self, costs: &[Option<f64>]) -> f64 {
+        let parts = self.contributions(costs).into_iter().flatten();
         match self {
-            Aggregate::Worst => parts.iter().fold(f64::NEG_INFINITY, |m, &c| m.max(c)),
-            Aggregate::Mean | Aggregate::Weighted(_) => parts.iter().sum(),
+            Aggregate::Worst => parts.fold(f64::NEG_INFINITY, f64::max),
+            Aggregate::Mean | Aggregate::Weighted(_) => parts.sum(),
         }
     }
 
     /// The critical case: the one with the largest share of the aggregate
     /// (for `worst`, the one that sets it); ties go to the earlier case.
-    pub fn critical(&self, costs: &[f64]) -> usize {
+    pub fn critical(&self, costs: &[Option<f64>]) -> Option<usize> {
         let parts = self.contributions(costs);
-        let mut best = 0;
-        for (k, &c) in parts.iter().enumerate() {
-            if c > parts[best] {
-                best = k;
+        let mut best: Option<(usize, f64)> = None;
+        for (k, c) in parts.iter().enumerate() {
+            if let Some(c) = *c {
+                if best.is_none_or(|(_, b)| c > b) {
+                    best = Some((k, c));
+                }
             }
         }
-        best
+        best.map(|(k, _)| k)
+    }
+
+    /// Which cases the cost and the constraints count: all but the
+    /// reserve-energy cases (`reserve[k]`), which in a study with other
+    /// cases only have to be survived (no strut bottoms); all of them when
+    /// every case is one.
+    pub fn scored(reserve: &[bool]) -> Vec<bool> {
+        if reserve.iter().all(|r| *r) {
+            vec![true; reserve.len()]
+        } else {
+            reserve.iter().map(|r| !r).collect()
+        }
     }
 
     /// As written in a study (`worst`, `mean`, `weighted`).

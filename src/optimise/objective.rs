@@ -8,7 +8,7 @@ use std::sync::Mutex;
 
 use serde_json::{Map, Value};
 
-use crate::model::Metric;
+use crate::model::{Aggregate, Metric};
 use crate::sim::output::Metrics;
 
 use super::{CaseReport, MetricValues, Objective, Outcome, StudyProblem};
@@ -19,6 +19,8 @@ use super::{CaseReport, MetricValues, Objective, Outcome, StudyProblem};
 pub struct Landing {
     /// The landing case (or drop test) it simulates.
     pub case: String,
+    /// The case is a reserve-energy check (see [`Aggregate::scored`]).
+    pub reserve_energy: bool,
     pub metrics: Metrics,
     pub json: Map<String, Value>,
 }
@@ -150,8 +152,19 @@ impl StudyObjective<'_> {
             Ok(l) => l,
             Err(Failure { reason, shortfall }) => return Outcome::Infeasible { reason, shortfall },
         };
+        let reserve: Vec<bool> = landings.iter().map(|l| l.reserve_energy).collect();
         let mut cases = Vec::with_capacity(landings.len());
-        for l in &landings {
+        for (l, scored) in landings.iter().zip(Aggregate::scored(&reserve)) {
+            if !scored {
+                cases.push(CaseReport {
+                    case: l.case.clone(),
+                    cost: None,
+                    constraints: Vec::new(),
+                    reserve_energy: true,
+                    metrics: l.json.clone(),
+                });
+                continue;
+            }
             let cost = self.problem.cost(x, &l.metrics).filter(|c| c.is_finite());
             let constraints = self.problem.constraints(x, Some(&l.metrics));
             if cost.is_none() || !constraints.iter().all(|g| g.is_finite()) {
@@ -169,12 +182,13 @@ impl StudyObjective<'_> {
                 case: l.case.clone(),
                 cost,
                 constraints,
+                reserve_energy: false,
                 metrics: l.json.clone(),
             });
         }
-        let costs: Vec<f64> = cases.iter().filter_map(|c| c.cost).collect();
+        let costs: Vec<Option<f64>> = cases.iter().map(|c| c.cost).collect();
         let aggregate = &self.problem.aggregate;
-        let critical = aggregate.critical(&costs);
+        let critical = aggregate.critical(&costs).unwrap_or(0);
         let mut constraints = vec![f64::NEG_INFINITY; self.problem.nonlinear.len()];
         for c in &cases {
             for (m, g) in constraints.iter_mut().zip(&c.constraints) {

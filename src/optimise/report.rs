@@ -45,8 +45,11 @@ pub struct PointReport {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseReport {
     pub case: String,
-    /// The case's own cost, before aggregation.
+    /// The case's own cost, before aggregation (`null` for a reserve-energy
+    /// check, which only has to be survived).
     pub cost: Option<f64>,
+    #[serde(skip_serializing_if = "std::ops::Not::not", default)]
+    pub reserve_energy: bool,
     /// The scaled constraint values in this case (`<= 0` satisfied).
     #[serde(skip_serializing_if = "Vec::is_empty", default)]
     pub constraints: Vec<f64>,

@@ -21,7 +21,11 @@ pub struct BasisCache(Vec<(BasisKey, (ModalBasis, Vec<String>))>);
 /// The aircraft and the case's mass configuration (`None`: a drop test's
 /// carriage), flexibility and cut-off: cases of one configuration share a
 /// basis.
-type BasisKey = (Option<(AircraftId, Option<String>)>, Flexibility, Option<u64>);
+type BasisKey = (
+    Option<(AircraftId, Option<String>)>,
+    Flexibility,
+    Option<u64>,
+);
 
 /// One case of a study: the case to run (`None`: the study's only subject,
 /// a drop test) and its airframe basis.
@@ -53,14 +57,14 @@ impl Simulate for StudySim<'_> {
         let runs: Vec<Result<Landing, Failure>> =
             self.cases.iter().map(|c| self.run_case(&sd, c)).collect();
         if self.cases.len() == 1 {
-            return runs.into_iter().map(|r| r.map(|l| vec![l])).next().unwrap_or_else(|| {
-                Err(Failure::from("the study has no case".to_string()))
-            });
+            return runs
+                .into_iter()
+                .map(|r| r.map(|l| vec![l]))
+                .next()
+                .unwrap_or_else(|| Err(Failure::from("the study has no case".to_string())));
         }
-        worst_failure(self.model, &self.cases, &runs).map_or_else(
-            || Ok(runs.into_iter().flatten().collect()),
-            Err,
-        )
+        worst_failure(self.model, &self.cases, &runs)
+            .map_or_else(|| Ok(runs.into_iter().flatten().collect()), Err)
     }
 }
 
@@ -122,6 +126,7 @@ impl StudySim<'_> {
         match metrics_json(&r, &p.case_name) {
             Value::Object(json) => Ok(Landing {
                 case: p.case_name.clone(),
+                reserve_energy: p.case.reserve_energy,
                 metrics: Metrics::of(&r),
                 json,
             }),

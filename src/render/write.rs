@@ -577,8 +577,18 @@ mod tests {
     fn a_created_directory_is_removed_on_failure() {
         let d = scratch("mkdir");
         let out = d.join("x/y");
-        let files = vec![("f".to_string(), "1"), ("g/h".to_string(), "2")];
+        // `g` is both a file and the directory of `g/h`: nothing is written.
+        let files = vec![("g".to_string(), "1"), ("g/h".to_string(), "2")];
         assert!(write_into_dir(&out, &files).is_err());
         assert_eq!(entries(&d), Vec::<String>::new());
+    }
+
+    #[test]
+    fn names_with_a_directory_are_written_into_it() {
+        let d = scratch("subdir");
+        let files = vec![("f".to_string(), "1"), ("case4/g".to_string(), "2")];
+        write_into_dir(&d, &files).expect("written");
+        assert_eq!(fs::read_to_string(d.join("case4/g")).expect("read"), "2");
+        assert_eq!(fs::read_to_string(d.join("f")).expect("read"), "1");
     }
 }

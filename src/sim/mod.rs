@@ -22,8 +22,8 @@ pub mod system;
 
 pub use integrator::{IntegratorError, IntegratorInfo, IntegratorParams};
 pub use result::{
-    DropMetrics, EnergyBudget, GearMetrics, ReserveCheck, RunWarning, SimResult, STOP_OVERRUN_FRACTION,
-    STROKE_THRESHOLD_M,
+    DropMetrics, EnergyBudget, GearMetrics, ReserveCheck, RunWarning, SimResult,
+    STOP_OVERRUN_FRACTION, STROKE_THRESHOLD_M,
 };
 pub use setup::{prepare, prepare_def, study_basis, Prepared};
 
