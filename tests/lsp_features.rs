@@ -236,3 +236,38 @@ fn hovers_give_key_data_of_tyres_gears_and_airframes() {
     assert!(h.starts_with("```lgn\ngear nlg\n```"), "{h}");
     assert!(h.contains("- stroke "), "{h}");
 }
+
+#[test]
+fn study_and_landing_fields_have_hovers_and_completions() {
+    let text = "use std::a220_300::a220_300;\n\
+use std::cs25::{level_dlw, tail_down_dlw};\n\
+\n\
+landing heavy {\n    mass = 58740 kg;\n    forward = 70 m/s;\n    sink = 3.7 m/s;\n    reserve_energy = true;\n}\n\
+\n\
+study s {\n    aircraft = a220_300;\n    cases = [level_dlw, tail_down_dlw];\n    aggregate = worst;\n    flexibility = rigid;\n}\n";
+    let (mut s, uri) = open(text);
+    let h = hover_at(&mut s, &uri, text, "cases =");
+    assert!(
+        h.contains("field `cases` of a study") && h.contains("envelope"),
+        "{h}"
+    );
+    let h = hover_at(&mut s, &uri, text, "reserve_energy");
+    assert!(h.contains("CS 25.723(b)"), "{h}");
+    // The cursor after `agg` of `aggregate = worst;`.
+    let line = text
+        .lines()
+        .position(|l| l.trim().starts_with("aggregate"))
+        .expect("line");
+    let r = request(
+        &mut s,
+        "textDocument/completion",
+        json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": 7}}),
+    );
+    let got: Vec<String> = r
+        .as_array()
+        .expect("items")
+        .iter()
+        .filter_map(|c| c["label"].as_str().map(String::from))
+        .collect();
+    assert!(got.contains(&"aggregate".to_string()), "{got:?}");
+}

@@ -1,7 +1,7 @@
 //! Completion: after `use std::…::` the stdlib's modules and a loaded
 //! module's items; elsewhere keywords, built-in elements, quantity kinds,
 //! units and the names in scope (items, imports, the enclosing item's
-//! parameters), filtered by the word typed so far.
+//! parameters and fields), filtered by the word typed so far.
 
 use lsp_types as lsp;
 
@@ -79,6 +79,18 @@ pub fn complete(a: &Analysis, offset: usize) -> Vec<lsp::CompletionItem> {
         }
     };
     if let Some((_, item)) = a.item_at(offset) {
+        for (field, doc) in super::fields::fields(item.def.kind()) {
+            add(field, lsp::CompletionItemKind::FIELD, Some(doc.to_string()));
+        }
+        if item.def.kind() == crate::model::ItemKindName::Study {
+            for word in ["worst", "mean", "weighted"] {
+                add(
+                    word,
+                    lsp::CompletionItemKind::ENUM_MEMBER,
+                    Some("aggregate of the cases' costs".into()),
+                );
+            }
+        }
         for p in params(&item.def) {
             add(
                 &p.name,

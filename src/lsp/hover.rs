@@ -1,7 +1,8 @@
 //! Hover text (Markdown): for a network or target its admittance (symbolic in
 //! the parameters, and numeric with poles, zeros and the positive-realness
 //! verdict when every parameter has a value), for a constant its SI value and
-//! dimension, for tyres, gears and airframes their key data.
+//! dimension, for tyres, gears and airframes their key data, and for the
+//! key of a landing case's, drop test's or study's field what it means.
 
 use lsp_types as lsp;
 
@@ -15,6 +16,9 @@ use crate::{network, pr};
 
 /// The hover for the name at `offset`, if it names something.
 pub fn hover(a: &Analysis, offset: usize) -> Option<lsp::Hover> {
+    if let Some(h) = field_hover(a, offset) {
+        return Some(h);
+    }
     let (sym, word) = symbol_at(a, offset)?;
     let model = &a.comp.model;
     let text = match sym {
@@ -372,4 +376,25 @@ mod tests {
         assert_eq!(poly(&Poly::new(vec![1000.0, 50.0])), "50 s + 1000");
         assert_eq!(poly(&Poly::new(vec![0.0, 1.0])), "s");
     }
+}
+
+/// The hover of a field key (`cases = ...`) in a landing case, drop test
+/// or study.
+fn field_hover(a: &Analysis, offset: usize) -> Option<lsp::Hover> {
+    let word = super::definition::word_at(a.text(), offset)?;
+    let after = a.text()[word.end..].trim_start();
+    if !after.starts_with('=') || after.starts_with("==") {
+        return None;
+    }
+    let (_, item) = a.item_at(offset)?;
+    let kind = item.def.kind();
+    let name = &a.text()[word.clone()];
+    let doc = super::fields::field_doc(kind, name)?;
+    Some(lsp::Hover {
+        contents: lsp::HoverContents::Markup(lsp::MarkupContent {
+            kind: lsp::MarkupKind::Markdown,
+            value: format!("field `{name}` of a {}: {doc}\n", kind.noun()),
+        }),
+        range: Some(convert::range(a.text(), word.start, word.end)),
+    })
 }

@@ -10,6 +10,7 @@
 mod completion;
 pub mod convert;
 mod definition;
+mod fields;
 mod hover;
 mod state;
 mod symbols;
