@@ -60,8 +60,8 @@ fn the_worst_case_optimum_differs_from_each_single_case_optimum() {
     let dtow = report("sweep", "dtow");
     let points = both["points"].as_array().expect("points");
     let (p_dlw, p_dtow) = (
-        dlw["points"].as_array().unwrap(),
-        dtow["points"].as_array().unwrap(),
+        dlw["points"].as_array().expect("present"),
+        dtow["points"].as_array().expect("present"),
     );
     assert_eq!(points.len(), 21);
     for (i, p) in points.iter().enumerate() {
@@ -71,16 +71,16 @@ fn the_worst_case_optimum_differs_from_each_single_case_optimum() {
         // Each case's cost is the single-case study's, bit for bit.
         assert_eq!(
             costs[0].1.to_bits(),
-            p_dlw[i]["cost"].as_f64().unwrap().to_bits()
+            p_dlw[i]["cost"].as_f64().expect("present").to_bits()
         );
         assert_eq!(
             costs[1].1.to_bits(),
-            p_dtow[i]["cost"].as_f64().unwrap().to_bits()
+            p_dtow[i]["cost"].as_f64().expect("present").to_bits()
         );
         // The aggregate is their maximum, and the critical case sets it.
         let worst = costs[0].1.max(costs[1].1);
         assert_eq!(
-            p["cost"].as_f64().unwrap().to_bits(),
+            p["cost"].as_f64().expect("present").to_bits(),
             worst.to_bits(),
             "point {i}"
         );
@@ -91,7 +91,10 @@ fn the_worst_case_optimum_differs_from_each_single_case_optimum() {
         };
         assert_eq!(p["critical"].as_str(), Some(critical.as_str()), "point {i}");
         // The top-level metrics are the critical case's.
-        let k = costs.iter().position(|c| &c.0 == critical).unwrap();
+        let k = costs
+            .iter()
+            .position(|c| &c.0 == critical)
+            .expect("present");
         assert_eq!(p["metrics"], p["cases"][k]["metrics"]);
     }
     let (a, b, w) = (argmin(p_dlw), argmin(p_dtow), argmin(points));
@@ -111,8 +114,11 @@ fn the_searched_worst_case_optimum_is_the_maximum_of_its_cases() {
     let best = &both["best"];
     let costs = case_costs(best);
     let worst = costs.iter().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max);
-    assert_eq!(best["cost"].as_f64().unwrap().to_bits(), worst.to_bits());
-    let critical = costs.iter().find(|c| c.1 == worst).unwrap();
+    assert_eq!(
+        best["cost"].as_f64().expect("present").to_bits(),
+        worst.to_bits()
+    );
+    let critical = costs.iter().find(|c| c.1 == worst).expect("present");
     assert_eq!(best["critical"].as_str(), Some(critical.0.as_str()));
     // The optimum differs from each single-case optimum by more than the
     // search's resolution (mesh tolerance 1e-6 of the 1e5 range: 0.1).
@@ -122,7 +128,7 @@ fn the_searched_worst_case_optimum_is_the_maximum_of_its_cases() {
         let y = c0(&r["best"]);
         assert!((x - y).abs() > 1000.0, "{single}: C0 = {y} against {x}");
         // The single case's optimum is no better at the envelope's point.
-        assert!(r["best"]["cost"].as_f64().unwrap() <= worst + 1e-12);
+        assert!(r["best"]["cost"].as_f64().expect("present") <= worst + 1e-12);
     }
 }
 
@@ -136,20 +142,20 @@ fn mean_and_weighted_aggregates_combine_the_cases() {
     let costs = |doc: &Value| -> Vec<f64> {
         doc["cases"]
             .as_array()
-            .unwrap()
+            .expect("present")
             .iter()
-            .map(|c| c["case_cost"].as_f64().unwrap())
+            .map(|c| c["case_cost"].as_f64().expect("present"))
             .collect()
     };
     let mean = sim("mean_of_two");
     let c = costs(&mean);
     assert_eq!(mean["aggregate"], "mean");
     let want = c[0] / 2.0 + c[1] / 2.0;
-    assert!((mean["objective"].as_f64().unwrap() - want).abs() <= 1e-15 * want.abs());
+    assert!((mean["objective"].as_f64().expect("present") - want).abs() <= 1e-15 * want.abs());
     let weighted = sim("weighted_two");
     let c = costs(&weighted);
     let want = 3.0 * c[0] / 4.0 + c[1] / 4.0;
-    assert!((weighted["objective"].as_f64().unwrap() - want).abs() <= 1e-15 * want.abs());
+    assert!((weighted["objective"].as_f64().expect("present") - want).abs() <= 1e-15 * want.abs());
     // The critical case has the largest share: 3/4 of level_dlw's against
     // 1/4 of level_dtow's.
     let critical = if 3.0 * c[0] >= c[1] {
@@ -165,7 +171,7 @@ fn mean_and_weighted_aggregates_combine_the_cases() {
 fn sim_runs_every_case_or_the_one_named_and_writes_a_directory_per_case() {
     let dir = std::env::temp_dir().join(format!("lgnc-envelope-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let d = dir.to_str().unwrap();
+    let d = dir.to_str().expect("present");
     let (code, out, err) = lgnc(&["sim", FIXTURE, "--study", "mean_of_two", "-o", d]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("landing case level_dlw:"), "{out}");
@@ -177,8 +183,9 @@ fn sim_runs_every_case_or_the_one_named_and_writes_a_directory_per_case() {
         }
     }
     let doc: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap()).unwrap();
-    assert_eq!(doc["cases"].as_array().unwrap().len(), 2);
+        serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).expect("present"))
+            .expect("present");
+    assert_eq!(doc["cases"].as_array().expect("present").len(), 2);
     // One case of the two, as its own run: the same metrics as in the envelope.
     let (code, out, err) = lgnc(&[
         "sim",
@@ -191,7 +198,7 @@ fn sim_runs_every_case_or_the_one_named_and_writes_a_directory_per_case() {
         "json",
     ]);
     assert_eq!(code, 0, "{err}");
-    let one: Value = serde_json::from_str(&out).unwrap();
+    let one: Value = serde_json::from_str(&out).expect("present");
     assert_eq!(one["case"], "level_dtow");
     assert!(one.get("cases").is_none());
     let envelope = &doc["cases"][1];
@@ -203,7 +210,7 @@ fn sim_runs_every_case_or_the_one_named_and_writes_a_directory_per_case() {
 #[test]
 fn a_reserve_energy_case_only_has_to_be_survived() {
     let dir = std::env::temp_dir().join(format!("lgnc-reserve-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::create_dir_all(&dir).expect("present");
     let file = dir.join("reserve.lgn");
     std::fs::write(
         &file,
@@ -213,11 +220,11 @@ fn a_reserve_energy_case_only_has_to_be_survived() {
          cases = [level_dlw, reserve_dlw];\n    vary st in 0.54 m .. 0.56 m points 2;\n    \
          flexibility = rigid;\n}\n",
     )
-    .unwrap();
-    let (code, out, err) = lgnc(&["sweep", file.to_str().unwrap(), "--format", "json"]);
+    .expect("present");
+    let (code, out, err) = lgnc(&["sweep", file.to_str().expect("present"), "--format", "json"]);
     assert_eq!(code, 0, "{err}");
-    let doc: Value = serde_json::from_str(&out).unwrap();
-    let points = doc["studies"][0]["points"].as_array().unwrap();
+    let doc: Value = serde_json::from_str(&out).expect("present");
+    let points = doc["studies"][0]["points"].as_array().expect("present");
     for p in points {
         match p["cost"].as_f64() {
             // Feasible: the cost is level_dlw's alone; the reserve case has none.
@@ -232,7 +239,7 @@ fn a_reserve_energy_case_only_has_to_be_survived() {
             // The larger gas volume lets the strut bottom in the reserve
             // descent: the point is infeasible, for that case.
             None => {
-                let why = p["infeasible"].as_str().unwrap();
+                let why = p["infeasible"].as_str().expect("present");
                 assert!(why.starts_with("case `reserve_dlw`"), "{why}");
                 assert!(why.contains("bottoms"), "{why}");
             }

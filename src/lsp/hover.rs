@@ -360,24 +360,6 @@ fn poly(p: &Poly) -> String {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_keep_six_significant_digits() {
-        assert_eq!(num(633610.0), "633610");
-        assert_eq!(num(2.5e6), "2.50000e6");
-        assert_eq!(num(50.0), "50");
-        assert_eq!(num(0.123456789), "0.123457");
-        assert_eq!(num(-20.0), "-20");
-        assert_eq!(num(0.0), "0");
-        assert_eq!(num(1.5e-7), "1.50000e-7");
-        assert_eq!(poly(&Poly::new(vec![1000.0, 50.0])), "50 s + 1000");
-        assert_eq!(poly(&Poly::new(vec![0.0, 1.0])), "s");
-    }
-}
-
 /// The hover of a field key (`cases = ...`) in a landing case, drop test
 /// or study.
 fn field_hover(a: &Analysis, offset: usize) -> Option<lsp::Hover> {
@@ -397,4 +379,22 @@ fn field_hover(a: &Analysis, offset: usize) -> Option<lsp::Hover> {
         }),
         range: Some(convert::range(a.text(), word.start, word.end)),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_keep_six_significant_digits() {
+        assert_eq!(num(633610.0), "633610");
+        assert_eq!(num(2.5e6), "2.50000e6");
+        assert_eq!(num(50.0), "50");
+        assert_eq!(num(0.123456789), "0.123457");
+        assert_eq!(num(-20.0), "-20");
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(1.5e-7), "1.50000e-7");
+        assert_eq!(poly(&Poly::new(vec![1000.0, 50.0])), "50 s + 1000");
+        assert_eq!(poly(&Poly::new(vec![0.0, 1.0])), "s");
+    }
 }
