@@ -94,7 +94,7 @@ fn every_shipped_study_simulates_rigid() {
         }
     }
     assert_eq!(n, 33, "the shipped landing studies");
-    assert_eq!(drops, 3, "the shipped drop tests");
+    assert_eq!(drops, 5, "the shipped drop tests");
     assert_eq!(envelopes, 1, "the shipped envelope studies");
 }
 

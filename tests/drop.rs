@@ -106,6 +106,8 @@ fn every_drop_closes_its_energy_budget() {
         ("tests/drop/rigs.lgn", "tilted_drop", None),
         ("examples/drop_test.lgn", "mlg_drop", None),
         ("examples/drop_test.lgn", "mlg_drop_free", None),
+        ("examples/drop_test.lgn", "mlg_drop_friction", None),
+        ("examples/drop_test.lgn", "mlg_drop_bearings", None),
     ];
     for (file, study, short) in rigs {
         for tol in [1e-3, 1e-5] {
@@ -201,4 +203,30 @@ fn sim_prints_a_drop_tests_budget_and_load_factor() {
     ]);
     assert_eq!(code, 1);
     assert!(err.contains("E0767") && err.contains("`--case`"), "{err}");
+}
+
+#[test]
+fn bearing_friction_works_against_the_spin_up_drag() {
+    // The spin-up rig with and without μ = 0.1 on the bearings: the
+    // friction's work is strut work, so the strut absorbs more; the
+    // budget closes either way (above). The spin-up drag loads the
+    // bearings early, while the orifice force is still low, so the load
+    // is spread and the peak falls.
+    let o = SimOptions::default();
+    let with = simulate("examples/drop_test.lgn", "mlg_drop_bearings", &o);
+    let without = simulate("examples/drop_test.lgn", "mlg_drop_spin_up", &o);
+    let work = |r: &SimResult| r.gears[0].strut_work_j;
+    assert!(
+        work(&with) > work(&without) * 1.02,
+        "{} J against {} J",
+        work(&with),
+        work(&without)
+    );
+    let peak = |r: &SimResult| r.drop.as_ref().expect("a drop").peak_ground_force_n;
+    assert!(
+        peak(&with) < peak(&without),
+        "{} N against {} N",
+        peak(&with),
+        peak(&without)
+    );
 }

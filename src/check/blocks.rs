@@ -371,6 +371,7 @@ impl Checker<'_> {
             module,
             false,
         );
+        let bearings = self.bearings_block(&mut f, stroke, module);
         let tyres = f
             .require(self, "tyres", "[mlg at y = 3.81 m, mlg at y = 2.92 m]")
             .and_then(|x| self.tyre_list(&x.value, module));
@@ -401,6 +402,7 @@ impl Checker<'_> {
                 piston_m: l[1],
                 axle_m: l[2],
             }),
+            bearings: bearings?,
             tyres: tyres?,
             wheel_inertia_kg_m2: wheel_inertia?,
             wheel_mass_kg: wheel_mass?,
@@ -410,6 +412,74 @@ impl Checker<'_> {
     }
 
     /// A sub-block with three named quantities. Outer `None`: error; inner `None`: absent.
+    /// `bearings { lower = 0.6 m; upper = 0.95 m; }`: the strut's bearings
+    /// above the axle at full extension, the lower (the cylinder's) beyond
+    /// the stroke so that the axle never reaches it, the upper (the
+    /// piston's) above the lower (E0203).
+    fn bearings_block(
+        &mut self,
+        f: &mut Fields<'_>,
+        stroke: Option<f64>,
+        module: ModuleId,
+    ) -> Option<Option<Bearings>> {
+        let blocks = f.blocks("bearings");
+        let Some(first) = blocks.first() else {
+            return Some(None);
+        };
+        for extra in blocks.iter().skip(1) {
+            self.report(super::error::duplicate(
+                "bearings",
+                extra.kind.span,
+                first.kind.span,
+            ));
+        }
+        let mut inner = Fields::new(&first.body, "`bearings`".into(), first.kind.span);
+        let mut get = |c: &mut Self, key: &'static str, ex: &str| {
+            let x = inner.require(c, key, ex)?;
+            let v = c.bounded(
+                &x.value,
+                Dim::LENGTH,
+                &format!("`{key}`"),
+                module,
+                f64::MIN_POSITIVE,
+                None,
+            )?;
+            Some((v, x.value.span))
+        };
+        let lower = get(self, "lower", "0.6 m");
+        let upper = get(self, "upper", "0.95 m");
+        inner.finish(self);
+        let ((lower_m, lspan), (upper_m, uspan)) = (lower?, upper?);
+        let range = |c: &mut Self, span: Span, msg: String, note: &str, hint: &str| {
+            c.report(
+                Diagnostic::error("E0203", "value out of range", span, msg)
+                    .with_note(note.to_string())
+                    .with_hint(hint.to_string()),
+            );
+        };
+        if let Some(st) = stroke.filter(|st| lower_m <= *st) {
+            range(
+                self,
+                lspan,
+                format!("the lower bearing is {lower_m} m above the axle, within the stroke of {st} m"),
+                "`lower` is the cylinder's bearing above the axle at full extension; the axle rises by the stroke towards it",
+                "the lower bearing must lie more than the stroke above the axle",
+            );
+            return None;
+        }
+        if upper_m <= lower_m {
+            range(
+                self,
+                uspan,
+                format!("the upper bearing ({upper_m} m) is not above the lower one ({lower_m} m)"),
+                "`upper` is the piston's bearing above the axle; the bearings are `upper − lower` apart at full extension",
+                "give `upper` greater than `lower`",
+            );
+            return None;
+        }
+        Some(Some(Bearings { lower_m, upper_m }))
+    }
+
     fn triple_block(
         &mut self,
         f: &mut Fields<'_>,

@@ -740,6 +740,7 @@ impl Checker<'_> {
                     | "recoil_orifice"
                     | "friction"
                     | "seal_friction"
+                    | "bearing_friction"
             ) || self
                 .model
                 .module(scope.module)

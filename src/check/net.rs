@@ -57,6 +57,10 @@ const BUILTINS: &[Builtin] = &[
         name: "seal_friction",
         params: &[("mu", Dim::ONE, "a friction coefficient")],
     },
+    Builtin {
+        name: "bearing_friction",
+        params: &[("mu", Dim::ONE, "a friction coefficient")],
+    },
 ];
 
 impl Checker<'_> {
@@ -167,7 +171,7 @@ impl Checker<'_> {
             if let Some(s) = did_you_mean(&callee.name, names) {
                 d = d.with_hint(format!("did you mean `{s}`?"));
             } else {
-                d = d.with_hint("elements are spring, damper, inerter, lever, orifice, gas_spring, recoil_orifice, friction and seal_friction; other networks must be defined or imported with `use`");
+                d = d.with_hint("elements are spring, damper, inerter, lever, orifice, gas_spring, recoil_orifice, friction, seal_friction and bearing_friction; other networks must be defined or imported with `use`");
             }
             self.report(d);
             return None;
@@ -401,7 +405,7 @@ impl Checker<'_> {
             "damper" => NetKind::Damper(vals.remove(0)),
             "inerter" => NetKind::Inerter(vals.remove(0)),
             "orifice" => NetKind::Orifice(vals.remove(0)),
-            name @ ("recoil_orifice" | "friction" | "seal_friction") => {
+            name @ ("recoil_orifice" | "friction" | "seal_friction" | "bearing_friction") => {
                 let loss = Loss::ALL
                     .iter()
                     .find(|(_, n)| *n == name)

@@ -177,5 +177,8 @@ fn term_text(t: &crate::lower::ForceTerm) -> String {
         SealFriction { mu } => {
             format!("seal:       F = {mu} · F_gas · tanh(v/v_ε), v_ε = 0.01 m/s")
         }
+        BearingFriction { mu } => {
+            format!("bearings:   F = {mu} · (N_upper + N_lower) · tanh(v/v_ε), v_ε = 0.01 m/s")
+        }
     }
 }

@@ -228,6 +228,14 @@ codes! {
          payload cannot make up its mass with the gear on board, or no mass at all. `check` \
          builds every study's stick model short of its eigen-solution, so that only the \
          eigen-solution can fail at run time. The note gives the reason.";
+    "E0718", "gear has no bearings",
+        "A `bearing_friction(mu)` in a strut is μ times the normal loads on the strut's two \
+         bearings, which the transverse force at the axle puts on them: N_upper + N_lower = \
+         |T| (2ℓ + b)/b, with ℓ the lower bearing's distance above the axle and b the \
+         bearings' separation at the current stroke. The gear must say where its bearings \
+         are: `bearings { lower = 0.6 m; upper = 0.95 m; }`, both above the axle at full \
+         extension, `lower` more than the stroke, `upper` above `lower`. Add the block, or \
+         use `friction(Ff)` for a constant friction.";
     "E0730", "unknown gear role",
         "A gear's `role` is one of `main`, `nose` or `tail`, written as a bare word. The role \
          decides what a landing aggregates: the peak force (summed), the stroke efficiency \

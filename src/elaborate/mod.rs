@@ -950,6 +950,15 @@ fn gear_diagnostic(
         )
         .with_hint("give the gear positive masses, lengths and wheel inertia"),
         G::Strut { source, .. } => strut_diagnostic(source, strut_span),
+        G::NoBearings(_) => Diagnostic::error(
+            "E0718",
+            "gear has no bearings",
+            strut_span,
+            "this strut has a bearing friction, but the gear declares no bearings",
+        )
+        .with_secondary(g.name_span, format!("gear `{}` has no `bearings` block", g.name))
+        .with_note("the bearings' normal loads come from the transverse force at the axle and the bearings' places")
+        .with_hint("add `bearings { lower = ...; upper = ...; }` (above the axle at full extension) to the gear, or use friction(Ff)"),
     };
     d.with_secondary(study.name_span, used)
 }

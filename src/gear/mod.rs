@@ -83,6 +83,8 @@ pub struct Gear {
     pub tyres: Vec<GearTyre>,
     pub wheel_inertia_kg_m2: f64,
     pub strut: Strut,
+    /// The strut's bearings, when the gear declares them.
+    pub bearings: Option<crate::model::Bearings>,
 }
 
 /// Why a gear cannot be simulated.
@@ -96,6 +98,8 @@ pub enum GearError {
     Strut { gear: String, source: StrutError },
     #[error("gear `{0}` has a non-positive mass or length")]
     BadMass(String),
+    #[error("the strut of gear `{0}` has a bearing friction, but the gear declares no `bearings`")]
+    NoBearings(String),
 }
 
 /// The simulated gears of one definition, each with the definition's role
@@ -125,6 +129,9 @@ pub fn gears(
             source,
         }
     })?;
+    if strut.has_bearing_friction() && def.bearings.is_none() {
+        return Err(GearError::NoBearings(name.into()));
+    }
     let ext = lengths.body_m + lengths.piston_m;
     let build = |sign: f64, label: String| -> Result<Gear, GearError> {
         let mut points = vec![
@@ -164,6 +171,7 @@ pub fn gears(
             tyres,
             wheel_inertia_kg_m2: def.wheel_inertia_kg_m2,
             strut: strut.clone(),
+            bearings: def.bearings,
         })
     };
     if def.mirror {

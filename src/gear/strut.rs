@@ -16,8 +16,8 @@
 //! extension stop carries it in flight.
 
 use crate::algebra::{Rational, C64};
-use crate::lower::{force_law, state_space, ForceTerm, LowerError};
-use crate::model::{Model, Net};
+use crate::lower::{force_law, state_space, ForceTerm, Loads, LowerError};
+use crate::model::{Bearings, Model, Net};
 use crate::network;
 
 /// Extension-stop stiffness (N/m): stiff enough that the static stop
@@ -155,6 +155,29 @@ impl Strut {
             .any(|t| matches!(t, ForceTerm::SealFriction { .. }))
     }
 
+    /// Whether the force law has a bearing friction (which needs the
+    /// gear's `bearings` and the transverse force at the axle).
+    pub fn has_bearing_friction(&self) -> bool {
+        self.terms
+            .iter()
+            .any(|t| matches!(t, ForceTerm::BearingFriction { .. }))
+    }
+
+    /// The bearing frictions' force (N, compression positive) at stroke s
+    /// and rate v under a transverse force `transverse_n` at the axle: 0
+    /// without a bearing friction.
+    pub fn bearing_force(&self, s: f64, v: f64, bearings: &Bearings, transverse_n: f64) -> f64 {
+        let loads = Loads {
+            gas_n: 0.0,
+            bearing_normal_n: bearings.normal_load_n(s, transverse_n),
+        };
+        self.terms
+            .iter()
+            .filter(|t| matches!(t, ForceTerm::BearingFriction { .. }))
+            .map(|t| t.force(s, v, 0.0, loads).unwrap_or(0.0))
+            .sum()
+    }
+
     /// Number of internal states.
     pub fn order(&self) -> usize {
         self.b.len()
@@ -180,7 +203,7 @@ impl Strut {
             self.terms
                 .iter()
                 .filter(|t| matches!(t, ForceTerm::GasSpring { .. }))
-                .map(|t| t.force(s, v, 0.0, 0.0).unwrap_or(0.0))
+                .map(|t| t.force(s, v, 0.0, Loads::default()).unwrap_or(0.0))
                 .sum()
         } else {
             0.0
@@ -191,10 +214,16 @@ impl Strut {
                     return Err(Bottomed { stroke_m: s });
                 }
             }
+            let loads = Loads {
+                gas_n: gas,
+                bearing_normal_n: 0.0,
+            };
             f += match *t {
-                // The inerter's force b∞ s̈ is in the mass matrix.
-                ForceTerm::Inerter { .. } => 0.0,
-                _ => t.force(s, v, 0.0, gas).unwrap_or(0.0),
+                // The inerter's force b∞ s̈ is in the mass matrix; a
+                // bearing friction's needs the tyre forces
+                // ([`Strut::bearing_force`]).
+                ForceTerm::Inerter { .. } | ForceTerm::BearingFriction { .. } => 0.0,
+                _ => t.force(s, v, 0.0, loads).unwrap_or(0.0),
             };
         }
         let stop = if s < 0.0 {

@@ -23,6 +23,18 @@ pub enum ForceTerm {
     Friction { ff: f64 },
     /// F = μ F_gas tanh(v / v_ε), F_gas the force of the law's gas springs.
     SealFriction { mu: f64 },
+    /// F = μ (N_upper + N_lower) tanh(v / v_ε), the bearings' normal loads
+    /// from the transverse force at the axle ([`crate::model::Bearings::normal_load_n`]).
+    BearingFriction { mu: f64 },
+}
+
+/// What a term's force depends on besides the stroke's motion.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Loads {
+    /// The force of the law's gas springs (N), for a seal friction.
+    pub gas_n: f64,
+    /// N_upper + N_lower of the strut's bearings (N), for a bearing friction.
+    pub bearing_normal_n: f64,
 }
 
 /// v_ε (m/s): the stroke speed over which a friction's sign is smoothed,
@@ -33,9 +45,8 @@ pub const FRICTION_SMOOTHING_M_S: f64 = 0.01;
 
 impl ForceTerm {
     /// This term's force at stroke x, velocity v and acceleration a, with
-    /// `gas` the law's gas-spring force there; `None` beyond a gas spring's
-    /// full stroke.
-    pub fn force(&self, x: f64, v: f64, a: f64, gas: f64) -> Option<f64> {
+    /// `loads` there; `None` beyond a gas spring's full stroke.
+    pub fn force(&self, x: f64, v: f64, a: f64, loads: Loads) -> Option<f64> {
         let sign = |v: f64| (v / FRICTION_SMOOTHING_M_S).tanh();
         Some(match *self {
             ForceTerm::Spring { k } => k * x,
@@ -51,7 +62,8 @@ impl ForceTerm {
             }
             ForceTerm::RecoilOrifice { cr } => cr * v.min(0.0) * v.abs(),
             ForceTerm::Friction { ff } => ff * sign(v),
-            ForceTerm::SealFriction { mu } => mu * gas * sign(v),
+            ForceTerm::SealFriction { mu } => mu * loads.gas_n * sign(v),
+            ForceTerm::BearingFriction { mu } => mu * loads.bearing_normal_n * sign(v),
         })
     }
 }
@@ -64,12 +76,21 @@ pub struct ForceLaw {
 
 impl ForceLaw {
     /// The force (N) at stroke x (m, compression positive), velocity v and
-    /// acceleration a; `None` beyond a gas spring's full stroke.
+    /// acceleration a, with no transverse load on the bearings; `None`
+    /// beyond a gas spring's full stroke.
     pub fn force(&self, x: f64, v: f64, a: f64) -> Option<f64> {
-        let gas = self.gas_force(x)?;
+        self.force_with(x, v, a, 0.0)
+    }
+
+    /// The same with the bearings' normal loads N_upper + N_lower (N).
+    pub fn force_with(&self, x: f64, v: f64, a: f64, bearing_normal_n: f64) -> Option<f64> {
+        let loads = Loads {
+            gas_n: self.gas_force(x)?,
+            bearing_normal_n,
+        };
         let mut f = 0.0;
         for t in &self.terms {
-            f += t.force(x, v, a, gas)?;
+            f += t.force(x, v, a, loads)?;
         }
         Some(f)
     }
@@ -80,7 +101,7 @@ impl ForceLaw {
         let mut gas = 0.0;
         for t in &self.terms {
             if let ForceTerm::GasSpring { .. } = t {
-                gas += t.force(x, 0.0, 0.0, 0.0)?;
+                gas += t.force(x, 0.0, 0.0, Loads::default())?;
             }
         }
         Some(gas)
@@ -116,6 +137,7 @@ pub fn force_law(model: &Model, net: &Net, values: &[f64]) -> Option<ForceLaw> {
             Loss::RecoilOrifice => ForceTerm::RecoilOrifice { cr: v(x)? },
             Loss::Friction => ForceTerm::Friction { ff: v(x)? },
             Loss::SealFriction => ForceTerm::SealFriction { mu: v(x)? },
+            Loss::BearingFriction => ForceTerm::BearingFriction { mu: v(x)? },
         }),
         NetKind::GasSpring { f0, gamma, stroke } => terms.push(ForceTerm::GasSpring {
             f0: v(f0)?,

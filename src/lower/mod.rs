@@ -14,7 +14,7 @@
 
 mod force_law;
 
-pub use force_law::{force_law, ForceLaw, ForceTerm, FRICTION_SMOOTHING_M_S};
+pub use force_law::{force_law, ForceLaw, ForceTerm, Loads, FRICTION_SMOOTHING_M_S};
 
 use crate::algebra::{roots, Poly, Rational, C64};
 

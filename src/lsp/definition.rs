@@ -55,6 +55,11 @@ pub const ELEMENTS: &[(&str, &str, &str)] = &[
         "seal friction in proportion to the parallel gas springs' force: F = μ F_gas tanh(v/v_ε) (nonlinear)",
     ),
     (
+        "bearing_friction",
+        "bearing_friction(mu: dimensionless)",
+        "bearing friction under the normal loads of the transverse force at the axle: F = μ (N_upper + N_lower) tanh(v/v_ε); the gear declares its `bearings` (nonlinear)",
+    ),
+    (
         "lever",
         "lever(ratio: ratio) { ... }",
         "a network seen through a lever of ratio n: admittance n² Q",

@@ -1,5 +1,5 @@
-//! The fields of the blocks a landing engineer writes most — landing
-//! cases, drop tests and studies — with one line each, for completion
+//! The fields of the blocks a landing engineer writes most — gears,
+//! landing cases, drop tests and studies — with one line each, for completion
 //! inside such a block and for hover on a field's key. Input: the kind of
 //! the enclosing item. Output: its (field, text) pairs.
 
@@ -31,6 +31,22 @@ const DROP_TEST: &[(&str, &str)] = &[
     ("attitude", "gear attitude (deg, within ±30°)"),
 ];
 
+/// (field, what it means) of gears.
+const GEAR: &[(&str, &str)] = &[
+    ("attach", "attachment point (x, y, z) in aircraft axes"),
+    ("mirror", "`true`: a left/right pair at y and −y"),
+    ("role", "`main`, `nose` or `tail`"),
+    ("stroke", "total strut stroke"),
+    ("attachment_stiffness", "torsional stiffness of the fore-aft attachment"),
+    ("masses", "block: `body`, `piston`, `axle` masses"),
+    ("lengths", "block: `body`, `piston`, `axle` lengths"),
+    ("bearings", "block: `lower` (the cylinder's) and `upper` (the piston's) bearing above the axle at full extension, for a `bearing_friction`"),
+    ("tyres", "the tyres: `[mlg at y = 3.81 m, …]`"),
+    ("wheel_mass", "mass of one wheel"),
+    ("wheel_inertia", "spin inertia of one wheel"),
+    ("strut", "the shock absorber network"),
+];
+
 /// (field, what it means) of studies.
 const STUDY: &[(&str, &str)] = &[
     ("aircraft", "the aircraft, with strut overrides: `a220_300 with mlg.strut = oleo(F0, C0)`"),
@@ -51,6 +67,7 @@ pub fn fields(kind: ItemKindName) -> &'static [(&'static str, &'static str)] {
     match kind {
         ItemKindName::Landing => LANDING,
         ItemKindName::DropTest => DROP_TEST,
+        ItemKindName::Gear => GEAR,
         ItemKindName::Study => STUDY,
         _ => &[],
     }

@@ -74,6 +74,9 @@ pub struct GearDef {
     pub attachment_stiffness: f64,
     pub masses: GearMasses,
     pub lengths: Option<GearLengths>,
+    /// The strut's bearings (`bearings { lower; upper; }`), which a
+    /// `bearing_friction` needs.
+    pub bearings: Option<Bearings>,
     pub tyres: Vec<TyrePlacement>,
     /// Spin inertia of one wheel (tyre + rim), kg·m².
     pub wheel_inertia_kg_m2: f64,
@@ -108,6 +111,30 @@ pub struct AircraftRef {
     pub aircraft: AircraftId,
     pub overrides: Vec<GearOverride>,
     pub span: Span,
+}
+
+/// Where a gear's strut bearings are (the gear's `bearings` block), and
+/// the normal loads a transverse force at the axle puts on them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bearings {
+    /// The lower bearing (in the cylinder's mouth) above the axle at full
+    /// extension (m); it comes closer as the strut strokes.
+    pub lower_m: f64,
+    /// The upper bearing (on the piston's top) above the axle (m), fixed
+    /// to the piston; the separation upper − lower + s grows with stroke.
+    pub upper_m: f64,
+}
+
+impl Bearings {
+    /// N_upper + N_lower (N) at stroke s under a transverse force `t_n` at
+    /// the axle: the piston is a beam on two supports, overhanging by
+    /// ℓ = lower − s to the axle, the supports b = upper − lower + s apart,
+    /// so N_upper = |t| ℓ / b and N_lower = |t| (ℓ + b) / b.
+    pub fn normal_load_n(&self, s: f64, t_n: f64) -> f64 {
+        let l = (self.lower_m - s).max(0.0);
+        let b = self.upper_m - self.lower_m + s;
+        t_n.abs() * (2.0 * l + b) / b
+    }
 }
 
 /// A landing case (Table 3.18).

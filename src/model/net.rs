@@ -64,14 +64,20 @@ pub enum Loss {
     /// `seal_friction(mu)`: F = μ F_gas tanh(v / v_ε), seal friction in
     /// proportion to the force of the gas springs in parallel with it.
     SealFriction,
+    /// `bearing_friction(mu)`: F = μ (N_upper + N_lower) tanh(v / v_ε), the
+    /// friction of the strut's bearings under the normal loads that the
+    /// transverse force at the axle puts on them; the gear must declare
+    /// its `bearings`.
+    BearingFriction,
 }
 
 impl Loss {
     /// Every loss with its element name, its value's dimension and kind text.
-    pub const ALL: [(Loss, &'static str); 3] = [
+    pub const ALL: [(Loss, &'static str); 4] = [
         (Loss::RecoilOrifice, "recoil_orifice"),
         (Loss::Friction, "friction"),
         (Loss::SealFriction, "seal_friction"),
+        (Loss::BearingFriction, "bearing_friction"),
     ];
 
     /// The element's name in `.lgn` files.
@@ -80,6 +86,7 @@ impl Loss {
             Loss::RecoilOrifice => "recoil_orifice",
             Loss::Friction => "friction",
             Loss::SealFriction => "seal_friction",
+            Loss::BearingFriction => "bearing_friction",
         }
     }
 
@@ -89,6 +96,7 @@ impl Loss {
             Loss::RecoilOrifice => "the coefficient Cr of a recoil orifice",
             Loss::Friction => "the force of a friction",
             Loss::SealFriction => "the coefficient of a seal friction",
+            Loss::BearingFriction => "the coefficient of a bearing friction",
         }
     }
 }

@@ -735,6 +735,9 @@ impl Aircraft {
             }
             // Point masses: Kane's partial velocities.
             let (mut gear_force, mut gear_moment) = ([0.0; 3], [0.0; 3]);
+            // The tyres' force on the axle in body axes, for a bearing friction.
+            let bearings = g.bearings.filter(|_| g.strut.has_bearing_friction());
+            let mut tyre_body = [0.0; 3];
             let attachment = self.attachment(y, gi);
             attach.push(attachment);
             for (pi, pt) in g.points.iter().enumerate() {
@@ -763,7 +766,11 @@ impl Aircraft {
                     dy[at] =
                         (-tf.fx_n * tf.rolling_radius_m - tf.rr_moment_n_m) / g.wheel_inertia_kg_m2;
                     dy[at + 1] = tf.slip_rate;
-                    force = add(force, add(scale(fwd, tf.fx_n), [0.0, 0.0, tf.fz_n]));
+                    let tyre_force = add(scale(fwd, tf.fx_n), [0.0, 0.0, tf.fz_n]);
+                    if bearings.is_some() {
+                        tyre_body = add(tyre_body, mul_t(&r, tyre_force));
+                    }
+                    force = add(force, tyre_force);
                     sum.tyre_power += -tf.fz_n * pk.vel[2]
                         - tf.fx_n * (vx - c.spin_rad_s * tf.rolling_radius_m)
                         + tf.rr_moment_n_m * c.spin_rad_s;
@@ -797,6 +804,15 @@ impl Aircraft {
                 f[si + 1] += dot(db, rhs);
                 gear_force = add(gear_force, rhs);
                 gear_moment = add(gear_moment, cross(d, rhs));
+            }
+            if let Some(b) = &bearings {
+                // The transverse part of the tyres' force: across the strut
+                // axis (sin β, 0, cos β) in body axes.
+                let axial = dot(tyre_body, [beta.sin(), 0.0, beta.cos()]);
+                let t = (dot(tyre_body, tyre_body) - axial * axial).max(0.0).sqrt();
+                let fb = g.strut.bearing_force(s, sd, b, t);
+                f[si] -= fb;
+                sum.strut_nonacc += fb;
             }
             if assemble {
                 if let Some(mass) = &mut sc.mass {
