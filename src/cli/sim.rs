@@ -187,9 +187,24 @@ fn run_one(
     bound: &StudyDef,
     options: &sim::SimOptions,
 ) -> Result<(sim::Prepared, sim::SimResult), Failure> {
+    let reserve = bound
+        .landing()
+        .map(|(_, cases)| options.case.unwrap_or(cases[0]))
+        .is_some_and(|c| model.get(c).reserve_energy);
     sim::study_basis(model, bound, options)
         .and_then(|basis| sim::design_point(model, bound, options, &basis))
-        .map_err(|e| sim_failure(&e))
+        .map_err(|e| {
+            let f = sim_failure(&e);
+            match (&e, reserve) {
+                (SimError::Integration(_) | SimError::Bottomed { .. }, true) => Failure::new(
+                    f.diagnostic.with_note(
+                        "this is the reserve-energy case (CS 25.723(b)): a strut that bottoms fails the check",
+                    ),
+                    f.exit,
+                ),
+                _ => f,
+            }
+        })
 }
 
 /// The run's warnings as diagnostics, prefixed by the case of a multi-case run.
