@@ -220,3 +220,47 @@ fn explain_describes_codes() {
         .join("src/diag/codes.rs")
         .exists());
 }
+
+#[test]
+fn check_of_a_directory_checks_every_lgn_file_under_it() {
+    let dir = std::env::temp_dir().join(format!("lgnc-check-dir-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("sub")).expect("dir");
+    std::fs::create_dir_all(dir.join(".hidden")).expect("dir");
+    std::fs::write(dir.join("a.lgn"), "network a = spring(1e5 N/m);\n").expect("write");
+    std::fs::write(dir.join("sub/b.lgn"), "network b = damper(1e5 Ns/m);\n").expect("write");
+    std::fs::write(dir.join(".hidden/c.lgn"), "network c = spring(;\n").expect("write");
+    std::fs::write(dir.join("notes.txt"), "not lgn").expect("write");
+    let (code, _, err) = lgnc(&["check", dir.to_str().expect("utf-8")]);
+    // b.lgn's unit is wrong; the hidden directory is not read.
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("b.lgn") && err.contains("did you mean `N*s`?"),
+        "{err}"
+    );
+    assert!(!err.contains("c.lgn"), "{err}");
+    std::fs::write(dir.join("sub/b.lgn"), "network b = damper(1e5 N*s/m);\n").expect("write");
+    let (code, _, err) = lgnc(&["check", dir.to_str().expect("utf-8")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("2 modules checked"), "{err}");
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).expect("dir");
+    let (code, _, err) = lgnc(&["check", empty.to_str().expect("utf-8")]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("holds no `.lgn` file"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_stdlib_case_not_imported_gets_the_use_to_add() {
+    let (code, _, err) = lgnc(&[
+        "sim",
+        "examples/tail_down_op.lgn",
+        "--case",
+        "case3",
+        "--flexibility",
+        "rigid",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("add `use std::cases::case3;`"), "{err}");
+}

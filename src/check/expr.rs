@@ -324,6 +324,8 @@ impl Checker<'_> {
                         before.concat(),
                         f.name
                     ));
+                } else if let Some(s) = units::suggest_unit(&f.name) {
+                    d = d.with_hint(format!("did you mean `{s}`?"));
                 } else if let Some(s) = did_you_mean(&f.name, units::UNITS.iter().map(|u| u.name)) {
                     d = d.with_hint(format!("did you mean `{s}`?"));
                 } else {
@@ -704,7 +706,21 @@ impl Checker<'_> {
             name.span,
             format!("no {what} named `{}`", name.name),
         );
-        if let Some(s) = did_you_mean(&name.name, candidates.iter().map(String::as_str)) {
+        if units::lookup_unit(&name.name).is_some() && scope_has_no(&candidates, &name.name) {
+            d = d
+                .with_note(format!(
+                    "`{}` is a unit; here it is read as a name, because of the spaces around it",
+                    name.name
+                ))
+                .with_hint(
+                    "write a unit right after its number, without spaces: `1e5 N/m`, `25 N*s/m`",
+                );
+        } else if let Some(m) = crate::resolve::stdlib_item(&name.name) {
+            d = d.with_hint(format!(
+                "`{}` is in the stdlib: add `use {m}::{};`",
+                name.name, name.name
+            ));
+        } else if let Some(s) = did_you_mean(&name.name, candidates.iter().map(String::as_str)) {
             d = d.with_hint(format!("did you mean `{s}`?"));
         } else if matches!(scope.ctx, Ctx::Study { metrics: true, .. }) {
             d = d.with_note(format!(
@@ -855,4 +871,9 @@ fn pure_s_parts(e: &Expr) -> (bool, bool) {
     let mut seen_s = false;
     let only = walk(e, &mut seen_s);
     (only, seen_s)
+}
+
+/// Whether `name` is none of the names in scope.
+fn scope_has_no(candidates: &[String], name: &str) -> bool {
+    !candidates.iter().any(|c| c == name)
 }

@@ -1,4 +1,6 @@
-//! `lgnc check FILE… | --expr EXPR [--set name=value…]`.
+//! `lgnc check FILE…|DIR… | --expr EXPR [--set name=value…]`: a directory
+//! stands for every `.lgn` file under it (hidden directories and symbolic
+//! links to directories left out), in name order.
 
 use std::path::PathBuf;
 
@@ -9,7 +11,8 @@ use crate::{compile_expr, compile_paths, ExprMode};
 /// Arguments of `lgnc check`.
 #[derive(Debug, clap::Args)]
 pub struct CheckArgs {
-    /// Files to check (with everything they import).
+    /// Files to check (with everything they import); a directory checks
+    /// every `.lgn` file under it.
     pub files: Vec<PathBuf>,
     /// Check an expression instead: a network (`spring(1e5 N/m) || damper(2e3 N*s/m)`)
     /// or a target admittance in `s` (`(s + 1)*(s + 3)/(s*(s + 2))`). With a FILE,
@@ -73,8 +76,45 @@ fn compile(args: &CheckArgs) -> Result<crate::Compilation, Failure> {
             "--set gives values to names of --expr; it needs --expr",
         ));
     }
+    let mut files = Vec::new();
     for f in &args.files {
-        errors::require_file(f)?;
+        if f.is_dir() {
+            let before = files.len();
+            lgn_files(f, &mut files);
+            if files.len() == before {
+                return Err(errors::usage(format!(
+                    "`{}` holds no `.lgn` file",
+                    f.display()
+                )));
+            }
+        } else {
+            errors::require_file(f)?;
+            files.push(f.clone());
+        }
     }
-    Ok(compile_paths(&args.files))
+    Ok(compile_paths(&files))
+}
+
+/// The `.lgn` files under `dir`, in name order, depth first; hidden
+/// directories (`.git`) and symbolic links to directories are skipped.
+fn lgn_files(dir: &std::path::Path, out: &mut Vec<PathBuf>) {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut entries: Vec<PathBuf> = rd.flatten().map(|e| e.path()).collect();
+    entries.sort();
+    for p in entries {
+        let hidden = p
+            .file_name()
+            .and_then(|n| n.to_str())
+            .is_some_and(|n| n.starts_with('.'));
+        let link = p
+            .symlink_metadata()
+            .is_ok_and(|m| m.file_type().is_symlink());
+        if p.is_dir() && !hidden && !link {
+            lgn_files(&p, out);
+        } else if p.is_file() && p.extension().is_some_and(|e| e == "lgn") {
+            out.push(p);
+        }
+    }
 }

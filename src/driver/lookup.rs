@@ -134,6 +134,11 @@ fn not_found(model: &Model, name: &str, want: Want) -> crate::diag::Diagnostic {
         &format!("no {} named `{name}`", want.noun),
         format!("the loaded files define no {} `{name}`", want.noun),
     );
+    if let Some(m) = crate::resolve::stdlib_item(name) {
+        return d.with_note(available(&names, want)).with_hint(format!(
+            "`{name}` is in the stdlib: add `use {m}::{name};` to the file"
+        ));
+    }
     match did_you_mean(name, names.iter().copied()).or_else(|| prefix_of(name, &names)) {
         Some(s) => d
             .with_hint(format!("did you mean `{s}`?"))

@@ -23,6 +23,42 @@ pub fn files() -> &'static [(&'static str, &'static [u8])] {
     table::FILES
 }
 
+/// The stdlib module (`std::cases`) whose file declares an item `name`, by
+/// a line `landing name {`, `network name(…)`, …; the first in file order.
+pub fn stdlib_item(name: &str) -> Option<String> {
+    const KINDS: [&str; 11] = [
+        "network",
+        "target",
+        "tyre",
+        "road",
+        "airframe",
+        "gear",
+        "aircraft",
+        "landing",
+        "drop_test",
+        "study",
+        "const",
+    ];
+    let declares = |line: &str| {
+        let mut words = line.split_whitespace();
+        let (Some(kind), Some(rest)) = (words.next(), words.next()) else {
+            return false;
+        };
+        let declared = rest
+            .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .next();
+        KINDS.contains(&kind) && declared == Some(name)
+    };
+    files().iter().find_map(|(path, bytes)| {
+        let module = path.strip_suffix(".lgn")?;
+        let module = module.strip_suffix("/mod").unwrap_or(module);
+        let text = std::str::from_utf8(bytes).ok()?;
+        text.lines()
+            .any(declares)
+            .then(|| format!("std::{}", module.replace('/', "::")))
+    })
+}
+
 /// Marks a complete directory.
 const COMPLETE: &str = ".lgnc-complete";
 

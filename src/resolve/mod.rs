@@ -15,6 +15,7 @@ mod paths;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+pub use embedded::stdlib_item;
 pub use paths::{display_name, project_root, stdlib_dir};
 
 use crate::ast;

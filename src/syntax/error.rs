@@ -153,6 +153,7 @@ pub fn syntax_error(file: FileId, text: &str, offset: usize, err: &Error<Rule>) 
         expected.sort();
         expected.dedup();
     }
+    drop_covered(&mut expected);
     let mut abs = (offset + pos).min(text.len());
     let (found, mut end) = found_token(text, abs);
     // A missing `;` belongs right after the previous token, not on the next line.
@@ -176,8 +177,114 @@ pub fn syntax_error(file: FileId, text: &str, offset: usize, err: &Error<Rule>) 
     }
     if let Some(h) = hint_for(text, abs, &expected) {
         diag = diag.with_hint(h);
+    } else if let Some(k) = keyword_for(&found, &expected) {
+        diag = diag.with_hint(format!("did you mean `{k}`?"));
+    }
+    if let Some(open) = unclosed_item_brace(text, abs) {
+        diag = diag
+            .with_secondary(Span::new(file, open, open + 1), "this `{` is never closed")
+            .with_hint("close the block with `}` before the next item");
     }
     diag
+}
+
+/// Drops an alternative that another one already names: "`admittance`"
+/// beside "`admittance` or `impedance`".
+fn drop_covered(expected: &mut Vec<String>) {
+    let parts = |e: &str| -> Vec<String> {
+        e.split(" or ")
+            .flat_map(|p| p.split(", "))
+            .map(|p| p.trim().to_string())
+            .collect()
+    };
+    let wider: Vec<Vec<String>> = expected
+        .iter()
+        .map(|e| parts(e))
+        .filter(|p| p.len() > 1)
+        .collect();
+    expected.retain(|e| !wider.iter().any(|w| w.len() > 1 && w.contains(e)));
+}
+
+/// The keyword a misspelt word at an error most likely meant, among the
+/// expected keywords (`netwrk` → `network`).
+fn keyword_for(found: &str, expected: &[String]) -> Option<&'static str> {
+    let word = found.strip_prefix('`')?.strip_suffix('`')?;
+    if !word.chars().all(|c| c.is_alphanumeric() || c == '_') {
+        return None;
+    }
+    const KEYWORDS: [&str; 16] = [
+        "network",
+        "target",
+        "tyre",
+        "road",
+        "airframe",
+        "gear",
+        "aircraft",
+        "landing",
+        "drop_test",
+        "study",
+        "const",
+        "use",
+        "admittance",
+        "impedance",
+        "minimize",
+        "vary",
+    ];
+    let wanted: Vec<&'static str> = KEYWORDS
+        .into_iter()
+        .filter(|k| expected.iter().any(|e| e.contains(&format!("`{k}`"))))
+        .collect();
+    crate::diag::did_you_mean(word, wanted.iter().copied())
+        .and_then(|s| wanted.iter().copied().find(|k| *k == s))
+        .filter(|k| *k != word)
+}
+
+/// The `{` of an item block still open at `pos` when `pos` starts a line
+/// with an item keyword: the block was never closed, and the parser read
+/// the next item as one of its fields.
+fn unclosed_item_brace(text: &str, pos: usize) -> Option<usize> {
+    let line_start = text[..pos].rfind('\n').map_or(0, |i| i + 1);
+    let first = text[line_start..]
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .next()?;
+    const ITEMS: [&str; 12] = [
+        "network",
+        "target",
+        "tyre",
+        "road",
+        "airframe",
+        "gear",
+        "aircraft",
+        "landing",
+        "drop_test",
+        "study",
+        "const",
+        "use",
+    ];
+    if !ITEMS.contains(&first) {
+        return None;
+    }
+    let mut open: Vec<usize> = Vec::new();
+    let b = text.as_bytes();
+    let (mut i, mut in_string) = (0, false);
+    while i < line_start {
+        match b[i] {
+            b'"' => in_string = !in_string,
+            b'\\' if in_string => i += 1,
+            b'/' if !in_string && b.get(i + 1) == Some(&b'/') => {
+                while i < line_start && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            b'{' if !in_string => open.push(i),
+            b'}' if !in_string => {
+                open.pop();
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    open.first().copied()
 }
 
 /// The token at `pos` as shown to the user, and its end.
@@ -222,10 +329,37 @@ fn hint_for(text: &str, pos: usize, expected: &[String]) -> Option<String> {
     if expected.iter().any(|e| e == "`;`") {
         return Some("end the item or field with `;`".to_string());
     }
+    if let Some(fixed) = dotted_unit(text, pos) {
+        return Some(format!("units multiply with `*`: write `{fixed}`"));
+    }
     if before.ends_with("||") || before.ends_with("--") {
         return Some("`||` and `--` join two networks, e.g. `spring(k) || damper(c)`".to_string());
     }
     None
+}
+
+/// `N.s/m` at a `.` between two letters after a number: the unit as it
+/// should be written (`N*s/m`).
+fn dotted_unit(text: &str, pos: usize) -> Option<String> {
+    let rest = &text[pos..];
+    if !rest.starts_with('.') {
+        return None;
+    }
+    let unit_char = |c: char| c.is_alphanumeric() || matches!(c, '.' | '/' | '*' | '^' | 'µ');
+    let start = text[..pos]
+        .char_indices()
+        .rev()
+        .take_while(|(_, c)| unit_char(*c) && *c != '.')
+        .last()
+        .map(|(i, _)| i)?;
+    let end = pos + rest.find(|c: char| !unit_char(c)).unwrap_or(rest.len());
+    let word = &text[start..end];
+    let before = text[..start].trim_end();
+    let after_number = before.ends_with(|c: char| c.is_ascii_digit());
+    let letters_around =
+        text[..pos].ends_with(char::is_alphabetic) && rest[1..].starts_with(char::is_alphabetic);
+    (after_number && letters_around && word.starts_with(char::is_alphabetic))
+        .then(|| word.replace('.', "*"))
 }
 
 /// Whether a displayed pest token is a character range such as `a..z`.

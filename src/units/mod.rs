@@ -8,7 +8,7 @@ mod kinds;
 mod table;
 
 pub use kinds::{kind_by_name, kind_name, Kind, KINDS};
-pub use table::{lookup_unit, UnitDef, UNITS};
+pub use table::{lookup_unit, suggest_unit, UnitDef, UNITS};
 
 use std::fmt;
 

@@ -100,3 +100,51 @@ pub fn lookup_unit(name: &str) -> Option<UnitDef> {
     }
     None
 }
+
+/// What an unknown unit most likely meant: two units run together
+/// (`Nm` → `N*m`, `Ns` → `N*s`), or a unit in the wrong case (`kn` → `kN`,
+/// `HZ` → `Hz`) unless it starts with a unit (`Nw`); `None` when neither
+/// fits.
+pub fn suggest_unit(name: &str) -> Option<String> {
+    for (i, _) in name.char_indices().skip(1) {
+        let (a, b) = name.split_at(i);
+        if lookup_unit(a).is_some() && lookup_unit(b).is_some() {
+            return Some(format!("{a}*{b}"));
+        }
+    }
+    // `Nw` is more likely `N` than `nW`: a name that starts with a unit
+    // keeps it, and only the edit distance may suggest a fix.
+    let first = name.chars().next()?;
+    if UNITS.iter().any(|u| u.name == first.to_string()) {
+        return None;
+    }
+    let lower = name.to_lowercase();
+    let prefixed = PREFIXES.iter().flat_map(|(p, _)| {
+        UNITS
+            .iter()
+            .filter(|u| u.prefixable)
+            .map(move |u| format!("{p}{}", u.name))
+    });
+    UNITS
+        .iter()
+        .map(|u| u.name.to_string())
+        .chain(prefixed)
+        .find(|c| c.to_lowercase() == lower && c != name)
+}
+
+#[cfg(test)]
+mod suggest_tests {
+    use super::suggest_unit;
+
+    #[test]
+    fn run_together_and_miscased_units_are_recognised() {
+        assert_eq!(suggest_unit("Nm").as_deref(), Some("N*m"));
+        assert_eq!(suggest_unit("Ns").as_deref(), Some("N*s"));
+        assert_eq!(suggest_unit("kNm").as_deref(), Some("kN*m"));
+        assert_eq!(suggest_unit("kn").as_deref(), Some("kN"));
+        assert_eq!(suggest_unit("HZ").as_deref(), Some("Hz"));
+        assert_eq!(suggest_unit("qq"), None);
+        assert_eq!(suggest_unit("Nw"), None);
+        assert_eq!(suggest_unit("KN").as_deref(), Some("kN"));
+    }
+}
