@@ -391,3 +391,55 @@ fn bode_of_several_items_shares_one_grid() {
     assert!(csv.starts_with("frequency_hz,a_mag_db,a_phase_deg,b_mag_db,b_phase_deg\n"));
     assert_eq!(csv.lines().count(), 12);
 }
+
+#[test]
+fn a_synthesised_network_reads_back_as_its_target() {
+    // Bott–Duffin realises the Syn1 target with 23 elements, whose
+    // admittance formed as a rational from the element values has lost
+    // its digits (it was 49 dB off the target before `lgnc bode` evaluated
+    // networks by nodal analysis). Evaluated from the network, the curve
+    // is the target's to within 1e-9 dB and 1e-9 degrees.
+    let dir = temp_dir("readback");
+    let out = dir.join("built.lgn");
+    let (code, _, err) = lgnc(&[
+        "synth",
+        "examples/syn1_target.lgn",
+        "Ideal",
+        "--method",
+        "bott-duffin",
+        "-o",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let target = std::fs::read_to_string("examples/syn1_target.lgn").expect("example");
+    let built = std::fs::read_to_string(&out).expect("written");
+    let both = dir.join("both.lgn");
+    std::fs::write(&both, format!("{target}\n{built}")).expect("writable");
+    let (code, json, err) = lgnc(&[
+        "bode",
+        both.to_str().expect("utf-8"),
+        "Ideal",
+        "IdealSynth",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let doc: serde_json::Value = serde_json::from_str(&json).expect("JSON");
+    let curve = |k: usize, key: &str| -> Vec<f64> {
+        doc["series"][k][key]
+            .as_array()
+            .expect("values")
+            .iter()
+            .map(|v| v.as_f64().expect("finite"))
+            .collect()
+    };
+    for (key, tol) in [("magnitude_db", 1e-9), ("phase_deg", 1e-9)] {
+        let (a, b) = (curve(0, key), curve(1, key));
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < tol, "{key}: {worst}");
+    }
+}

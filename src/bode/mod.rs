@@ -12,6 +12,7 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 use crate::algebra::{Rational, C64};
+use crate::network::graph::Graph;
 
 /// The default frequency range in Hz, as in Figures 5.5 and 6.1.
 pub const DEFAULT_RANGE_HZ: (f64, f64) = (0.1, 100.0);
@@ -94,6 +95,13 @@ pub fn magnitude_db(q: &Rational, f_hz: f64) -> f64 {
 /// unwrap cannot tell +180° from −180° at such a jump. Finally the curve is
 /// shifted by a multiple of 360° so that its first value lies in (−180°, 180°].
 pub fn phase_unwrapped(q: &Rational, freqs: &[f64]) -> Vec<f64> {
+    phase_unwrapped_of(q, freqs, &|w| q.eval_jw(w))
+}
+
+/// [`phase_unwrapped`] with the values `arg response(ω)` of another
+/// evaluation of the same function (a network's nodal analysis), `q`'s
+/// roots still choosing the branch.
+fn phase_unwrapped_of(q: &Rational, freqs: &[f64], response: &dyn Fn(f64) -> C64) -> Vec<f64> {
     let zeros = q.zeros();
     let poles = q.poles();
     let lead = q.num.leading() / q.den.leading();
@@ -102,7 +110,7 @@ pub fn phase_unwrapped(q: &Rational, freqs: &[f64]) -> Vec<f64> {
         .iter()
         .map(|&f| {
             let w = 2.0 * PI * f;
-            let exact = q.eval_jw(w).arg();
+            let exact = response(w).arg();
             let guide = gain_arg + zeros.iter().map(|z| factor_arg(*z, w)).sum::<f64>()
                 - poles.iter().map(|p| factor_arg(*p, w)).sum::<f64>();
             let k = ((guide - exact) / (2.0 * PI)).round();
@@ -164,10 +172,41 @@ pub fn natural_frequencies(roots: &[C64]) -> Vec<Root> {
 /// The curve of `q` (cancelled and made monic first) on `freqs`.
 pub fn series(name: &str, q: &Rational, freqs: &[f64]) -> Series {
     let q = q.cancel().monic();
+    series_of(name, &q, freqs, &|w| q.eval_jw(w))
+}
+
+/// The curve of a network on `freqs`, its values from the network's own
+/// nodal analysis at each ω ([`Graph::admittance_jw`]) where that is
+/// regular, its poles and zeros from its rational `q`. Forming `q`'s
+/// coefficients from element values loses digits — for the 23 elements of
+/// a Bott–Duffin realisation, enough to put the curve 49 dB off its target
+/// — while the nodal analysis keeps them. The phase needs no unwrapping: a
+/// network of springs, dampers, inerters and levers with non-negative
+/// values is passive, so Re Y(jω) ≥ 0 and arg Y(jω) lies in [−90°, 90°].
+pub fn network_series(name: &str, q: &Rational, graph: &Graph, freqs: &[f64]) -> Series {
+    let q = q.cancel().monic();
+    let response = |w: f64| {
+        graph
+            .admittance_jw(w)
+            .filter(|y| y.re.is_finite() && y.im.is_finite())
+            .unwrap_or_else(|| q.eval_jw(w))
+    };
+    let mut s = series_of(name, &q, freqs, &response);
+    s.phase_deg = freqs
+        .iter()
+        .map(|&f| response(2.0 * PI * f).arg().to_degrees())
+        .collect();
+    s
+}
+
+fn series_of(name: &str, q: &Rational, freqs: &[f64], response: &dyn Fn(f64) -> C64) -> Series {
     Series {
         name: name.to_string(),
-        magnitude_db: freqs.iter().map(|&f| magnitude_db(&q, f)).collect(),
-        phase_deg: phase_unwrapped(&q, freqs),
+        magnitude_db: freqs
+            .iter()
+            .map(|&f| 20.0 * response(2.0 * PI * f).norm().log10())
+            .collect(),
+        phase_deg: phase_unwrapped_of(q, freqs, response),
         poles: natural_frequencies(&q.poles()),
         zeros: natural_frequencies(&q.zeros()),
     }
@@ -200,6 +239,22 @@ pub fn auto_range<'a>(rationals: impl IntoIterator<Item = &'a Rational>) -> (f64
 }
 
 impl Bode {
+    /// The curves of named functions on a grid: each a rational, with the
+    /// network graph it is the admittance of, when it is one.
+    pub fn with_graphs(freqs: Vec<f64>, items: &[(String, Rational, Option<Graph>)]) -> Bode {
+        let series = items
+            .iter()
+            .map(|(name, q, g)| match g {
+                Some(g) => network_series(name, q, g, &freqs),
+                None => series(name, q, &freqs),
+            })
+            .collect();
+        Bode {
+            frequency_hz: freqs,
+            series,
+        }
+    }
+
     /// The curves of named rational functions on a grid.
     pub fn new(freqs: Vec<f64>, items: &[(String, Rational)]) -> Bode {
         let series = items

@@ -130,15 +130,24 @@ fn execute(args: &BodeArgs, face: &mut Face) -> Result<(), u8> {
         }
         return Err(face.fail_unlocated(Failure::usage(d)));
     }
-    let mut items: Vec<(String, Rational)> = Vec::new();
+    let mut items: Vec<(String, Rational, Option<crate::export::Graph>)> = Vec::new();
     for (name, params) in args.names.iter().zip(&found) {
         let mine: Vec<String> = sets.iter().filter(|s| has(params, s)).cloned().collect();
-        let q = driver::bind_item(model, &mut c.sources, name, Want::NET_OR_TARGET, &mine)
-            .and_then(|b| b.admittance(model));
-        items.push((name.clone(), q.map_err(|f| face.fail(f, &c.sources))?));
+        let bound = driver::bind_item(model, &mut c.sources, name, Want::NET_OR_TARGET, &mine)
+            .map_err(|f| face.fail(f, &c.sources))?;
+        let q = bound
+            .admittance(model)
+            .map_err(|f| face.fail(f, &c.sources))?;
+        // A network's values come from its own nodal analysis (exact to
+        // the element values); a target's from its rational as written.
+        let graph = bound
+            .what
+            .network()
+            .and_then(|n| crate::export::flatten(model, n, &bound.values).ok());
+        items.push((name.clone(), q, graph));
     }
     let (from, to) = if args.auto {
-        bode::auto_range(items.iter().map(|(_, q)| q))
+        bode::auto_range(items.iter().map(|(_, q, _)| q))
     } else {
         (
             explicit(&args.from, "from", bode::DEFAULT_RANGE_HZ.0)?,
@@ -152,7 +161,7 @@ fn execute(args: &BodeArgs, face: &mut Face) -> Result<(), u8> {
         ));
     }
     let grid = bode::log_grid(from, to, args.points_per_decade);
-    let diagram = Bode::new(grid, &items);
+    let diagram = Bode::with_graphs(grid, &items);
     if diagram
         .series
         .iter()
