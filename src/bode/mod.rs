@@ -95,13 +95,6 @@ pub fn magnitude_db(q: &Rational, f_hz: f64) -> f64 {
 /// unwrap cannot tell +180° from −180° at such a jump. Finally the curve is
 /// shifted by a multiple of 360° so that its first value lies in (−180°, 180°].
 pub fn phase_unwrapped(q: &Rational, freqs: &[f64]) -> Vec<f64> {
-    phase_unwrapped_of(q, freqs, &|w| q.eval_jw(w))
-}
-
-/// [`phase_unwrapped`] with the values `arg response(ω)` of another
-/// evaluation of the same function (a network's nodal analysis), `q`'s
-/// roots still choosing the branch.
-fn phase_unwrapped_of(q: &Rational, freqs: &[f64], response: &dyn Fn(f64) -> C64) -> Vec<f64> {
     let zeros = q.zeros();
     let poles = q.poles();
     let lead = q.num.leading() / q.den.leading();
@@ -110,7 +103,7 @@ fn phase_unwrapped_of(q: &Rational, freqs: &[f64], response: &dyn Fn(f64) -> C64
         .iter()
         .map(|&f| {
             let w = 2.0 * PI * f;
-            let exact = response(w).arg();
+            let exact = q.eval_jw(w).arg();
             let guide = gain_arg + zeros.iter().map(|z| factor_arg(*z, w)).sum::<f64>()
                 - poles.iter().map(|p| factor_arg(*p, w)).sum::<f64>();
             let k = ((guide - exact) / (2.0 * PI)).round();
@@ -172,7 +165,13 @@ pub fn natural_frequencies(roots: &[C64]) -> Vec<Root> {
 /// The curve of `q` (cancelled and made monic first) on `freqs`.
 pub fn series(name: &str, q: &Rational, freqs: &[f64]) -> Series {
     let q = q.cancel().monic();
-    series_of(name, &q, freqs, &|w| q.eval_jw(w))
+    Series {
+        name: name.to_string(),
+        magnitude_db: freqs.iter().map(|&f| magnitude_db(&q, f)).collect(),
+        phase_deg: phase_unwrapped(&q, freqs),
+        poles: natural_frequencies(&q.poles()),
+        zeros: natural_frequencies(&q.zeros()),
+    }
 }
 
 /// The curve of a network on `freqs`, its values from the network's own
@@ -185,28 +184,20 @@ pub fn series(name: &str, q: &Rational, freqs: &[f64]) -> Series {
 /// values is passive, so Re Y(jω) ≥ 0 and arg Y(jω) lies in [−90°, 90°].
 pub fn network_series(name: &str, q: &Rational, graph: &Graph, freqs: &[f64]) -> Series {
     let q = q.cancel().monic();
-    let response = |w: f64| {
-        graph
-            .admittance_jw(w)
-            .filter(|y| y.re.is_finite() && y.im.is_finite())
-            .unwrap_or_else(|| q.eval_jw(w))
-    };
-    let mut s = series_of(name, &q, freqs, &response);
-    s.phase_deg = freqs
+    let values: Vec<C64> = freqs
         .iter()
-        .map(|&f| response(2.0 * PI * f).arg().to_degrees())
+        .map(|&f| {
+            let w = 2.0 * PI * f;
+            graph
+                .admittance_jw(w)
+                .filter(|y| y.re.is_finite() && y.im.is_finite())
+                .unwrap_or_else(|| q.eval_jw(w))
+        })
         .collect();
-    s
-}
-
-fn series_of(name: &str, q: &Rational, freqs: &[f64], response: &dyn Fn(f64) -> C64) -> Series {
     Series {
         name: name.to_string(),
-        magnitude_db: freqs
-            .iter()
-            .map(|&f| 20.0 * response(2.0 * PI * f).norm().log10())
-            .collect(),
-        phase_deg: phase_unwrapped_of(q, freqs, response),
+        magnitude_db: values.iter().map(|y| 20.0 * y.norm().log10()).collect(),
+        phase_deg: values.iter().map(|y| y.arg().to_degrees()).collect(),
         poles: natural_frequencies(&q.poles()),
         zeros: natural_frequencies(&q.zeros()),
     }

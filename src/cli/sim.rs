@@ -397,11 +397,10 @@ fn print_envelope(sd: &StudyDef, runs: &[CaseRun], costs: &driver::point::CaseCo
             outln!("{what}: not every case has one, so there is no aggregate and no critical case")
         }
     }
-    let reserve: Vec<bool> = runs.iter().map(|k| k.r.reserve.is_some()).collect();
     let violated: Vec<&str> = runs
         .iter()
-        .zip(crate::model::Aggregate::scored(&reserve))
-        .filter(|(_, scored)| *scored)
+        .zip(&costs.scored)
+        .filter(|(_, scored)| **scored)
         .map(|(k, _)| k)
         .filter(|k| k.study.margins.iter().any(|m| !m.satisfied))
         .map(|k| k.name.as_str())

@@ -162,6 +162,8 @@ pub fn objective(study: &StudyDef, x: &[f64], metrics: &dyn MetricValues) -> Opt
 /// the critical case, both `None` unless every case has a cost.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseCosts {
+    /// Whether the cost counts each case ([`crate::model::Aggregate::scored`]).
+    pub scored: Vec<bool>,
     pub costs: Vec<Option<f64>>,
     pub aggregate: Option<f64>,
     pub critical: Option<usize>,
@@ -190,6 +192,7 @@ pub fn case_costs(
         aggregate: complete.then(|| a.combine(&costs)),
         critical: complete.then(|| a.critical(&costs)).flatten(),
         costs,
+        scored,
     }
 }
 

@@ -83,7 +83,8 @@ pub struct Gear {
     pub tyres: Vec<GearTyre>,
     pub wheel_inertia_kg_m2: f64,
     pub strut: Strut,
-    /// The strut's bearings, when the gear declares them.
+    /// The strut's bearings, when the gear declares them and its strut has
+    /// a bearing friction to load them.
     pub bearings: Option<crate::model::Bearings>,
 }
 
@@ -171,7 +172,7 @@ pub fn gears(
             tyres,
             wheel_inertia_kg_m2: def.wheel_inertia_kg_m2,
             strut: strut.clone(),
-            bearings: def.bearings,
+            bearings: def.bearings.filter(|_| strut.has_bearing_friction()),
         })
     };
     if def.mirror {

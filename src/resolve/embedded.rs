@@ -26,19 +26,6 @@ pub fn files() -> &'static [(&'static str, &'static [u8])] {
 /// The stdlib module (`std::cases`) whose file declares an item `name`, by
 /// a line `landing name {`, `network name(…)`, …; the first in file order.
 pub fn stdlib_item(name: &str) -> Option<String> {
-    const KINDS: [&str; 11] = [
-        "network",
-        "target",
-        "tyre",
-        "road",
-        "airframe",
-        "gear",
-        "aircraft",
-        "landing",
-        "drop_test",
-        "study",
-        "const",
-    ];
     let declares = |line: &str| {
         let mut words = line.split_whitespace();
         let (Some(kind), Some(rest)) = (words.next(), words.next()) else {
@@ -47,7 +34,7 @@ pub fn stdlib_item(name: &str) -> Option<String> {
         let declared = rest
             .split(|c: char| !(c.is_alphanumeric() || c == '_'))
             .next();
-        KINDS.contains(&kind) && declared == Some(name)
+        kind != "use" && crate::syntax::ITEM_KEYWORDS.contains(&kind) && declared == Some(name)
     };
     files().iter().find_map(|(path, bytes)| {
         let module = path.strip_suffix(".lgn")?;

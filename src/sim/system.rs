@@ -736,7 +736,7 @@ impl Aircraft {
             // Point masses: Kane's partial velocities.
             let (mut gear_force, mut gear_moment) = ([0.0; 3], [0.0; 3]);
             // The tyres' force on the axle in body axes, for a bearing friction.
-            let bearings = g.bearings.filter(|_| g.strut.has_bearing_friction());
+            let bearings = g.bearings;
             let mut tyre_body = [0.0; 3];
             let attachment = self.attachment(y, gi);
             attach.push(attachment);

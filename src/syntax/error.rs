@@ -212,26 +212,11 @@ fn keyword_for(found: &str, expected: &[String]) -> Option<&'static str> {
     if !word.chars().all(|c| c.is_alphanumeric() || c == '_') {
         return None;
     }
-    const KEYWORDS: [&str; 16] = [
-        "network",
-        "target",
-        "tyre",
-        "road",
-        "airframe",
-        "gear",
-        "aircraft",
-        "landing",
-        "drop_test",
-        "study",
-        "const",
-        "use",
-        "admittance",
-        "impedance",
-        "minimize",
-        "vary",
-    ];
-    let wanted: Vec<&'static str> = KEYWORDS
-        .into_iter()
+    const IN_ITEMS: [&str; 4] = ["admittance", "impedance", "minimize", "vary"];
+    let wanted: Vec<&'static str> = super::ITEM_KEYWORDS
+        .iter()
+        .chain(&IN_ITEMS)
+        .copied()
         .filter(|k| expected.iter().any(|e| e.contains(&format!("`{k}`"))))
         .collect();
     crate::diag::did_you_mean(word, wanted.iter().copied())
@@ -247,21 +232,7 @@ fn unclosed_item_brace(text: &str, pos: usize) -> Option<usize> {
     let first = text[line_start..]
         .split(|c: char| !(c.is_alphanumeric() || c == '_'))
         .next()?;
-    const ITEMS: [&str; 12] = [
-        "network",
-        "target",
-        "tyre",
-        "road",
-        "airframe",
-        "gear",
-        "aircraft",
-        "landing",
-        "drop_test",
-        "study",
-        "const",
-        "use",
-    ];
-    if !ITEMS.contains(&first) {
+    if !super::ITEM_KEYWORDS.contains(&first) {
         return None;
     }
     let mut open: Vec<usize> = Vec::new();

@@ -51,7 +51,8 @@ pub fn too_deep(span: Span, depth: usize) -> Diagnostic {
 /// Largest source accepted (bytes); larger files are refused with a diagnostic.
 pub const MAX_SOURCE_BYTES: usize = 16 << 20;
 
-const ITEM_KEYWORDS: &[&str] = &[
+/// The keywords that begin an item.
+pub const ITEM_KEYWORDS: &[&str] = &[
     "use",
     "const",
     "network",
