@@ -18,7 +18,6 @@ pub mod modal;
 pub mod modal_file;
 pub mod structure;
 pub mod subspace;
-pub mod svg;
 
 pub use analysis::{analyse, Analysis, Options};
 pub use error::AirframeError;

@@ -5,8 +5,6 @@
 //! rendering is in [`plot`]. Stachiw (2020) shows such plots for the
 //! converged networks of Table 6.2 in Figures 5.5 and 6.1.
 
-pub mod plot;
-
 use std::f64::consts::PI;
 
 use serde::Serialize;

@@ -181,7 +181,8 @@ fn execute(args: &BodeArgs, face: &mut Face) -> Result<(), u8> {
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default()
         );
-        let svg = bode::plot::render_svg(&diagram, &title).map_err(|m| fail(EXIT_NUMERIC, m))?;
+        let svg =
+            crate::render::bode::render_svg(&diagram, &title).map_err(|m| fail(EXIT_NUMERIC, m))?;
         write(path, &svg)?;
     }
     if let Some(path) = &args.csv {

@@ -140,5 +140,5 @@ pub(super) fn overlay_svg(c: &Calibration) -> Result<String, String> {
             ));
         }
     }
-    crate::sim::output::panels_svg(&panels)
+    crate::render::sim::panels_svg(&panels)
 }

@@ -138,10 +138,10 @@ fn execute(args: &FrfArgs, face: &mut Face) -> Result<(), u8> {
         crate::render::write_file(path, text).map_err(|e| super::output::raise(e.to_failure()))
     };
     if let Some(p) = &args.output {
-        write(p, r.svg(&title))?;
+        write(p, crate::render::frf::frf_svg(&r, &title))?;
     }
     if let Some(p) = &args.csv {
-        write(p, r.csv())?;
+        write(p, crate::render::frf::frf_csv(&r))?;
     }
     let peaks: Vec<(f64, f64)> = r
         .magnitude

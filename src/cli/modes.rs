@@ -190,7 +190,7 @@ fn execute(args: &ModesArgs, face: &mut Face) -> Result<(), u8> {
                 ),
             ));
         };
-        let svg = airframe::svg::mode_shape(&a, mode, n);
+        let svg = crate::render::mode_shape::mode_shape(&a, mode, n);
         crate::render::write_file(path, svg).map_err(|e| super::output::raise(e.to_failure()))?;
     }
     let convergence = if args.convergence {

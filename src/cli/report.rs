@@ -168,7 +168,7 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
     if let Some(d) = done.get("op_doe") {
         if let Some(sweep) = grid_of(d) {
             let space = StudyProblem::new(&d.study).space;
-            match crate::optimise::sweep_svg(&sweep, &space) {
+            match crate::render::contour::sweep_svg(&sweep, &space) {
                 Ok(svg) => {
                     let p = figures.join("fig-5-1-op-doe.svg");
                     write_file(&p, &svg).map_err(|e| super::output::raise(e.to_failure()))?;
@@ -581,7 +581,7 @@ fn bode_figures(
             continue;
         }
         let bode = crate::bode::Bode::new(freqs.clone(), &items);
-        match crate::bode::plot::render_svg(&bode, title) {
+        match crate::render::bode::render_svg(&bode, title) {
             Ok(svg) => {
                 let p = figures.join(file);
                 match write_file(&p, &svg) {

@@ -466,7 +466,7 @@ fn case_files(
             serde_json::to_string_pretty(metrics).unwrap_or_default() + "\n",
         ),
     ];
-    let plots = output::plots(r).map_err(|e| {
+    let plots = crate::render::sim::plots(r).map_err(|e| {
         Failure::numeric(errors::unlocated(
             "E0764",
             "the plots could not be drawn",

@@ -771,8 +771,8 @@ fn write_outputs(
             .find(|(_, n, _)| *n == s.name)
             .map(|(_, _, st)| StudyProblem::new(st))
             .ok_or_else(|| fail(EXIT_USAGE, "the plotted study vanished"))?;
-        let text =
-            crate::optimise::sweep_svg(s, &study.space).map_err(|m| fail(EXIT_NUMERIC, m))?;
+        let text = crate::render::contour::sweep_svg(s, &study.space)
+            .map_err(|m| fail(EXIT_NUMERIC, m))?;
         write_file(svg, &text).map_err(|e| super::output::raise(e.to_failure()))?;
     }
     let text = match (args.format, opts.is_empty()) {

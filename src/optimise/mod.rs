@@ -25,7 +25,6 @@ mod multistart;
 mod nelder_mead;
 mod objective;
 mod pattern;
-mod plot;
 mod report;
 mod rng;
 mod run;
@@ -46,7 +45,6 @@ pub use multistart::{latin_hypercube, multi_start, multi_start_with, Run};
 pub use nelder_mead::{nelder_mead, NelderMeadOptions};
 pub use objective::{Failure, Landing, PointDetail, Simulate, StudyObjective};
 pub use pattern::{pattern_search, PatternOptions};
-pub use plot::{marching_squares, sweep_svg};
 pub use report::{
     aggregate_starts, json_number, CaseReport, OptReport, PointReport, RunReport, ShardHeader,
     ShardLine, ShardStudy, ShardUnit, SweepReport, SHARD_FORMAT,

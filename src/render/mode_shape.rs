@@ -4,7 +4,7 @@
 
 use std::fmt::Write;
 
-use super::analysis::{Analysis, Mode};
+use crate::airframe::analysis::{Analysis, Mode};
 
 /// The SVG document of one mode (`number` counts from 1).
 pub fn mode_shape(a: &Analysis, mode: &Mode, number: usize) -> String {

@@ -8,7 +8,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{interpolate, Bode, Root};
+use crate::bode::{interpolate, Bode, Root};
 
 /// Canvas size in pixels with the narrowest legend column.
 pub const SIZE: (u32, u32) = (1200, 860);

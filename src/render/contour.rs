@@ -5,7 +5,7 @@
 
 use plotters::prelude::*;
 
-use super::{Space, SweepReport};
+use crate::optimise::{Space, SweepReport};
 
 /// The panels: (metric name or `cost`, title).
 pub const PANELS: [(&str, &str); 4] = [
@@ -73,7 +73,7 @@ fn draw(
     let root = root.titled(&title, ("sans-serif", 26))?;
     let panels = root.split_evenly((2, 2));
     // Grid point (i, j) sits at normalised (u_i, u_j); the last variable varies fastest.
-    let axis = |n: usize| super::grid_axis(n);
+    let axis = |n: usize| crate::optimise::grid_axis(n);
     let (ux, uy) = (axis(nx), axis(ny));
     let cell = |n: usize| if n > 1 { 0.5 / (n - 1) as f64 } else { 0.5 };
     let (hx, hy) = (cell(nx), cell(ny));
