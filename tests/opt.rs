@@ -269,8 +269,8 @@ fn the_typed_metrics_are_the_json_metrics() {
     let o = lgnc::sim::SimOptions::default();
     let p = lgnc::sim::prepare(&c.model, id, &o).expect("prepares");
     let r = lgnc::sim::run(&p).expect("lands");
-    let typed = lgnc::sim::output::Metrics::of(&r);
-    let json = lgnc::sim::output::metrics_json(&r, &p.case_name);
+    let typed = lgnc::sim::summary::Metrics::of(&r);
+    let json = lgnc::render::sim::metrics_json(&r, &p.case_name);
     for (m, name, _) in Metric::ALL {
         let from_json = json[name].as_f64();
         assert_eq!(m.of(&typed), from_json, "{name}");

@@ -320,7 +320,7 @@ fn metric(d: Option<&Done>, name: &str) -> Option<f64> {
     if name == "cost" {
         b.cost
     } else {
-        b.metric(name)
+        b.metric_named(name)
     }
 }
 
@@ -642,7 +642,7 @@ fn claims(
     let grid_min_dri = op.and_then(grid_of).and_then(|g| {
         g.points
             .iter()
-            .filter_map(|p| p.metric("dri"))
+            .filter_map(|p| p.metric_named("dri"))
             .reduce(f64::min)
     });
     let verdict = match (m("Syn1", "cost"), op_cost, m("Syn1", "dri"), grid_min_dri) {

@@ -14,7 +14,9 @@ use crate::driver::simulate::SimFlags;
 use crate::driver::{self, lookup, DesignPoint, PointSource, Want};
 use crate::model::{Flexibility, LandingId, StudyDef};
 use crate::optimise::bind_design;
-use crate::sim::{self, output, SimError};
+use crate::render::sim as output;
+use crate::sim::summary::Metrics;
+use crate::sim::{self, SimError};
 use crate::source::Span;
 
 /// Arguments of `lgnc sim`.
@@ -153,7 +155,7 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
     face.report(&run_warnings(&r, None), &c.sources);
     let mut metrics = output::metrics_json(&r, &p.case_name);
     metrics["preloads"] = preloads_json(&p.preloads);
-    let study = StudyResult::new(sd, &point, &output::Metrics::of(&r));
+    let study = StudyResult::new(sd, &point, &Metrics::of(&r));
     study.add_to(&mut metrics);
     if let Some(dir) = &args.output {
         if let Err(f) = case_files("", &r, &metrics).and_then(|files| write_files(dir, &files)) {
@@ -264,7 +266,7 @@ fn envelope(
         face.report(&run_warnings(&r, Some(&name)), &c.sources);
         let mut metrics = output::metrics_json(&r, &p.case_name);
         metrics["preloads"] = preloads_json(&p.preloads);
-        let study = StudyResult::new(sd, point, &output::Metrics::of(&r));
+        let study = StudyResult::new(sd, point, &Metrics::of(&r));
         study.add_case_to(&mut metrics);
         runs.push(CaseRun {
             name,
@@ -274,7 +276,7 @@ fn envelope(
             study,
         });
     }
-    let typed: Vec<output::Metrics> = runs.iter().map(|k| output::Metrics::of(&k.r)).collect();
+    let typed: Vec<Metrics> = runs.iter().map(|k| Metrics::of(&k.r)).collect();
     let refs: Vec<&dyn crate::optimise::MetricValues> = typed
         .iter()
         .map(|m| m as &dyn crate::optimise::MetricValues)
@@ -492,7 +494,7 @@ struct StudyResult {
 }
 
 impl StudyResult {
-    fn new(sd: &StudyDef, point: &DesignPoint, metrics: &output::Metrics) -> StudyResult {
+    fn new(sd: &StudyDef, point: &DesignPoint, metrics: &Metrics) -> StudyResult {
         StudyResult {
             names: sd.vars.iter().map(|v| v.name.clone()).collect(),
             point: point.clone(),

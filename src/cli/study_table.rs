@@ -1,8 +1,9 @@
 //! How `lgnc opt` and `lgnc sweep` print results: JSON documents, Markdown
 //! tables and CSV.
 
-use crate::model::StudyDef;
+use crate::model::{Metric, StudyDef};
 use crate::optimise::{OptReport, PointReport, SweepReport};
+use crate::sim::summary::Summary;
 use crate::units::si_unit;
 
 /// The metrics shown in tables, in order (JSON key, column head, factor
@@ -124,7 +125,7 @@ fn metric_cells(p: &PointReport) -> Vec<String> {
     TABLE_METRICS
         .iter()
         .map(|(m, _, f)| {
-            p.metric(m)
+            p.metric_named(m)
                 .map(|v| human(v * f))
                 .unwrap_or_else(|| "–".into())
         })
@@ -226,9 +227,8 @@ fn cases_table(b: &PointReport, studies: &Studies<'_>, study: &str) -> String {
         };
         let mut cells = vec![name, cost];
         cells.extend(TABLE_METRICS.iter().map(|(m, _, f)| {
-            c.metrics
-                .get(*m)
-                .and_then(serde_json::Value::as_f64)
+            Metric::by_name(m)
+                .and_then(|(m, _)| c.metrics.metric(m))
                 .map_or_else(|| "–".into(), |v| human(v * f))
         }));
         out.push_str(&format!("| {} |\n", cells.join(" | ")));
@@ -239,11 +239,11 @@ fn cases_table(b: &PointReport, studies: &Studies<'_>, study: &str) -> String {
 
 /// A reserve-energy case's cell: the stroke it leaves (a point where it
 /// bottoms has no report).
-fn reserve_cell(metrics: &serde_json::Map<String, serde_json::Value>) -> String {
+fn reserve_cell(metrics: &Summary) -> String {
     let left = metrics
-        .get("reserve_energy")
-        .and_then(|r| r.get("stroke_left_percent"))
-        .and_then(serde_json::Value::as_f64);
+        .reserve_energy
+        .as_ref()
+        .map(|r| r.stroke_left_percent);
     match left {
         Some(p) => format!("reserve check: {p:.1} % stroke left"),
         None => "reserve check".into(),
@@ -341,7 +341,7 @@ pub fn sweeps_csv(reports: &[SweepReport]) -> String {
             }
             row.push(p.cost.map(|c| c.to_string()).unwrap_or_default());
             for (m, _, _) in TABLE_METRICS {
-                row.push(p.metric(m).map(|c| c.to_string()).unwrap_or_default());
+                row.push(p.metric_named(m).map(|c| c.to_string()).unwrap_or_default());
             }
             if multi {
                 row.push(p.critical.clone().unwrap_or_default());

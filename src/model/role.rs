@@ -12,10 +12,10 @@
 //! default: it must be stated. The "main gears" metrics (summed peak force,
 //! mean stroke efficiency, the cost of Eq. 3.36) aggregate role `main` only.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The role of a gear in its aircraft or rig.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum GearRole {
     /// Carries the landing: counts in the "main gears" metrics and the cost.

@@ -6,10 +6,8 @@ use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use serde_json::{Map, Value};
-
 use crate::model::{Aggregate, Metric};
-use crate::sim::output::Metrics;
+use crate::sim::summary::{Metrics, Summary};
 
 use super::{CaseReport, MetricValues, Objective, Outcome, StudyProblem};
 
@@ -22,7 +20,7 @@ pub struct Landing {
     /// The case is a reserve-energy check (see [`Aggregate::scored`]).
     pub reserve_energy: bool,
     pub metrics: Metrics,
-    pub json: Map<String, Value>,
+    pub summary: Summary,
 }
 
 /// Simulates one design point in every case of its study: one [`Landing`]
@@ -61,7 +59,7 @@ impl<F: Fn(&[f64]) -> Result<Landing, String> + Sync> Simulate for F {
 pub struct PointDetail {
     /// The metrics of the point's case; of a multi-case study, those of
     /// its critical case.
-    pub metrics: Map<String, Value>,
+    pub metrics: Summary,
     /// A multi-case study: the case with the largest share of the cost.
     pub critical: Option<String>,
     /// A multi-case study: every case's cost, constraints and metrics.
@@ -161,7 +159,7 @@ impl StudyObjective<'_> {
                     cost: None,
                     constraints: Vec::new(),
                     reserve_energy: true,
-                    metrics: l.json.clone(),
+                    metrics: l.summary.clone(),
                 });
                 continue;
             }
@@ -183,7 +181,7 @@ impl StudyObjective<'_> {
                 cost,
                 constraints,
                 reserve_energy: false,
-                metrics: l.json.clone(),
+                metrics: l.summary.clone(),
             });
         }
         let costs: Vec<Option<f64>> = cases.iter().map(|c| c.cost).collect();

@@ -9,6 +9,8 @@ use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
 use super::{better, Outcome, Record, Space, StudyObjective};
+use crate::model::Metric;
+use crate::sim::summary::Summary;
 
 /// One evaluated design point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -33,8 +35,12 @@ pub struct PointReport {
     pub critical: Option<String>,
     /// The simulation's metrics (as in `lgnc sim`'s JSON), when it ran; of
     /// a multi-case study, those of the critical case.
-    #[serde(skip_serializing_if = "Option::is_none", default)]
-    pub metrics: Option<Map<String, Value>>,
+    #[serde(
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "crate::sim::summary::sorted_opt",
+        default
+    )]
+    pub metrics: Option<Summary>,
     /// A multi-case study: each case's cost, constraints and metrics, in
     /// the study's case order.
     #[serde(skip_serializing_if = "Vec::is_empty", default)]
@@ -53,7 +59,8 @@ pub struct CaseReport {
     /// The scaled constraint values in this case (`<= 0` satisfied).
     #[serde(skip_serializing_if = "Vec::is_empty", default)]
     pub constraints: Vec<f64>,
-    pub metrics: Map<String, Value>,
+    #[serde(serialize_with = "crate::sim::summary::sorted")]
+    pub metrics: Summary,
 }
 
 impl PointReport {
@@ -117,9 +124,14 @@ impl PointReport {
         })
     }
 
-    /// A metric as a number.
-    pub fn metric(&self, name: &str) -> Option<f64> {
-        self.metrics.as_ref()?.get(name)?.as_f64()
+    /// A metric's finite value.
+    pub fn metric(&self, m: Metric) -> Option<f64> {
+        self.metrics.as_ref()?.metric(m)
+    }
+
+    /// The metric of the language name `name` (`peak_force`, `dri`, …).
+    pub fn metric_named(&self, name: &str) -> Option<f64> {
+        self.metric(Metric::by_name(name)?.0)
     }
 }
 

@@ -4,12 +4,10 @@
 //! come back in the study's case order, so a point's result never depends
 //! on how the cases were scheduled.
 
-use serde_json::Value;
-
 use super::{bind_design, Failure, Landing, Simulate};
 use crate::airframe::ModalBasis;
 use crate::model::{AircraftId, Flexibility, LandingId, Model, StudyDef, StudyId};
-use crate::sim::output::{metrics_json, Metrics};
+use crate::sim::summary::{Metrics, Summary};
 use crate::sim::{prepare_def, study_basis, SimError, SimOptions};
 
 /// Modal bases already computed in this run, by aircraft and settings: the
@@ -123,15 +121,12 @@ impl StudySim<'_> {
                 g.name
             )));
         }
-        match metrics_json(&r, &p.case_name) {
-            Value::Object(json) => Ok(Landing {
-                case: p.case_name.clone(),
-                reserve_energy: p.case.reserve_energy,
-                metrics: Metrics::of(&r),
-                json,
-            }),
-            _ => Err(Failure::from("the simulator gave no metrics".to_string())),
-        }
+        Ok(Landing {
+            case: p.case_name.clone(),
+            reserve_energy: p.case.reserve_energy,
+            metrics: Metrics::of(&r),
+            summary: Summary::of(&r, &p.case_name),
+        })
     }
 }
 

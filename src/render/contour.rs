@@ -37,7 +37,11 @@ pub fn sweep_svg(report: &SweepReport, space: &Space) -> Result<String, String> 
 
 fn value(report: &SweepReport, i: usize, key: &str) -> Option<f64> {
     let p = &report.points[i];
-    let v = if key == "cost" { p.cost } else { p.metric(key) };
+    let v = if key == "cost" {
+        p.cost
+    } else {
+        p.metric_named(key)
+    };
     v.filter(|v| v.is_finite() && p.cost.is_some())
 }
 

@@ -1,12 +1,59 @@
-//! A landing's line charts: a [`SimResult`] → the four SVG plots of
-//! `sim -o DIR` (stroke, strut force, force–stroke, station accelerations),
-//! and stacked panels of named curves for other commands (calibration
-//! overlays). Pure: every chart is rendered into a string.
+//! A landing's files: a [`SimResult`] → `metrics.json` (its [`Summary`]),
+//! `timeseries.csv` and the four SVG plots of `sim -o DIR` (stroke, strut
+//! force, force–stroke, station accelerations), and stacked panels of named
+//! curves for other commands (calibration overlays). Pure: every file is
+//! rendered into a string; [`crate::render::write`] puts it on disk.
 
 use plotters::prelude::*;
 
 use crate::sim::result::GearSeries;
+use crate::sim::summary::Summary;
 use crate::sim::SimResult;
+
+/// The metrics object (`--format json`, `metrics.json`): the landing's
+/// [`Summary`] as JSON, keys in alphabetical order.
+pub fn metrics_json(r: &SimResult, case: &str) -> serde_json::Value {
+    serde_json::to_value(Summary::of(r, case)).unwrap_or_default()
+}
+
+/// The time series as CSV: time, per gear stroke, strut force, attachment
+/// force, tyre forces, wheel speed, gear angle; per station x, y, z acceleration.
+pub fn timeseries_csv(r: &SimResult) -> String {
+    let mut out = String::from("time_s");
+    for g in &r.gears {
+        let n = &g.name;
+        out.push_str(&format!(
+            ",{n}.stroke_m,{n}.strut_force_n,{n}.attach_force_z_n,{n}.tyre_fz_n,{n}.tyre_fx_n,{n}.wheel_speed_rad_s,{n}.angle_deg"
+        ));
+    }
+    for (s, _) in &r.stations {
+        out.push_str(&format!(",{s}.ax_m_s2,{s}.ay_m_s2,{s}.az_m_s2"));
+    }
+    out.push('\n');
+    for (i, t) in r.time_s.iter().enumerate() {
+        out.push_str(&format!("{t:.6}"));
+        for g in &r.gear_series {
+            for v in [
+                g.stroke_m[i],
+                g.strut_force_n[i],
+                g.attach_force_z_n[i],
+                g.tyre_fz_n[i],
+                g.tyre_fx_n[i],
+                g.wheel_speed_rad_s[i],
+                g.angle_deg[i],
+            ] {
+                out.push_str(&format!(",{v:.9e}"));
+            }
+        }
+        for (_, a) in &r.stations {
+            for c in a {
+                out.push_str(&format!(",{:.9e}", c[i]));
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
 
 type Curve<'a> = (String, &'a [f64], &'a [f64]);
 

@@ -114,7 +114,7 @@ impl Default for IntegratorParams {
 }
 
 /// Counters of one integration.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct IntegratorInfo {
     pub steps: usize,
     pub rejected: usize,

@@ -14,10 +14,10 @@ pub mod integrator;
 mod iteration;
 mod mass;
 mod modal_iteration;
-pub mod output;
 pub mod result;
 pub mod rig;
 pub mod setup;
+pub mod summary;
 pub mod system;
 
 pub use integrator::{IntegratorError, IntegratorInfo, IntegratorParams};

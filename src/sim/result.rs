@@ -12,7 +12,7 @@
 //! to the CG (the unsprung masses rise as the struts close), computed
 //! exactly from positions.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::integrator::RhsError;
 use super::integrator::{integrate_while, IntegratorInfo};
@@ -22,7 +22,7 @@ use super::SimError;
 use crate::model::GearRole;
 
 /// The energy budget (J).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EnergyBudget {
     /// ½ M V_sink² of the whole aircraft.
     pub sink_j: f64,
@@ -39,7 +39,7 @@ pub struct EnergyBudget {
     /// A drop test's platen: its work on the tyres as they spin up, in the
     /// carriage's frame (absent for a landing). A drop test's kinetic
     /// energies are in that frame too.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none", default)]
     pub platen_work_j: Option<f64>,
     /// In − out; zero up to the integration error.
     pub residual_j: f64,
@@ -89,7 +89,7 @@ impl Serialize for RunWarning {
 }
 
 /// Metrics of one gear.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GearMetrics {
     pub name: String,
     /// Its role in the aircraft: only `main` gears make [`SimResult`]'s sums and the cost.
@@ -172,7 +172,7 @@ pub struct SimResult {
 /// The reserve-energy check of CS 25.723(b): whether a main-gear strut
 /// bottoms in the 3.7 m/s descent, and the stroke the least-margin main
 /// gear has left.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReserveCheck {
     /// Some main-gear strut reached its full stroke.
     pub bottomed: bool,
@@ -189,7 +189,7 @@ pub struct ReserveCheck {
 }
 
 /// What a drop test measures, beside the gear's metrics.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DropMetrics {
     #[serde(flatten)]
     pub setup: super::rig::DropSetup,

@@ -37,7 +37,7 @@ const TRAVEL_TOLERANCE: f64 = 1e-3;
 
 /// What a run of a rig needs beyond the system: how its dropped mass
 /// was found.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct DropSetup {
     /// The `drop_test` item's name.
     pub rig: String,
@@ -48,7 +48,7 @@ pub struct DropSetup {
     /// L.
     pub lift_ratio: f64,
     /// `force` or `effective_mass`.
-    pub lift_by: &'static str,
+    pub lift_by: String,
     /// Lift force on the carriage (N): L·W, or 0 with an effective mass.
     pub lift_n: f64,
     /// Free drop height h (m) and impact speed (m/s).
@@ -218,7 +218,7 @@ fn setup(
         weight_n,
         dropped_mass_kg,
         lift_ratio: def.lift_ratio,
-        lift_by,
+        lift_by: lift_by.to_string(),
         lift_n,
         height_m: def.height_m,
         sink_m_s: def.sink_m_s,
