@@ -301,6 +301,22 @@ fn tables_have_units_counts_and_bound_warnings() {
         assert!(out.contains(head), "{head}: {out}");
     }
     assert!(out.contains("| F0 | 16000 N |"), "{out}");
+    // The JSON says the same: each variable on its bound, with its value.
+    let (code, out, err) = lgnc(&["opt", FILE, "--study", "op_grid", "-q", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let doc: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let bounds = &doc["studies"][0]["on_bounds"];
+    let want = [("F0", 16000.0), ("C0", 40000.0)];
+    assert_eq!(
+        bounds.as_array().map(Vec::len),
+        Some(want.len()),
+        "{bounds}"
+    );
+    for (b, (name, value)) in bounds.as_array().into_iter().flatten().zip(want) {
+        assert_eq!(b["variable"], name, "{b}");
+        assert_eq!(b["bound"], "upper", "{b}");
+        assert_eq!(b["value"].as_f64(), Some(value), "{b}");
+    }
     let (code, out, err) = lgnc(&["sweep", FILE, "-q"]);
     assert_eq!(code, 0, "{err}");
     assert!(

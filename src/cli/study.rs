@@ -15,9 +15,9 @@ use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_NUMERIC, EXIT_OK, 
 use crate::compile_paths;
 use crate::model::{Method, Model, StudyDef, StudyId};
 use crate::optimise::{
-    aggregate_starts, full_factorial, latin_hypercube, multi_start_with, run_study_from, Evaluator,
-    OptReport, PointReport, RunReport, Shard, ShardHeader, ShardLine, ShardStudy, ShardUnit,
-    StudyObjective, StudyProblem, SweepReport, SHARD_FORMAT,
+    aggregate_starts, full_factorial, latin_hypercube, multi_start_with, on_bounds, run_study_from,
+    Evaluator, OptReport, PointReport, RunReport, Shard, ShardHeader, ShardLine, ShardStudy,
+    ShardUnit, StudyObjective, StudyProblem, SweepReport, SHARD_FORMAT,
 };
 use crate::render::write_file;
 
@@ -382,6 +382,7 @@ impl ShardRun<'_> {
                     unit,
                     total,
                     variables: var_names(study),
+                    bounds: var_bounds(study),
                     shape,
                     method,
                     start: range.start,
@@ -531,6 +532,11 @@ pub(super) fn var_names(study: &StudyDef) -> Vec<String> {
     study.vars.iter().map(|v| v.name.clone()).collect()
 }
 
+/// The design variables' bounds `[lo, hi]` (SI), in order.
+pub(super) fn var_bounds(study: &StudyDef) -> Vec<[f64; 2]> {
+    study.vars.iter().map(|v| [v.lo, v.hi]).collect()
+}
+
 /// A single local search (or grid refinement) as a report; `from`: the
 /// grid's records from a merged sweep (`--from`).
 fn single(
@@ -550,6 +556,7 @@ fn single(
         name: name.to_string(),
         method: method_name(&study.method),
         variables: var_names(study),
+        on_bounds: on_bounds(&var_names(study), &var_bounds(study), best.as_ref()),
         best,
         evaluations: run.evaluations(),
         iterations: run.iterations,
@@ -625,6 +632,7 @@ fn starts(
         name,
         &method_name(&study.method),
         &var_names(study),
+        &var_bounds(study),
         &reports,
     )
 }

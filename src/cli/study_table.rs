@@ -47,28 +47,17 @@ fn human(v: f64) -> String {
     }
 }
 
-/// The design variables of a best point that sit on a bound of the study.
-fn on_bounds(studies: &Studies<'_>, study: &str, best: &PointReport) -> Vec<String> {
-    let Some((_, _, def)) = studies.iter().find(|(_, n, _)| n == study) else {
-        return Vec::new();
-    };
-    def.vars
+/// The variables of a report's best point that sit on a bound of the study.
+fn on_bounds(r: &OptReport) -> Vec<String> {
+    r.on_bounds
         .iter()
-        .filter_map(|v| {
-            let x = best.parameters.get(&v.name)?.as_f64()?;
-            let tol = 1e-9 * (v.hi - v.lo).abs().max(v.lo.abs().max(v.hi.abs()));
-            let side = if (x - v.lo).abs() <= tol {
-                "lower"
-            } else if (x - v.hi).abs() <= tol {
-                "upper"
-            } else {
-                return None;
-            };
-            Some(format!(
-                "`{}` = {} is on its {side} bound",
-                v.name,
-                human(x)
-            ))
+        .map(|b| {
+            format!(
+                "`{}` = {} is on its {} bound",
+                b.variable,
+                human(b.value),
+                b.bound.name()
+            )
         })
         .collect()
 }
@@ -157,7 +146,7 @@ pub fn opt_text(reports: &[OptReport], studies: &Studies<'_>) -> String {
         match &r.best {
             None => out.push_str("no feasible point found\n\n"),
             Some(b) => {
-                for w in on_bounds(studies, &r.name, b) {
+                for w in on_bounds(r) {
                     out.push_str(&format!(
                         "**warning:** {w}: the optimum may lie outside the box; widen it\n\n"
                     ));

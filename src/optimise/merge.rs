@@ -418,7 +418,13 @@ fn starts_of(s: &ShardStudy, lines: &[&ShardLine]) -> Result<OptReport, String> 
     }
     complete(s, runs.len())?;
     let runs: Vec<RunReport> = runs.into_values().cloned().collect();
-    Ok(aggregate_starts(&s.name, &method, &s.variables, &runs))
+    Ok(aggregate_starts(
+        &s.name,
+        &method,
+        &s.variables,
+        &s.bounds,
+        &runs,
+    ))
 }
 
 fn complete(s: &ShardStudy, have: usize) -> Result<(), String> {
@@ -455,6 +461,7 @@ mod tests {
                 unit: ShardUnit::Point,
                 total,
                 variables: vec!["x".into()],
+                bounds: Vec::new(),
                 shape: Some(vec![total]),
                 method: None,
                 start: r.start,

@@ -46,8 +46,8 @@ pub use nelder_mead::{nelder_mead, NelderMeadOptions};
 pub use objective::{Failure, Landing, PointDetail, Simulate, StudyObjective};
 pub use pattern::{pattern_search, PatternOptions};
 pub use report::{
-    aggregate_starts, json_number, CaseReport, OptReport, PointReport, RunReport, ShardHeader,
-    ShardLine, ShardStudy, ShardUnit, SweepReport, SHARD_FORMAT,
+    aggregate_starts, json_number, on_bounds, CaseReport, OnBound, OptReport, PointReport,
+    RunReport, ShardHeader, ShardLine, ShardStudy, ShardUnit, Side, SweepReport, SHARD_FORMAT,
 };
 pub use rng::SplitMix64;
 pub use run::{local_search, run_study, run_study_from, StudyRun};

@@ -166,6 +166,69 @@ pub struct OptReport {
     pub history: Vec<PointReport>,
     #[serde(skip_serializing_if = "std::ops::Not::not", default)]
     pub interrupted: bool,
+    /// The best point's variables that sit on a bound of the study: the
+    /// optimum may lie beyond it.
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub on_bounds: Vec<OnBound>,
+}
+
+/// A best point's variable on a bound of its design space.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OnBound {
+    pub variable: String,
+    pub bound: Side,
+    /// Its value (SI).
+    pub value: f64,
+}
+
+/// Which bound of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    Lower,
+    Upper,
+}
+
+impl Side {
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Lower => "lower",
+            Side::Upper => "upper",
+        }
+    }
+}
+
+/// The variables of `best` within 1e-9 of the span (or of the bound's
+/// magnitude, whichever is larger) of a bound of `bounds` (`[lo, hi]` per
+/// variable of `variables`, in order).
+pub fn on_bounds(
+    variables: &[String],
+    bounds: &[[f64; 2]],
+    best: Option<&PointReport>,
+) -> Vec<OnBound> {
+    let Some(best) = best else {
+        return Vec::new();
+    };
+    variables
+        .iter()
+        .zip(bounds)
+        .filter_map(|(name, &[lo, hi])| {
+            let x = best.parameters.get(name)?.as_f64()?;
+            let tol = 1e-9 * (hi - lo).abs().max(lo.abs().max(hi.abs()));
+            let bound = if (x - lo).abs() <= tol {
+                Side::Lower
+            } else if (x - hi).abs() <= tol {
+                Side::Upper
+            } else {
+                return None;
+            };
+            Some(OnBound {
+                variable: name.clone(),
+                bound,
+                value: x,
+            })
+        })
+        .collect()
 }
 
 /// A sweep study's result (`lgnc sweep --format json`).
@@ -187,7 +250,7 @@ pub const SHARD_FORMAT: u32 = 1;
 /// The first line of a shard file: what was run, by which build, and which
 /// points of each study this shard owns. Two shards merge only when their
 /// headers agree on everything but `k`, the ranges and `cpu`.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ShardHeader {
     /// [`SHARD_FORMAT`].
     pub format: u32,
@@ -209,7 +272,7 @@ pub struct ShardHeader {
 }
 
 /// One study of a shard: its size and this shard's slice of it.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ShardStudy {
     pub name: String,
     /// Grid points (`point` lines) or multi-start starts (`start` lines).
@@ -218,6 +281,9 @@ pub struct ShardStudy {
     pub total: usize,
     /// The design variables, in order.
     pub variables: Vec<String>,
+    /// Their bounds `[lo, hi]` (SI), in order.
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub bounds: Vec<[f64; 2]>,
     /// A sweep's grid size per variable.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub shape: Option<Vec<usize>>,
@@ -272,6 +338,7 @@ pub fn aggregate_starts(
     name: &str,
     method: &str,
     variables: &[String],
+    bounds: &[[f64; 2]],
     runs: &[RunReport],
 ) -> OptReport {
     let mut best: Option<&PointReport> = None;
@@ -300,5 +367,62 @@ pub fn aggregate_starts(
             .flat_map(|r| r.history.iter().cloned())
             .collect(),
         interrupted: false,
+        on_bounds: on_bounds(variables, bounds, best),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run_at(x: f64, cost: f64) -> RunReport {
+        let best = PointReport {
+            parameters: [("a".to_string(), json_number(x))].into_iter().collect(),
+            cost: Some(cost),
+            infeasible: None,
+            shortfall: None,
+            constraints: Vec::new(),
+            critical: None,
+            metrics: None,
+            cases: Vec::new(),
+        };
+        RunReport {
+            best: Some(best),
+            evaluations: 1,
+            iterations: 1,
+            stop: "done".into(),
+            history: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_best_point_on_a_bound_is_named_with_its_side() {
+        let vars = ["a".to_string()];
+        let bounds = [[1.0, 3.0]];
+        let merged = aggregate_starts(
+            "s",
+            "m",
+            &vars,
+            &bounds,
+            &[run_at(2.0, 5.0), run_at(3.0, 1.0)],
+        );
+        assert_eq!(
+            merged.on_bounds,
+            [OnBound {
+                variable: "a".into(),
+                bound: Side::Upper,
+                value: 3.0
+            }]
+        );
+        let inside = aggregate_starts("s", "m", &vars, &bounds, &[run_at(2.0, 1.0)]);
+        assert!(inside.on_bounds.is_empty());
+        // Within 1e-9 of the span counts; 1e-6 does not.
+        let near = run_at(1.0 + 1e-10, 1.0);
+        assert_eq!(
+            on_bounds(&vars, &bounds, near.best.as_ref())[0].bound,
+            Side::Lower
+        );
+        let off = run_at(1.0 + 1e-6, 1.0);
+        assert!(on_bounds(&vars, &bounds, off.best.as_ref()).is_empty());
     }
 }
