@@ -352,10 +352,11 @@ fn sim_into(dir: &Path) -> (i32, String, String) {
     )
 }
 
-const SIM_FILES: [&str; 6] = [
+const SIM_FILES: [&str; 7] = [
     "accelerations.svg",
     "force.svg",
     "force_stroke.svg",
+    "index.html",
     "metrics.json",
     "stroke.svg",
     "timeseries.csv",
@@ -387,7 +388,7 @@ fn sim_output_is_all_or_nothing() {
         "old\n"
     );
 
-    // And the run that works writes the six files, nothing else.
+    // And the run that works writes the seven files, nothing else.
     let d = scratch("sim-ok");
     let out = d.join("run");
     let (code, _, err) = sim_into(&out);

@@ -43,9 +43,9 @@ fn execute(args: &MergeArgs) -> Result<(), Failure> {
         super::output::warn(w.clone());
     }
     let text = if merged.opt.is_empty() {
-        super::study_table::sweep_json(&merged.sweep)
+        crate::render::tables::sweep_json(&merged.sweep)
     } else if merged.sweep.is_empty() {
-        super::study_table::opt_json(&merged.opt)
+        crate::render::tables::opt_json(&merged.opt)
     } else {
         return Err(invalid(
             "the shards mix sweeps and optimisations; merge them separately".to_string(),

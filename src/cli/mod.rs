@@ -39,7 +39,6 @@ mod shard;
 mod sim;
 mod study;
 mod study_from;
-mod study_table;
 mod synth;
 
 use clap::{Parser, Subcommand, ValueEnum};

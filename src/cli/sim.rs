@@ -158,7 +158,9 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
     let study = StudyResult::new(sd, &point, &Metrics::of(&r));
     study.add_to(&mut metrics);
     if let Some(dir) = &args.output {
-        if let Err(f) = case_files("", &r, &metrics).and_then(|files| write_files(dir, &files)) {
+        if let Err(f) =
+            case_files("", &p.case_name, &r, &metrics).and_then(|files| write_files(dir, &files))
+        {
             return face.fail_unlocated(f);
         }
     }
@@ -285,12 +287,15 @@ fn envelope(
     let costs = driver::point::case_costs(sd, &point.x, &refs, &reserve);
     let doc = envelope_json(sd, &runs, &costs, &runs[0].study);
     if let Some(dir) = &args.output {
-        let mut files = vec![(
-            "metrics.json".to_string(),
-            serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n",
-        )];
+        let mut files = vec![
+            (
+                "metrics.json".to_string(),
+                serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n",
+            ),
+            ("index.html".to_string(), envelope_page(sd, &runs, &costs)),
+        ];
         for k in &runs {
-            match case_files(&format!("{}/", k.name), &k.r, &k.metrics) {
+            match case_files(&format!("{}/", k.name), &k.name, &k.r, &k.metrics) {
                 Ok(f) => files.extend(f),
                 Err(f) => return face.fail_unlocated(f),
             }
@@ -314,6 +319,26 @@ fn envelope(
         }
     }
     EXIT_OK
+}
+
+/// The envelope's HTML page: the aggregate and every case, linked to its page.
+fn envelope_page(sd: &StudyDef, runs: &[CaseRun], costs: &driver::point::CaseCosts) -> String {
+    use crate::render::landing::{envelope_markdown, CaseRow};
+    let summaries: Vec<crate::sim::summary::Summary> = runs
+        .iter()
+        .map(|k| crate::sim::summary::Summary::of(&k.r, &k.name))
+        .collect();
+    let rows: Vec<CaseRow<'_>> = summaries
+        .iter()
+        .enumerate()
+        .map(|(i, s)| CaseRow {
+            summary: s,
+            cost: costs.costs[i],
+            critical: costs.critical == Some(i),
+        })
+        .collect();
+    let md = envelope_markdown(sd.aggregate().name(), costs.aggregate, &rows);
+    crate::render::html::page("lgnc sim: landing envelope", &md, &[])
 }
 
 /// `{"aggregate", "objective", "critical", "design_point", "cases": [...]}`.
@@ -454,10 +479,12 @@ fn sim_failure(e: &SimError) -> Failure {
     }
 }
 
-/// timeseries.csv, metrics.json and the SVG plots of one run, under
-/// `prefix` (`""`, or `case4/` for one case of a multi-case run).
+/// timeseries.csv, metrics.json, the SVG plots and the page (index.html)
+/// of one run of the case `case`, under `prefix` (`""`, or `case4/` for one
+/// case of a multi-case run).
 fn case_files(
     prefix: &str,
+    case: &str,
     r: &sim::SimResult,
     metrics: &serde_json::Value,
 ) -> Result<Vec<(String, String)>, Failure> {
@@ -475,8 +502,28 @@ fn case_files(
             e.to_string(),
         ))
     })?;
+    let page = case_page(case, r, &plots);
     files.extend(plots.into_iter().map(|(n, b)| (format!("{prefix}{n}"), b)));
+    files.push((format!("{prefix}index.html"), page));
     Ok(files)
+}
+
+/// The HTML report of one run: its tables and its plots inline.
+fn case_page(case: &str, r: &sim::SimResult, plots: &[(String, String)]) -> String {
+    use crate::render::html::{page, Figure};
+    let summary = crate::sim::summary::Summary::of(r, case);
+    let mut names = vec!["metrics.json", "timeseries.csv"];
+    names.extend(plots.iter().map(|(n, _)| n.as_str()));
+    let simulated = r.time_s.last().copied().unwrap_or(0.0);
+    let md = crate::render::landing::landing_markdown(&summary, simulated, &names);
+    let figures: Vec<Figure> = plots
+        .iter()
+        .map(|(n, svg)| Figure {
+            caption: n.trim_end_matches(".svg").replace('_', " "),
+            svg: svg.clone(),
+        })
+        .collect();
+    page(&format!("lgnc sim: {case}"), &md, &figures)
 }
 
 /// Writes `files` into `dir`, all or none.

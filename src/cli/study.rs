@@ -63,6 +63,10 @@ pub struct StudyArgs {
     /// Two-variable sweeps: write the four contour panels (Figure 5.1) here.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Write a self-contained HTML report (index.html: the tables, and the
+    /// contour panels of two-variable sweeps inline) into this directory.
+    #[arg(long, value_name = "DIR", conflicts_with = "shard")]
+    pub html: Option<PathBuf>,
     #[command(flatten)]
     pub compile: CompileArgs,
 }
@@ -748,6 +752,45 @@ fn sweep_lines(
     Evaluator::new(&c.problem.space, c.objective).eval_batch_with(&us, &on_done);
 }
 
+/// The HTML report of a run's studies: the Markdown tables, and the
+/// contour panels of each two-variable sweep inline.
+fn html_report(
+    studies: &Selected<'_>,
+    opts: &[OptReport],
+    sweeps: &[SweepReport],
+) -> Result<String, u8> {
+    use crate::render::html::{page, Figure};
+    let mut md = crate::render::tables::opt_text(opts, studies);
+    md.push_str(&crate::render::tables::sweep_text(sweeps, studies));
+    let mut figures = Vec::new();
+    for s in sweeps.iter().filter(|s| s.shape.len() == 2) {
+        let Some((_, _, st)) = studies.iter().find(|(_, n, _)| *n == s.name) else {
+            continue;
+        };
+        let space = StudyProblem::new(st).space;
+        let svg =
+            crate::render::contour::sweep_svg(s, &space).map_err(|m| fail(EXIT_NUMERIC, m))?;
+        figures.push(Figure {
+            caption: format!(
+                "{}: cost, peak force, DRI and stroke efficiency over the grid",
+                s.name
+            ),
+            svg,
+        });
+    }
+    let names: Vec<&str> = opts
+        .iter()
+        .map(|r| r.name.as_str())
+        .chain(sweeps.iter().map(|r| r.name.as_str()))
+        .collect();
+    let command = if opts.is_empty() { "sweep" } else { "opt" };
+    Ok(page(
+        &format!("lgnc {command}: {}", names.join(", ")),
+        &md,
+        &figures,
+    ))
+}
+
 fn write_outputs(
     args: &StudyArgs,
     studies: &Selected<'_>,
@@ -764,7 +807,7 @@ fn write_outputs(
         }
     };
     if let Some(csv) = &args.csv {
-        let text = super::study_table::sweeps_csv(sweeps);
+        let text = crate::render::tables::sweeps_csv(sweeps);
         write_file(csv, &text).map_err(|e| super::output::raise(e.to_failure()))?;
     }
     if let Some(svg) = &args.plot {
@@ -783,12 +826,17 @@ fn write_outputs(
             .map_err(|m| fail(EXIT_NUMERIC, m))?;
         write_file(svg, &text).map_err(|e| super::output::raise(e.to_failure()))?;
     }
+    if let Some(dir) = &args.html {
+        let page = html_report(studies, opts, sweeps)?;
+        crate::render::write::write_into_dir(dir, &[("index.html".to_string(), page)])
+            .map_err(|e| super::output::raise(e.to_failure()))?;
+    }
     let text = match (args.format, opts.is_empty()) {
-        (OutputFormat::Json, false) => super::study_table::opt_json(opts),
-        (OutputFormat::Json, true) => super::study_table::sweep_json(sweeps),
+        (OutputFormat::Json, false) => crate::render::tables::opt_json(opts),
+        (OutputFormat::Json, true) => crate::render::tables::sweep_json(sweeps),
         (OutputFormat::Text, _) => {
-            let mut t = super::study_table::opt_text(opts, studies);
-            t.push_str(&super::study_table::sweep_text(sweeps, studies));
+            let mut t = crate::render::tables::opt_text(opts, studies);
+            t.push_str(&crate::render::tables::sweep_text(sweeps, studies));
             t
         }
     };

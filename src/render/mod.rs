@@ -9,8 +9,11 @@
 pub mod bode;
 pub mod contour;
 pub mod frf;
+pub mod html;
+pub mod landing;
 pub mod mode_shape;
 pub mod sim;
+pub mod tables;
 pub mod write;
 
 pub use write::{write_file, write_files, Journal, WriteError};

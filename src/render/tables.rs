@@ -80,7 +80,7 @@ fn reasons<'a>(points: impl Iterator<Item = &'a PointReport>) -> Vec<String> {
         .collect()
 }
 
-type Studies<'m> = [(crate::model::StudyId, String, &'m StudyDef)];
+pub type Studies<'m> = [(crate::model::StudyId, String, &'m StudyDef)];
 
 /// `{"studies": [...]}` for optimisations.
 pub fn opt_json(reports: &[OptReport]) -> String {
