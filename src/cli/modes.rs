@@ -287,6 +287,14 @@ fn text(t: &Target<'_>, a: &Analysis, conv: Option<&[(f64, f64)]>) -> String {
                 .join(", ")
         );
     }
+    if !a.breakdown.is_empty() {
+        let parts: Vec<String> = a
+            .breakdown
+            .iter()
+            .map(|(g, m)| format!("{g} {m:.1} kg"))
+            .collect();
+        let _ = writeln!(s, "mass breakdown: {}", parts.join(", "));
+    }
     let _ = writeln!(s, "{:>4}  {:>9}  description", "mode", "f (Hz)");
     for (i, m) in a.modes.iter().enumerate() {
         let _ = writeln!(
