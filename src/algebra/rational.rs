@@ -262,7 +262,7 @@ mod tests {
     #[test]
     fn mechanical_reference_vector() {
         // (k = 2 ∥ c = 3) in series with b = 5: Q = (3s² + 2s)/(s² + 0.6 s + 0.4)
-        // (shared/reference/synthesis-notes.md §8).
+        // (tests/reference/synthesis-notes.md §8).
         let par = Rational::new(Poly::constant(2.0), Poly::s()).add(&Rational::constant(3.0));
         let inerter = Rational::poly(Poly::monomial(5.0, 1));
         let q = par
