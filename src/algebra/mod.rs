@@ -6,10 +6,12 @@
 mod dd;
 pub mod exact;
 mod integer;
+mod near_pairs;
 mod poly;
 mod rational;
 mod roots;
 
+pub use near_pairs::{cancel_near_pairs, pair_distance, Shown, DISPLAY_CANCEL_TOL};
 pub use poly::Poly;
 pub use rational::{PartialFractions, Rational};
 pub use roots::{backward_error, cluster_roots, into_closed_lhp, roots, roots_bounded, Root};

@@ -1,7 +1,8 @@
 //! Bode diagrams of admittances Q(s) in kg/s (N·s/m): a logarithmic
 //! frequency grid in Hz, magnitude `20 log10 |Q(j 2π f)|` in dB of kg/s,
 //! unwrapped phase in degrees, the natural frequencies of poles and zeros
-//! (`|p|/2π`, one per conjugate pair), and CSV and JSON writers. The SVG
+//! (`|p|/2π`, one per conjugate pair; pole–zero pairs within
+//! [`DISPLAY_CANCEL_TOL`] cancelled, see [`shown`]), and CSV and JSON writers. The SVG
 //! rendering is in [`plot`]. Stachiw (2020) shows such plots for the
 //! converged networks of Table 6.2 in Figures 5.5 and 6.1.
 
@@ -11,7 +12,7 @@ use std::f64::consts::PI;
 
 use serde::Serialize;
 
-use crate::algebra::{Rational, C64};
+use crate::algebra::{cancel_near_pairs, roots_bounded, Rational, Shown, C64, DISPLAY_CANCEL_TOL};
 use crate::network::graph::Graph;
 
 /// The default frequency range in Hz, as in Figures 5.5 and 6.1.
@@ -162,28 +163,47 @@ pub fn natural_frequencies(roots: &[C64]) -> Vec<Root> {
     out
 }
 
-/// The curve of `q` (cancelled and made monic first) on `freqs`.
+/// `q` as shown: its poles and zeros with the pole–zero pairs within
+/// [`DISPLAY_CANCEL_TOL`] cancelled ([`cancel_near_pairs`]), which a
+/// network's admittance formed from its element values carries as near
+/// pairs split by rounding.
+pub fn shown(q: &Rational) -> Shown {
+    let q = q.clone().reduce_s().monic();
+    let (poles, zeros) = (roots_bounded(&q.den), roots_bounded(&q.num));
+    cancel_near_pairs(&q, &poles, &zeros, DISPLAY_CANCEL_TOL)
+}
+
+/// The natural frequencies of the roots of `shown`.
+fn markers(shown: &[crate::algebra::Root]) -> Vec<Root> {
+    natural_frequencies(&shown.iter().map(|r| r.z).collect::<Vec<C64>>())
+}
+
+/// The curve of `q` (cancelled and made monic first) on `freqs`; its
+/// markers from [`shown`].
 pub fn series(name: &str, q: &Rational, freqs: &[f64]) -> Series {
+    let marked = shown(q);
     let q = q.cancel().monic();
     Series {
         name: name.to_string(),
         magnitude_db: freqs.iter().map(|&f| magnitude_db(&q, f)).collect(),
         phase_deg: phase_unwrapped(&q, freqs),
-        poles: natural_frequencies(&q.poles()),
-        zeros: natural_frequencies(&q.zeros()),
+        poles: markers(&marked.poles),
+        zeros: markers(&marked.zeros),
     }
 }
 
 /// The curve of a network on `freqs`, its values from the network's own
 /// nodal analysis at each ω ([`Graph::admittance_jw`]) where that is
-/// regular, its poles and zeros from its rational `q`. Forming `q`'s
-/// coefficients from element values loses digits — for the 23 elements of
-/// a Bott–Duffin realisation, enough to put the curve 49 dB off its target
-/// — while the nodal analysis keeps them. The phase needs no unwrapping: a
-/// network of springs, dampers, inerters and levers with non-negative
-/// values is passive, so Re Y(jω) ≥ 0 and arg Y(jω) lies in [−90°, 90°].
+/// regular, its poles and zeros those of its rational `q` as [`shown`].
+/// Forming `q`'s coefficients from element values loses digits — for the
+/// 23 elements of a Bott–Duffin realisation, enough to put the curve 49 dB
+/// off its target — while the nodal analysis keeps them. The phase needs no
+/// unwrapping: a network of springs, dampers, inerters and levers with
+/// non-negative values is passive, so Re Y(jω) ≥ 0 and arg Y(jω) lies in
+/// [−90°, 90°].
 pub fn network_series(name: &str, q: &Rational, graph: &Graph, freqs: &[f64]) -> Series {
-    let q = q.cancel().monic();
+    let marked = shown(q);
+    let q = &marked.q;
     let values: Vec<C64> = freqs
         .iter()
         .map(|&f| {
@@ -198,20 +218,20 @@ pub fn network_series(name: &str, q: &Rational, graph: &Graph, freqs: &[f64]) ->
         name: name.to_string(),
         magnitude_db: values.iter().map(|y| 20.0 * y.norm().log10()).collect(),
         phase_deg: values.iter().map(|y| y.arg().to_degrees()).collect(),
-        poles: natural_frequencies(&q.poles()),
-        zeros: natural_frequencies(&q.zeros()),
+        poles: markers(&marked.poles),
+        zeros: markers(&marked.zeros),
     }
 }
 
 /// The `--auto` range: whole decades reaching at least one decade below the
 /// lowest and one above the highest non-zero natural frequency of any pole
-/// or zero; the default range when there is none.
+/// or zero ([`shown`]); the default range when there is none.
 pub fn auto_range<'a>(rationals: impl IntoIterator<Item = &'a Rational>) -> (f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = 0.0f64;
     for q in rationals {
-        let q = q.cancel();
-        for z in q.poles().into_iter().chain(q.zeros()) {
+        let q = shown(q);
+        for z in q.poles.iter().chain(&q.zeros).map(|r| r.z) {
             let f = z.norm() / (2.0 * PI);
             if f > 0.0 && f.is_finite() {
                 lo = lo.min(f);

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_OK};
-use crate::algebra::{Poly, Rational, Root, C64};
+use crate::algebra::{Poly, Rational, Root, Shown, C64, DISPLAY_CANCEL_TOL};
 use crate::driver::errors::{self, Failure};
 use crate::driver::{self, Want};
 use crate::model::ParamDef;
@@ -40,8 +40,12 @@ pub struct AdmittanceReport {
     /// Parameter values used, SI.
     pub parameters: Vec<(String, f64)>,
     /// Ascending coefficients; the denominator's leading coefficient is 1.
+    /// Pole–zero pairs within `cancelled.tolerance` are cancelled, as in
+    /// `poles` and `zeros`; the verdict is of the uncancelled function.
     pub numerator: Vec<f64>,
     pub denominator: Vec<f64>,
+    /// What was cancelled for display.
+    pub cancelled: Cancelled,
     pub poles: Vec<[f64; 2]>,
     pub zeros: Vec<[f64; 2]>,
     /// For each pole: an exact root of the denominator (with these `f64`
@@ -57,6 +61,20 @@ pub struct AdmittanceReport {
     /// The admittance in the network's parameters (null for targets,
     /// parameterless networks, netlists and nonlinear networks).
     pub symbolic: Option<String>,
+}
+
+/// The pole–zero pairs cancelled for display ([`DISPLAY_CANCEL_TOL`]).
+#[derive(Debug, Serialize)]
+pub struct Cancelled {
+    /// Pairs cancelled (a conjugate pair counts two).
+    pub pairs: usize,
+    /// The largest |p − z| / max(|p|, |z|, 1 rad/s) of a cancelled pair.
+    pub largest_relative_distance: f64,
+    /// The relative distance within which pairs are cancelled.
+    pub tolerance: f64,
+    /// The degree (of numerator or denominator, the higher) of the
+    /// uncancelled function, which the verdict is of.
+    pub exact_degree: usize,
 }
 
 /// Runs `lgnc admittance`.
@@ -105,12 +123,15 @@ fn execute(args: &AdmittanceArgs, face: &mut Face) -> u8 {
         Ok(b) => b,
         Err(f) => return face.fail(f, &c.sources),
     };
+    // The uncancelled function (common powers of s removed, an exact step;
+    // made monic): what the certificate decides. Near pole–zero pairs are
+    // cancelled only for display.
     let q = match b.admittance(model) {
-        Ok(q) => q.cancel().monic(),
+        Ok(q) => q.reduce_s().monic(),
         Err(f) => return face.fail(f, &c.sources),
     };
     let bound = network::bind(b.params, &b.values).unwrap_or_default();
-    let mut report = build_report(&name, b.params, &bound, &q);
+    let (mut report, shown) = build_report(&name, b.params, &bound, &q);
     if let (Some(n), false) = (b.what.network(), b.params.is_empty()) {
         report.symbolic = network::symbolic_admittance(model, n).map(|s| s.text());
     }
@@ -119,12 +140,17 @@ fn execute(args: &AdmittanceArgs, face: &mut Face) -> u8 {
             Ok(s) => outln!("{s}"),
             Err(e) => return face.fail_unlocated(errors::usage(e.to_string())),
         },
-        OutputFormat::Text => out!("{}", render_text(&report, &q)),
+        OutputFormat::Text => out!("{}", render_text(&report, &shown.q)),
     }
     EXIT_OK
 }
 
-fn build_report(name: &str, params: &[ParamDef], bound: &[f64], q: &Rational) -> AdmittanceReport {
+fn build_report(
+    name: &str,
+    params: &[ParamDef],
+    bound: &[f64],
+    q: &Rational,
+) -> (AdmittanceReport, Shown) {
     let pr = pr::certify(q);
     let (positive_real, reasons, brune) = match &pr {
         Ok(c) => (true, c.reasons.clone(), c.brune_points.clone()),
@@ -139,17 +165,24 @@ fn build_report(name: &str, params: &[ParamDef], bound: &[f64], q: &Rational) ->
             (false, r, Vec::new())
         }
     };
-    let (poles, zeros) = pr::located_roots(q, pr.as_ref().ok());
+    let shown = pr::shown(q, pr.as_ref().ok());
+    let (poles, zeros) = (&shown.poles, &shown.zeros);
     let pair = |r: &Root| [r.z.re, r.z.im];
-    AdmittanceReport {
+    let report = AdmittanceReport {
         name: name.to_string(),
         parameters: params
             .iter()
             .zip(bound)
             .map(|(p, v)| (p.name.clone(), *v))
             .collect(),
-        numerator: q.num.coeffs().to_vec(),
-        denominator: q.den.coeffs().to_vec(),
+        numerator: shown.q.num.coeffs().to_vec(),
+        denominator: shown.q.den.coeffs().to_vec(),
+        cancelled: Cancelled {
+            pairs: shown.cancelled,
+            largest_relative_distance: shown.largest,
+            tolerance: DISPLAY_CANCEL_TOL,
+            exact_degree: q.num.degree().max(q.den.degree()).unwrap_or(0),
+        },
         poles: poles.iter().map(pair).collect(),
         zeros: zeros.iter().map(pair).collect(),
         pole_bounds: poles.iter().map(|r| r.bound).collect(),
@@ -159,7 +192,8 @@ fn build_report(name: &str, params: &[ParamDef], bound: &[f64], q: &Rational) ->
         reasons,
         brune_points_rad_s: brune,
         symbolic: None,
-    }
+    };
+    (report, shown)
 }
 
 fn poly_text(p: &Poly) -> String {
@@ -252,6 +286,18 @@ fn loose(z: &C64, b: f64) -> String {
     }
 }
 
+/// What was cancelled for display, or nothing when no pair was.
+fn cancelled_note(c: &Cancelled) -> String {
+    if c.pairs == 0 {
+        return String::new();
+    }
+    format!(
+        "  shown with {} pole–zero pairs cancelled (within {:.0e} relative; the farthest {:.1e} apart);\n  \
+         the verdict below is of the uncancelled function of degree {}\n",
+        c.pairs, c.tolerance, c.largest_relative_distance, c.exact_degree
+    )
+}
+
 fn render_text(r: &AdmittanceReport, q: &Rational) -> String {
     let mut s = String::new();
     s.push_str(&format!("admittance of `{}`", r.name));
@@ -272,6 +318,7 @@ fn render_text(r: &AdmittanceReport, q: &Rational) -> String {
         poly_text(&q.num),
         poly_text(&q.den)
     ));
+    s.push_str(&cancelled_note(&r.cancelled));
     let kind = match r.degree_difference {
         1 => "improper: an inerter term b∞ s at high frequency",
         0 => "proper",

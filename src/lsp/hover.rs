@@ -9,7 +9,7 @@ use lsp_types as lsp;
 use super::convert;
 use super::definition::{params, symbol_at, Symbol, ELEMENTS};
 use super::state::Analysis;
-use crate::algebra::{Poly, Rational, Root};
+use crate::algebra::{Poly, Rational, Root, DISPLAY_CANCEL_TOL};
 use crate::model::{ItemDef, ItemId, Model, NetworkId, ParamDef};
 use crate::units::{describe, si_unit, Dim};
 use crate::{network, pr};
@@ -263,7 +263,7 @@ const HOVER_MAX_DEGREE: usize = 64;
 
 fn rational_text(s: &mut String, q: Result<Rational, network::NetError>) {
     let q = match q {
-        Ok(q) => q.cancel().monic(),
+        Ok(q) => q.reduce_s().monic(),
         Err(network::NetError::Unbound { name }) => {
             s.push_str(&format!(
                 "poles, zeros and positive-realness need a value for `{name}`\n"
@@ -283,22 +283,36 @@ fn rational_text(s: &mut String, q: Result<Rational, network::NetError>) {
             return;
         }
     };
-    s.push_str(&format!(
-        "Q(s) = ({}) / ({})  [N*s/m]\n\n",
-        poly(&q.num),
-        poly(&q.den)
-    ));
     // A hover answers at once: past this degree the roots and the exact
     // certificate take long enough to hold up the editor's other requests.
     let degree = q.num.degree().max(q.den.degree()).unwrap_or(0);
     if degree > HOVER_MAX_DEGREE {
         s.push_str(&format!(
+            "Q(s) = ({}) / ({})  [N*s/m]\n\n",
+            poly(&q.num),
+            poly(&q.den)
+        ));
+        s.push_str(&format!(
             "- degree {degree}: poles, zeros and positive-realness are left to `lgnc admittance`\n"
         ));
         return;
     }
+    // The certificate is of the exact function; the text shows it with
+    // near pole–zero pairs cancelled (`pr::shown`).
     let cert = pr::certify(&q);
-    let (poles, zeros) = pr::located_roots(&q, cert.as_ref().ok());
+    let shown = pr::shown(&q, cert.as_ref().ok());
+    s.push_str(&format!(
+        "Q(s) = ({}) / ({})  [N*s/m]\n\n",
+        poly(&shown.q.num),
+        poly(&shown.q.den)
+    ));
+    if shown.cancelled > 0 {
+        s.push_str(&format!(
+            "- shown with {} pole–zero pairs cancelled (within {:.0e} relative; the farthest {:.1e} apart)\n",
+            shown.cancelled, DISPLAY_CANCEL_TOL, shown.largest
+        ));
+    }
+    let (poles, zeros) = (&shown.poles, &shown.zeros);
     let roots = |title: &str, r: &[Root]| {
         let shown: Vec<String> = r
             .iter()
@@ -318,8 +332,8 @@ fn rational_text(s: &mut String, q: Result<Rational, network::NetError>) {
             format!("- {title}: {}\n", shown.join(", "))
         }
     };
-    s.push_str(&roots("poles", &poles));
-    s.push_str(&roots("zeros", &zeros));
+    s.push_str(&roots("poles", poles));
+    s.push_str(&roots("zeros", zeros));
     match cert {
         Ok(_) => s.push_str("- positive-real: yes\n"),
         Err(e) => {

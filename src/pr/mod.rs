@@ -26,7 +26,10 @@ use num_rational::BigRational;
 use num_traits::Signed;
 
 use crate::algebra::exact::QPoly;
-use crate::algebra::{cluster_roots, into_closed_lhp, roots, roots_bounded, Rational, Root, C64};
+use crate::algebra::{
+    cancel_near_pairs, cluster_roots, into_closed_lhp, roots, roots_bounded, Rational, Root, Shown,
+    C64, DISPLAY_CANCEL_TOL,
+};
 
 pub use error::describe;
 
@@ -67,6 +70,15 @@ pub fn located_roots(q: &Rational, cert: Option<&PositiveReal>) -> (Vec<Root>, V
         Some(c) if c.q == *q => c.poles_zeros(),
         _ => (roots_bounded(&q.den), roots_bounded(&q.num)),
     }
+}
+
+/// The function as shown to people: its poles and zeros located as by
+/// [`located_roots`], then pole–zero pairs within
+/// [`DISPLAY_CANCEL_TOL`] cancelled ([`cancel_near_pairs`]). For display
+/// only: the certificate itself is of `q`, uncancelled.
+pub fn shown(q: &Rational, cert: Option<&PositiveReal>) -> Shown {
+    let (poles, zeros) = located_roots(q, cert);
+    cancel_near_pairs(q, &poles, &zeros, DISPLAY_CANCEL_TOL)
 }
 
 /// Why a function is not positive-real.
