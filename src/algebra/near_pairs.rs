@@ -22,10 +22,14 @@
 use super::{Poly, Rational, Root, C64};
 
 /// Relative distance under which a pole and a zero are shown cancelled:
-/// |p − z| ≤ tol · max(|p|, |z|, 1 rad/s). Measured: the pairs a
-/// Bott–Duffin read-back leaves are at most 2.5e-4 apart (its fourfold
-/// factor; double ones 1e-7), while the closest distinct pole and zero of
-/// the networks of `examples/layouts.lgn` are 0.24 apart.
+/// |p − z| ≤ tol · max(|p|, |z|, 1 rad/s). Measured: the pairs the
+/// Bott–Duffin realisation of the Syn1 target leaves are at most 1.2e-4
+/// apart (its fourfold factor, whose members spread over 2.5e-4; double
+/// ones 1e-7), while the closest distinct pole and zero of the networks of
+/// `examples/layouts.lgn` are 0.24 apart. Scaling s to the network's
+/// frequencies before forming the coefficients does not narrow the pairs
+/// (measured: the same spread), as rounding splits an m-fold factor by
+/// about ε^{1/m} whatever the scale.
 pub const DISPLAY_CANCEL_TOL: f64 = 1e-3;
 
 /// The function as shown, with what was cancelled.

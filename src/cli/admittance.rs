@@ -292,9 +292,13 @@ fn cancelled_note(c: &Cancelled) -> String {
         return String::new();
     }
     format!(
-        "  shown with {} pole–zero pairs cancelled (within {:.0e} relative; the farthest {:.1e} apart);\n  \
+        "  shown with {} pole–zero {} cancelled (within {:.0e} relative; the farthest {:.1e} apart);\n  \
          the verdict below is of the uncancelled function of degree {}\n",
-        c.pairs, c.tolerance, c.largest_relative_distance, c.exact_degree
+        c.pairs,
+        if c.pairs == 1 { "pair" } else { "pairs" },
+        c.tolerance,
+        c.largest_relative_distance,
+        c.exact_degree
     )
 }
 

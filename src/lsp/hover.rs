@@ -308,8 +308,11 @@ fn rational_text(s: &mut String, q: Result<Rational, network::NetError>) {
     ));
     if shown.cancelled > 0 {
         s.push_str(&format!(
-            "- shown with {} pole–zero pairs cancelled (within {:.0e} relative; the farthest {:.1e} apart)\n",
-            shown.cancelled, DISPLAY_CANCEL_TOL, shown.largest
+            "- shown with {} pole–zero {} cancelled (within {:.0e} relative; the farthest {:.1e} apart)\n",
+            shown.cancelled,
+            if shown.cancelled == 1 { "pair" } else { "pairs" },
+            DISPLAY_CANCEL_TOL,
+            shown.largest
         ));
     }
     let (poles, zeros) = (&shown.poles, &shown.zeros);
