@@ -22,7 +22,7 @@
 use super::{Poly, Rational, Root, C64};
 
 /// Relative distance under which a pole and a zero are shown cancelled:
-/// |p − z| ≤ tol · max(|p|, |z|, 1 rad/s). Measured: the pairs the
+/// |p − z| ≤ tol · max(|p|, |z|). Measured: the pairs the
 /// Bott–Duffin realisation of the Syn1 target leaves are at most 1.2e-4
 /// apart (its fourfold factor, whose members spread over 2.5e-4; double
 /// ones 1e-7), while the closest distinct pole and zero of the networks of
@@ -46,10 +46,16 @@ pub struct Shown {
     pub largest: f64,
 }
 
-/// The distance of a pole and a zero relative to their size, floored at
-/// 1 rad/s.
+/// The distance of a pole and a zero relative to the larger of their
+/// moduli (no absolute floor: interlaced roots at 1e-6 rad/s, 4e-7 apart,
+/// are distinct; `tests/roots.rs`). Two roots at s = 0 are 0 apart.
 pub fn pair_distance(p: C64, z: C64) -> f64 {
-    (p - z).norm() / p.norm().max(z.norm()).max(1.0)
+    let m = p.norm().max(z.norm());
+    if m > 0.0 {
+        (p - z).norm() / m
+    } else {
+        0.0
+    }
 }
 
 /// `q` with the poles `poles` and zeros `zeros` (the roots of its

@@ -68,7 +68,7 @@ pub struct AdmittanceReport {
 pub struct Cancelled {
     /// Pairs cancelled (a conjugate pair counts two).
     pub pairs: usize,
-    /// The largest |p − z| / max(|p|, |z|, 1 rad/s) of a cancelled pair.
+    /// The largest |p − z| / max(|p|, |z|) of a cancelled pair.
     pub largest_relative_distance: f64,
     /// The relative distance within which pairs are cancelled.
     pub tolerance: f64,
