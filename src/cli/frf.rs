@@ -123,9 +123,9 @@ fn execute(args: &FrfArgs, face: &mut Face) -> Result<(), u8> {
         })
         .collect();
     let title = format!(
-        "{}: vertical acceleration for {:.0} N at {} ({}, {} modes)",
+        "{}: vertical acceleration for {} kN at {} ({}, {} modes)",
         t.name,
-        args.force,
+        args.force / 1e3,
         loaded
             .iter()
             .map(|g| g.0.as_str())

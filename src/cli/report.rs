@@ -168,7 +168,8 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
     if let Some(d) = done.get("op_doe") {
         if let Some(sweep) = grid_of(d) {
             let space = StudyProblem::new(&d.study).space;
-            match crate::render::contour::sweep_svg(&sweep, &space) {
+            let units = crate::render::contour::variable_units(&d.study);
+            match crate::render::contour::sweep_svg(&sweep, &space, &units) {
                 Ok(svg) => {
                     let p = figures.join("fig-5-1-op-doe.svg");
                     write_file(&p, &svg).map_err(|e| super::output::raise(e.to_failure()))?;

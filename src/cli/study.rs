@@ -766,12 +766,14 @@ fn write_outputs(
                 "--plot needs a sweep over exactly two variables",
             ));
         };
-        let study = studies
+        let def = studies
             .iter()
             .find(|(_, n, _)| *n == s.name)
-            .map(|(_, _, st)| StudyProblem::new(st))
+            .map(|(_, _, st)| *st)
             .ok_or_else(|| fail(EXIT_USAGE, "the plotted study vanished"))?;
-        let text = crate::render::contour::sweep_svg(s, &study.space)
+        let study = StudyProblem::new(def);
+        let units = crate::render::contour::variable_units(def);
+        let text = crate::render::contour::sweep_svg(s, &study.space, &units)
             .map_err(|m| fail(EXIT_NUMERIC, m))?;
         write_file(svg, &text).map_err(|e| super::output::raise(e.to_failure()))?;
     }

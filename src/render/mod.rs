@@ -6,11 +6,14 @@
 //! the path, with nothing half-written and no temporary file left behind.
 //! Numeric modules produce text; they never import this module.
 
+pub mod axis;
 pub mod bode;
+pub mod chart;
 pub mod contour;
 pub mod frf;
 pub mod mode_shape;
 pub mod sim;
+pub mod svg;
 pub mod write;
 
 pub use write::{write_file, write_files, Journal, WriteError};

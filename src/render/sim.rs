@@ -1,152 +1,145 @@
 //! A landing's line charts: a [`SimResult`] → the four SVG plots of
-//! `sim -o DIR` (stroke, strut force, force–stroke, station accelerations),
-//! and stacked panels of named curves for other commands (calibration
-//! overlays). Pure: every chart is rendered into a string.
+//! `sim -o DIR` (stroke in mm, strut force in kN, force–stroke, station
+//! accelerations in g), and stacked panels of named curves for other
+//! commands (calibration overlays). Pure: every chart is rendered into a
+//! string by [`super::chart`], whose invariants (legend beside the plots,
+//! engineering units, distinguishable curves) hold for each.
 
-use plotters::prelude::*;
-
+use super::axis::{quantity_of_channel, Quantity};
+use super::chart::{self, Axis, Curve, Figure};
 use crate::sim::result::GearSeries;
 use crate::sim::SimResult;
 
-type Curve<'a> = (String, &'a [f64], &'a [f64]);
+/// Plot area of one chart, pixels.
+const PLOT: (f64, f64) = (760.0, 470.0);
 
-/// One line chart as SVG.
-fn chart(
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    curves: &[Curve<'_>],
-) -> Result<String, String> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1000, 640)).into_drawing_area();
-        draw(&root, title, x_label, y_label, curves)
-            .map_err(|e| format!("plotting failed: {e}"))?;
-        root.present()
-            .map_err(|e| format!("plotting failed: {e}"))?;
+/// One panel of [`panels_svg`]: title, x label, y label, (name, x, y)
+/// curves. A label names a channel (`mlg.stroke_m`) or a quantity; its
+/// suffix (`_m`, `_n`, `_m_s2`, `_s`, or `, s`) gives the unit.
+pub type Panel = (String, String, String, Vec<(String, Vec<f64>, Vec<f64>)>);
+
+fn figure(title: &str, x: Axis, y: Axis, curves: Vec<Curve>, plot: (f64, f64)) -> Figure {
+    Figure {
+        title: title.to_string(),
+        panels: vec![chart::Panel {
+            title: String::new(),
+            x,
+            y,
+            curves,
+            legend: true,
+        }],
+        keys: Vec::new(),
+        notes: Vec::new(),
+        plot_size: plot,
     }
-    Ok(svg)
 }
 
-/// One panel of [`panels_svg`]: title, axis labels, (name, x, y) curves.
-pub type Panel = (String, String, String, Vec<(String, Vec<f64>, Vec<f64>)>);
+/// An axis from a label like `time, s` or a channel name like `mlg.stroke_m`.
+fn axis_of_label(label: &str) -> Axis {
+    match label.split_once(", ") {
+        Some((title, "s")) => Axis::new(title, Quantity::Time),
+        Some((title, "m")) => Axis::new(title, Quantity::Length),
+        Some((title, "N")) => Axis::new(title, Quantity::Force),
+        _ => Axis::new(&channel_title(label), quantity_of_channel(label)),
+    }
+}
+
+/// `mlg.strut_force_n` → `mlg strut force`.
+fn channel_title(name: &str) -> String {
+    let base = ["_m_s2", "_n", "_m", "_s"]
+        .iter()
+        .find_map(|s| name.strip_suffix(s))
+        .unwrap_or(name);
+    base.replace(['.', '_'], " ")
+}
 
 /// Line charts stacked in one SVG, one panel above the other.
 pub fn panels_svg(panels: &[Panel]) -> Result<String, String> {
-    let mut svg = String::new();
-    {
-        let h = 480 * panels.len().max(1) as u32;
-        let root = SVGBackend::with_string(&mut svg, (1000, h)).into_drawing_area();
-        let areas = root.split_evenly((panels.len().max(1), 1));
-        for ((title, xl, yl, curves), area) in panels.iter().zip(&areas) {
-            let c: Vec<Curve<'_>> = curves
+    let panels = panels
+        .iter()
+        .map(|(title, xl, yl, curves)| chart::Panel {
+            title: title.clone(),
+            x: axis_of_label(xl),
+            y: axis_of_label(yl),
+            curves: curves
                 .iter()
-                .map(|(n, x, y)| (n.clone(), &x[..], &y[..]))
-                .collect();
-            draw(area, title, xl, yl, &c).map_err(|e| format!("plotting failed: {e}"))?;
-        }
-        root.present()
-            .map_err(|e| format!("plotting failed: {e}"))?;
-    }
-    Ok(svg)
-}
-
-fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = v
-        .filter(|x| x.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-            (a.min(x), b.max(x))
-        });
-    if !lo.is_finite() {
-        return (0.0, 1.0);
-    }
-    let pad = 0.05 * (hi - lo).max(1e-12);
-    (lo - pad, hi + pad)
-}
-
-fn draw(
-    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    curves: &[Curve<'_>],
-) -> Result<(), Box<dyn std::error::Error>> {
-    root.fill(&WHITE)?;
-    let xr = range(curves.iter().flat_map(|c| c.1.iter().copied()));
-    let yr = range(curves.iter().flat_map(|c| c.2.iter().copied()));
-    let mut ch = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(90)
-        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-    ch.configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style(("sans-serif", 16))
-        .axis_desc_style(("sans-serif", 18))
-        .draw()?;
-    for (i, (name, x, y)) in curves.iter().enumerate() {
-        let colour = Palette99::pick(i).to_rgba();
-        ch.draw_series(LineSeries::new(
-            x.iter().zip(y.iter()).map(|(a, b)| (*a, *b)),
-            colour.stroke_width(2),
-        ))?
-        .label(name.clone())
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
-    }
-    ch.configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .draw()?;
-    Ok(())
+                .map(|(n, x, y)| Curve::new(n, x.clone(), y.clone()))
+                .collect(),
+            legend: true,
+        })
+        .collect();
+    Ok(chart::render(&Figure {
+        title: "Calibration: measured and fitted".into(),
+        panels,
+        keys: Vec::new(),
+        notes: Vec::new(),
+        plot_size: (760.0, 330.0),
+    }))
 }
 
 /// The four plots: (file name, SVG).
 pub fn plots(r: &SimResult) -> Result<Vec<(String, String)>, String> {
-    let t = &r.time_s[..];
-    let per_gear = |f: &dyn Fn(&GearSeries) -> &[f64]| -> Vec<Curve<'_>> {
+    let t = &r.time_s;
+    let per_gear = |f: &dyn Fn(&GearSeries) -> &[f64]| -> Vec<Curve> {
         r.gears
             .iter()
             .zip(&r.gear_series)
-            .map(|(g, s)| (g.name.clone(), t, f(s)))
+            .map(|(g, s)| Curve::new(&g.name, t.clone(), f(s).to_vec()))
             .collect()
     };
-    let stroke = per_gear(&|s| &s.stroke_m);
-    let force = per_gear(&|s| &s.strut_force_n);
-    let fs: Vec<Curve<'_>> = r
+    let time = || Axis::new("time", Quantity::Time);
+    let stroke = || Axis::new("stroke", Quantity::Length);
+    let force = || Axis::new("strut force", Quantity::Force);
+    let fs: Vec<Curve> = r
         .gears
         .iter()
         .zip(&r.gear_series)
-        .map(|(g, s)| (g.name.clone(), &s.stroke_m[..], &s.strut_force_n[..]))
+        .map(|(g, s)| Curve::new(&g.name, s.stroke_m.clone(), s.strut_force_n.clone()))
         .collect();
-    let acc: Vec<Curve<'_>> = r
+    let acc: Vec<Curve> = r
         .stations
         .iter()
-        .map(|(n, a)| (n.clone(), t, &a[2][..]))
+        .map(|(n, a)| Curve::new(n, t.clone(), a[2].clone()))
         .collect();
-    Ok(vec![
+    let accel = Axis::new("vertical acceleration", Quantity::Acceleration);
+    let plots = [
         (
-            "stroke.svg".into(),
-            chart("Strut stroke", "time, s", "stroke, m", &stroke)?,
+            "stroke.svg",
+            figure(
+                "Strut stroke",
+                time(),
+                stroke(),
+                per_gear(&|s| &s.stroke_m),
+                PLOT,
+            ),
         ),
         (
-            "force.svg".into(),
-            chart("Strut force", "time, s", "force, N", &force)?,
+            "force.svg",
+            figure(
+                "Strut force",
+                time(),
+                force(),
+                per_gear(&|s| &s.strut_force_n),
+                PLOT,
+            ),
         ),
         (
-            "force_stroke.svg".into(),
-            chart("Force–stroke", "stroke, m", "force, N", &fs)?,
+            "force_stroke.svg",
+            figure("Force–stroke", stroke(), force(), fs, PLOT),
         ),
         (
-            "accelerations.svg".into(),
-            chart(
+            "accelerations.svg",
+            figure(
                 "Station vertical accelerations (gravity removed)",
-                "time, s",
-                "acceleration, m/s²",
-                &acc,
-            )?,
+                time(),
+                accel,
+                acc,
+                PLOT,
+            ),
         ),
-    ])
+    ];
+    Ok(plots
+        .into_iter()
+        .map(|(name, fig)| (name.to_string(), chart::render(&fig)))
+        .collect())
 }
