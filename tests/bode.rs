@@ -219,9 +219,10 @@ fn svg_and_csv_of_the_converged_layouts() {
     for name in LAYOUTS {
         assert!(text.contains(name), "{name} missing from the legend");
     }
-    for label in ["Frequency, Hz", "Magnitude, dB", "kg/s", "Phase, deg"] {
+    for label in ["frequency, Hz", "magnitude, dB re 1 N·s/m", "phase, deg"] {
         assert!(text.contains(label), "{label} missing");
     }
+    assert!(!text.contains("kg/s"), "the admittance's unit is N·s/m");
     assert_eq!(
         text.matches("<text").count(),
         text.matches("</text>").count()

@@ -349,6 +349,11 @@ fn check_text(p: &Plot, bad: &mut Vec<String>) {
             }
         }
     }
+    for prefix in ["xticks-", "yticks-", "xlabel-", "ylabel-"] {
+        if p.texts(prefix).is_empty() {
+            bad.push(format!("no {prefix}* text"));
+        }
+    }
     for prefix in ["xlabel-", "ylabel-", "colorbar-label-"] {
         for (id, t, _) in p.texts(prefix) {
             let unit = t.rsplit_once(", ").map(|(_, u)| u).unwrap_or("");
@@ -537,9 +542,9 @@ fn check(path: &Path, png_dir: &Path) -> Vec<String> {
     let mut bad = Vec::new();
     check_text(&p, &mut bad);
     check_legends(&p, &mut bad);
-    if p.name.starts_with("mode") {
+    if !p.ids("panel-").is_empty() {
         check_mode_shape(&p, &mut bad);
-    } else if p.name.starts_with("sweep") {
+    } else if !p.ids("colorbar-").is_empty() || p.name.starts_with("sweep") {
         check_contours(&p, &mut bad);
     } else {
         check_curves(&p, &mut bad);
@@ -618,6 +623,15 @@ fn produce(dir: &Path) -> Vec<PathBuf> {
         .map(|n| sim.join(format!("{n}.svg")))
         .collect();
     out.extend([sweep, bode, mode, frf, calib]);
+    // The figures of `lgnc report examples/thesis` committed under docs/.
+    let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/figures");
+    for f in [
+        "fig-5-1-op-doe.svg",
+        "fig-5-5-candidates.svg",
+        "fig-6-1-syn1.svg",
+    ] {
+        out.push(figures.join(f));
+    }
     out
 }
 
@@ -660,4 +674,5 @@ fn the_checks_catch_what_they_look_for() {
     assert!(has("does not end in an allowed unit"), "{bad:?}");
     assert!(has("contrasts < 3 : 1"), "{bad:?}");
     assert!(has("look alike"), "{bad:?}");
+    assert!(has("no xticks-* text"), "{bad:?}");
 }

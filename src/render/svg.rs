@@ -3,7 +3,8 @@
 //!
 //! Invariant: every style of [`curve_style`] has a WCAG contrast of at least
 //! 3 : 1 against white, and the first [`PALETTE`]`.len()` styles differ
-//! pairwise in colour, dash pattern and width. Parts that a test reads are
+//! pairwise in colour and in dash pattern or width (widths repeat every 10
+//! styles and dashes every 6, so both only every 30). Parts that a test reads are
 //! wrapped in groups with ids (`curve-P-I`, `legend-P`, `plot-P`, `xticks-P`,
 //! `yticks-P`, `xlabel-P`, `ylabel-P`, `colorbar-P`, `panel-P`), which a
 //! renderer keeps. Text is `font-family="sans-serif"`; no font is embedded.
@@ -11,17 +12,17 @@
 use std::fmt::Write;
 
 /// Curve colours, each at least 3 : 1 against white (Tableau 10, the light
-/// ones darkened).
-pub const PALETTE: [&str; 10] = [
+/// ones darkened, then six more), enough for Figure 5.5's fifteen curves.
+pub const PALETTE: [&str; 16] = [
     "#1f77b4", "#c45a00", "#238b21", "#d62728", "#9467bd", "#8c564b", "#b8388f", "#0f7f8c",
-    "#6b6b00", "#1b2a7a",
+    "#6b6b00", "#1b2a7a", "#5e3c99", "#a6611a", "#e7298a", "#35978f", "#7f3b08", "#666699",
 ];
 
-/// Line widths, cycled with the colours: the first five narrowing steeply,
+/// Line widths, cycled: the first five narrowing steeply,
 /// so a curve on top of an earlier one leaves it visible at both sides.
 const WIDTHS: [f64; 10] = [3.6, 2.8, 2.2, 1.8, 1.5, 3.0, 2.5, 2.0, 1.6, 1.3];
 
-/// Dash patterns, cycled with the colours (solid first).
+/// Dash patterns, cycled (solid first).
 const DASHES: [&str; 6] = ["", "9 4", "2 3", "12 4 2 4", "5 5", "14 3 2 3 2 3"];
 
 /// How one curve is stroked.
