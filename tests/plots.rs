@@ -142,6 +142,9 @@ fn path_item(p: &usvg::Path, owner: &str) -> Item {
     }
 }
 
+/// A path as (owning group id, stroke, subpaths in canvas pixels).
+type DrawnPath<'a> = (&'a str, Option<&'a Style>, &'a Vec<Vec<Point>>);
+
 /// One rendered plot: its size and drawn items.
 struct Plot {
     name: String,
@@ -186,7 +189,7 @@ impl Plot {
     }
 
     /// Stroked paths of groups whose id starts with `prefix`.
-    fn paths(&self, prefix: &str) -> Vec<(&str, Option<&Style>, &Vec<Vec<Point>>)> {
+    fn paths(&self, prefix: &str) -> Vec<DrawnPath<'_>> {
         self.items
             .iter()
             .filter_map(|i| match i {

@@ -4,7 +4,7 @@
 //!
 //! Invariant: a tick label has at most [`MAX_SIG_DIGITS`] significant digits
 //! when the range spans more than a thousandth of its magnitude, since ticks
-//! are multiples of a 1–2–5 step chosen for 4 to 9 ticks.
+//! are multiples of a 1–2–5 step chosen for 3 to 9 ticks.
 
 /// Standard gravity, m/s² (the sim text reports accelerations in g).
 pub const G0: f64 = 9.80665;
@@ -106,14 +106,14 @@ pub fn quantity_of_channel(name: &str) -> Quantity {
     }
 }
 
-/// A 1–2–5 step giving 4 to 9 ticks over `span`.
+/// The smallest 1–2–5 step of at least an eighth of `span`: 3 to 9 ticks.
 pub fn nice_step(span: f64) -> f64 {
     let span = if span > 0.0 && span.is_finite() {
         span
     } else {
         1.0
     };
-    let raw = span / 6.0;
+    let raw = span / 8.0;
     let p = 10f64.powf(raw.log10().floor());
     [1.0, 2.0, 5.0, 10.0]
         .into_iter()
@@ -198,9 +198,10 @@ mod tests {
             (0.0, 0.0371),
             (12.0, 48.5),
             (-1.0e-3, 0.0),
+            (3.1, 4.4),
         ] {
             let t = ticks(lo, hi);
-            assert!((4..=9).contains(&t.len()), "{lo}..{hi}: {t:?}");
+            assert!((3..=9).contains(&t.len()), "{lo}..{hi}: {t:?}");
             for (v, s) in &t {
                 assert!(*v >= lo - 1e-12 && *v <= hi + 1e-12);
                 let n = significant_digits(s).expect("a number");

@@ -32,8 +32,11 @@ const DEFORMED: LineStyle = LineStyle {
     dash: "",
 };
 
-/// The model's lines as (start, end) points, undeformed then deformed.
-type Lines = (Vec<([f64; 3], [f64; 3])>, Vec<([f64; 3], [f64; 3])>);
+/// One element as its (start, end) points.
+type Segment = ([f64; 3], [f64; 3]);
+
+/// The model's lines, undeformed then deformed.
+type Lines = (Vec<Segment>, Vec<Segment>);
 
 fn lines(a: &Analysis, mode: &Mode) -> (Lines, f64) {
     let s = &a.mesh.structure;
@@ -155,7 +158,7 @@ fn draw_view(
     v: &View,
     (x, y, w, h): (f64, f64, f64, f64),
     scale: f64,
-    (undeformed, deformed): (&[([f64; 3], [f64; 3])], &[([f64; 3], [f64; 3])]),
+    (undeformed, deformed): (&[Segment], &[Segment]),
 ) {
     let (x0, y1) = (x + MARGIN.0, y + h - MARGIN.3);
     let px = |m: f64| x0 + (m - v.lo.0) * scale;
