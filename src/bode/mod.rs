@@ -2,8 +2,8 @@
 //! frequency grid in Hz, magnitude `20 log10 |Q(j 2π f)|` in dB of kg/s,
 //! unwrapped phase in degrees, the natural frequencies of poles and zeros
 //! (`|p|/2π`, one per conjugate pair), and CSV and JSON writers. The SVG
-//! rendering is in [`plot`]. Stachiw (2020) shows such plots for the
-//! converged networks of Table 6.2 in Figures 5.5 and 6.1.
+//! rendering is in `render::bode` (the output layer). Stachiw (2020) shows
+//! such plots for the converged networks of Table 6.2 in Figures 5.5 and 6.1.
 
 use std::f64::consts::PI;
 
