@@ -388,7 +388,7 @@ fn bode_of_several_items_shares_one_grid() {
     assert_eq!(b.series.len(), 2);
     assert_eq!(b.frequency_hz.len(), 11);
     assert!((b.series[0].magnitude_db[3] - 20.0).abs() < 1e-12);
-    let csv = b.to_csv();
+    let csv = lgnc::render::bode_data::bode_csv(&b);
     assert!(csv.starts_with("frequency_hz,a_mag_db,a_phase_deg,b_mag_db,b_phase_deg\n"));
     assert_eq!(csv.lines().count(), 12);
 }

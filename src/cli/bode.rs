@@ -186,12 +186,12 @@ fn execute(args: &BodeArgs, face: &mut Face) -> Result<(), u8> {
         write(path, &svg)?;
     }
     if let Some(path) = &args.csv {
-        write(path, &diagram.to_csv())?;
+        write(path, &crate::render::bode_data::bode_csv(&diagram))?;
     }
     match args.format {
         OutputFormat::Json => {
-            let s =
-                serde_json::to_string_pretty(&diagram.report()).map_err(|e| fail(EXIT_USAGE, e))?;
+            let s = serde_json::to_string_pretty(&crate::render::bode_data::bode_json(&diagram))
+                .map_err(|e| fail(EXIT_USAGE, e))?;
             outln!("{s}");
         }
         OutputFormat::Text => {

@@ -96,7 +96,9 @@ fn execute(args: &ExportArgs, face: &mut Face) -> u8 {
             }
             Ok(spice::render(&graph, &opts))
         }),
-        ExportFormat::Json => export::flatten(model, net, &b.values).map(|g| g.to_json() + "\n"),
+        ExportFormat::Json => {
+            export::flatten(model, net, &b.values).map(|g| crate::render::json::pretty(&g))
+        }
     };
     let text = match result {
         Ok(t) => t,

@@ -243,7 +243,7 @@ mod tests {
                 },
             ],
         };
-        let v: serde_json::Value = serde_json::from_str(&g.to_json()).expect("json");
+        let v = serde_json::to_value(&g).expect("json");
         assert_eq!(v["terminals"], serde_json::json!(["a", "b"]));
         assert_eq!(
             v["edges"][0],

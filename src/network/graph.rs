@@ -182,9 +182,4 @@ impl Graph {
         out.retain(|w| w.is_finite() && *w > 0.0);
         out
     }
-
-    /// The graph as a JSON document (pretty-printed).
-    pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).unwrap_or_else(|_| "{}".to_string())
-    }
 }

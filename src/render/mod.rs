@@ -8,10 +8,12 @@
 
 pub mod axis;
 pub mod bode;
+pub mod bode_data;
 pub mod chart;
 pub mod contour;
 pub mod frf;
 pub mod html;
+pub mod json;
 pub mod landing;
 pub mod mode_shape;
 pub mod sim;
