@@ -9,7 +9,7 @@
 //! side that moves n times as fast as the terminals.
 //!
 //! - [`spice`]: the electrical analogue as a SPICE netlist (mobility analogy).
-//! - [`Graph::to_json`]: the graph itself, as JSON:
+//! - [`Graph`] serialises (serde) as the graph itself, in JSON (`lgnc export --format json`):
 //!   `{"terminals":[a,b],"edges":[{"kind":"spring","value":v,"from":n1,"to":n2},
 //!   {"kind":"lever","ratio":r,"primary":[p1,p2],"secondary":[s1,s2]}]}`
 //!   (values SI; node names are strings, unique ignoring case).
