@@ -190,3 +190,45 @@ fn a_pair_within_the_tolerance_is_cancelled_and_reported() {
     assert_eq!(roots(&doc, "zeros"), vec![C64::new(-1.0, 0.0)]);
     assert_eq!(doc["positive_real"], true);
 }
+
+/// Before `Rational::cancel` matched pairs in the plane of the roots it
+/// deflated the degree-19 admittance by split factors, and `lower` made a
+/// 17-state space with poles at +29.8 ± 8.5j: a landing on the built network
+/// diverged. Now it lowers to the target's five states, all stable, and the
+/// landing (A220 Case 4, rigid) ends with a finite, small energy residual.
+#[test]
+fn a_bott_duffin_network_lowers_to_its_targets_states_and_lands() {
+    let both = target_and_built("lower");
+    let path = both.to_str().expect("utf-8");
+    let ss = json(&["lower", path, "IdealSynth", "--format", "json"]);
+    let a = ss["a"].as_array().expect("a");
+    assert_eq!(a.len(), 5, "{ss}");
+    // The block-diagonal A: each 1×1 or 2×2 block's real part on its diagonal.
+    for (i, row) in a.iter().enumerate() {
+        let re = row[i].as_f64().expect("number");
+        assert!(re <= 1e-9, "state {i}: Re = {re}");
+    }
+    let study = both.with_file_name("study.lgn");
+    let models = std::fs::read_to_string(&both).expect("written");
+    std::fs::write(
+        &study,
+        format!(
+            "use std::a220_300::a220_300;\nuse std::cases::case4;\n{models}\n\
+             study bd {{\n  aircraft = a220_300 with mlg.strut = IdealSynth;\n  \
+             case = case4;\n  method = simulate;\n  flexibility = rigid;\n}}\n"
+        ),
+    )
+    .expect("writable");
+    let run = json(&["sim", study.to_str().expect("utf-8"), "--format", "json"]);
+    let cost = run["cost"].as_f64().expect("cost");
+    let residual = run["energy"]["relative_residual"]
+        .as_f64()
+        .expect("residual");
+    assert!(cost.is_finite() && cost > 0.0, "{cost}");
+    // The run's tolerance is 1e-3; its residual 2.2e-3 of the sink energy.
+    assert!(residual.abs() < 1e-2, "{residual}");
+    for gear in run["gears"].as_array().expect("gears") {
+        let stroke = gear["max_stroke_m"].as_f64().expect("stroke");
+        assert!((0.0..0.6).contains(&stroke), "{gear}");
+    }
+}

@@ -7,17 +7,21 @@
 //! a degree-5 function has degree 19: a fourfold real factor, four double
 //! factors and two poles doubled against one zero). Rounding splits an
 //! m-fold common factor by about ε^{1/m} (1e-8 for a double one, 3e-4 for a
-//! fourfold one), so the exact cancellation of [`super::Rational::cancel`]
-//! misses those pairs, and deflating by them corrupts the rest. Here the
-//! pairs are matched in the plane of the roots, the polynomials are never
-//! divided, and a root that remains of a cluster is placed at the cluster's
-//! best-bounded member (a simple root of the other polynomial is accurate
-//! where the split multiple root is not).
+//! fourfold one), so deflating the polynomials by a computed factor
+//! corrupts the rest. Here the pairs are matched in the plane of the roots,
+//! the polynomials are never divided, and a root that remains of a cluster
+//! is placed at the cluster's best-bounded member (a simple root of the
+//! other polynomial is accurate where the split multiple root is not).
 //!
-//! Invariant: display only. The exact function (the positive-realness
-//! certificate, `lgnc lower`) never passes through here. The lists stay
-//! closed under conjugation; a root's `bound` is its bound as a root of the
-//! given polynomial plus how far it was moved.
+//! Two users, one matching ([`cancel_pairs`], given when two roots are
+//! near): display ([`cancel_near_pairs`], within [`DISPLAY_CANCEL_TOL`]) and
+//! [`super::Rational::cancel`], whose criterion is rounding itself
+//! (inclusion disks that meet, a backward error at the level of ε).
+//!
+//! Invariant: the lists stay closed under conjugation; a root's `bound` is
+//! its bound as a root of the given polynomial plus how far it was moved.
+//! The display tolerance never reaches the exact function (the
+//! positive-realness certificate, `lgnc lower`).
 
 use super::{Poly, Rational, Root, C64};
 
@@ -61,7 +65,21 @@ pub fn pair_distance(p: C64, z: C64) -> f64 {
 /// `q` with the poles `poles` and zeros `zeros` (the roots of its
 /// denominator and numerator), pairs within `tol` cancelled.
 pub fn cancel_near_pairs(q: &Rational, poles: &[Root], zeros: &[Root], tol: f64) -> Shown {
-    let pairs = matched_pairs(poles, zeros, tol);
+    let near = |p: &Root, z: &Root| pair_distance(p.z, z.z) <= tol;
+    cancel_pairs(q, poles, zeros, &near, &near)
+}
+
+/// `q` with the pole–zero pairs that `near` matches cancelled; a root left
+/// in a cluster where pairs were cancelled (roots joined by `link`) is
+/// recentred ([`recentred`]). The input itself when nothing matched.
+pub(super) fn cancel_pairs(
+    q: &Rational,
+    poles: &[Root],
+    zeros: &[Root],
+    near: &dyn Fn(&Root, &Root) -> bool,
+    link: &dyn Fn(&Root, &Root) -> bool,
+) -> Shown {
+    let pairs = matched_pairs(poles, zeros, near);
     if pairs.is_empty() {
         return Shown {
             q: q.clone(),
@@ -75,7 +93,7 @@ pub fn cancel_near_pairs(q: &Rational, poles: &[Root], zeros: &[Root], tol: f64)
         .iter()
         .map(|&(i, j)| pair_distance(poles[i].z, zeros[j].z))
         .fold(0.0, f64::max);
-    let (kept_p, kept_z) = recentred(poles, zeros, &pairs, tol);
+    let (kept_p, kept_z) = recentred(poles, zeros, &pairs, link);
     let gain = q.num.leading() / q.den.leading();
     let shown = Rational::new(from_roots(&kept_z).scale(gain), from_roots(&kept_p));
     Shown {
@@ -87,15 +105,19 @@ pub fn cancel_near_pairs(q: &Rational, poles: &[Root], zeros: &[Root], tol: f64)
     }
 }
 
-/// Greedy matching, closest pairs first; a pair off the real axis is taken
-/// only with its mirror image, so both lists stay closed under conjugation.
-fn matched_pairs(poles: &[Root], zeros: &[Root], tol: f64) -> Vec<(usize, usize)> {
+/// Greedy matching of the pairs `near` accepts, closest pairs first; a pair
+/// off the real axis is taken only with its mirror image, so both lists stay
+/// closed under conjugation.
+fn matched_pairs(
+    poles: &[Root],
+    zeros: &[Root],
+    near: &dyn Fn(&Root, &Root) -> bool,
+) -> Vec<(usize, usize)> {
     let mut cand: Vec<(f64, usize, usize)> = Vec::new();
     for (i, p) in poles.iter().enumerate() {
         for (j, z) in zeros.iter().enumerate() {
-            let d = pair_distance(p.z, z.z);
-            if d <= tol {
-                cand.push((d, i, j));
+            if near(p, z) {
+                cand.push((pair_distance(p.z, z.z), i, j));
             }
         }
     }
@@ -117,7 +139,7 @@ fn matched_pairs(poles: &[Root], zeros: &[Root], tol: f64) -> Vec<(usize, usize)
         let a = mirror(poles, &used_p, p);
         let b = mirror(zeros, &used_z, z);
         match (a, b) {
-            (Some(a), Some(b)) if pair_distance(poles[a].z, zeros[b].z) <= tol => {
+            (Some(a), Some(b)) if near(&poles[a], &zeros[b]) => {
                 used_p[a] = true;
                 used_z[b] = true;
                 out.push((i, j));
@@ -151,8 +173,8 @@ fn mirror(roots: &[Root], used: &[bool], x: C64) -> Option<usize> {
         .map(|(k, _)| k)
 }
 
-/// The roots left after cancelling `pairs`. A cluster (roots linked by
-/// distances within `tol`) is one point of the exact function split by
+/// The roots left after cancelling `pairs`. A cluster (roots joined by
+/// `link`) is one point of the exact function split by
 /// rounding, so a root left in a cluster where pairs were cancelled is
 /// moved to its best-bounded member, poles and zeros alike (mirrored into
 /// its own half-plane; its real part when it is real).
@@ -160,11 +182,11 @@ fn recentred(
     poles: &[Root],
     zeros: &[Root],
     pairs: &[(usize, usize)],
-    tol: f64,
+    link: &dyn Fn(&Root, &Root) -> bool,
 ) -> (Vec<Root>, Vec<Root>) {
     let mut all: Vec<Root> = poles.iter().chain(zeros).copied().collect();
     let np = poles.len();
-    let cluster = clusters(&all, tol);
+    let cluster = clusters(&all, link);
     let mut gone = vec![false; all.len()];
     for &(i, j) in pairs {
         gone[i] = true;
@@ -204,16 +226,16 @@ fn recentred(
     (keep(0..np), keep(np..all.len()))
 }
 
-/// Connected components of `x` under "within `tol`" ([`pair_distance`]):
-/// for each point, the index of the first point of its component.
-fn clusters(x: &[Root], tol: f64) -> Vec<usize> {
+/// Connected components of `x` under `link`: for each point, the index of
+/// the first point of its component.
+fn clusters(x: &[Root], link: &dyn Fn(&Root, &Root) -> bool) -> Vec<usize> {
     let mut label: Vec<usize> = (0..x.len()).collect();
     // Repeated relaxation to the smallest label reachable: n is small.
     loop {
         let mut changed = false;
         for a in 0..x.len() {
             for b in 0..x.len() {
-                if label[b] < label[a] && pair_distance(x[a].z, x[b].z) <= tol {
+                if label[b] < label[a] && link(&x[a], &x[b]) {
                     label[a] = label[b];
                     changed = true;
                 }

@@ -1,6 +1,7 @@
 //! Rational functions `N(s)/D(s)` with real coefficients.
 
-use super::{backward_error, cluster_roots, roots, roots_bounded, Poly, C64};
+use super::near_pairs::cancel_pairs;
+use super::{backward_error, cluster_roots, pair_distance, roots, roots_bounded, Poly, Root, C64};
 
 /// `num / den`; `den` is never the zero polynomial.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,6 +26,14 @@ pub const CANCEL_TOL: f64 = 1e-8;
 /// taken as a root of the other in [`Rational::cancel`]: about 5 000 units
 /// of rounding, what the expansion of a network's admittance accumulates.
 pub const CANCEL_BACKWARD: f64 = 1e-12;
+
+/// The farthest apart (relative) a zero and a pole whose inclusion disks
+/// meet may be and still be cancelled by [`Rational::cancel`]: a disk that
+/// rounding has blown up (or an unbounded one) must not swallow a distinct
+/// root. The same as the display tolerance
+/// ([`super::DISPLAY_CANCEL_TOL`]): the widest split measured, Syn1's
+/// fourfold factor in its Bott–Duffin realisation, spans 2.5e-4.
+pub const CANCEL_DISK_CAP: f64 = 1e-3;
 
 impl Rational {
     /// `num/den`. Panics if `den` is zero (a programmer error).
@@ -139,53 +148,38 @@ impl Rational {
         }
     }
 
-    /// Removes zero–pole pairs that coincide within `CANCEL_TOL` (relative),
-    /// or of which each is a root of the other polynomial after a relative
-    /// change of its coefficients below `CANCEL_BACKWARD` = 1e-12 (a multiple root
-    /// that rounding split by ~ε^{1/m}), by deflating both polynomials;
-    /// returns the reduced function.
+    /// The function with its common factors removed. A zero and a pole are
+    /// one factor split by rounding when
+    /// - they coincide within `CANCEL_TOL` (relative);
+    /// - or their inclusion disks ([`roots_bounded`]) meet and they are within
+    ///   `CANCEL_DISK_CAP` (relative): the coefficients cannot tell them
+    ///   apart (an m-fold factor is split by ~ε^{1/m}, 3e-4 for a fourfold
+    ///   one, and its disks cover the split);
+    /// - or each is a root of the other polynomial after a relative change
+    ///   of its coefficients below `CANCEL_BACKWARD`.
+    ///
+    /// The pairs are matched in the plane of the roots and the function is
+    /// rebuilt from the roots that remain, a root left in a split cluster
+    /// placed at the cluster's best-bounded member, as
+    /// [`super::cancel_near_pairs`] does for display.
+    /// The polynomials are never deflated: deflating by a split root
+    /// corrupted the rest of a degree-19 Bott–Duffin admittance into
+    /// right-half-plane poles. Returned unchanged (but for common powers of
+    /// s) when no pair matches.
     pub fn cancel(&self) -> Rational {
-        self.cancel_within(CANCEL_TOL)
-    }
-
-    /// [`Rational::cancel`] with another relative tolerance.
-    pub fn cancel_within(&self, tol: f64) -> Rational {
-        let mut r = self.clone().reduce_s();
-        loop {
-            let zs = roots_bounded(&r.num);
-            let ps = roots_bounded(&r.den);
-            let hit = zs.iter().find_map(|z| {
-                ps.iter()
-                    .find(|p| {
-                        let (z, p) = (z.z, p.z);
-                        let close = (z - p).norm() <= tol * z.norm().max(p.norm()).max(1e-300);
-                        close
-                            || (backward_error(&r.num, p) <= CANCEL_BACKWARD
-                                && backward_error(&r.den, z) <= CANCEL_BACKWARD)
-                    })
-                    .map(|p| (*z, *p))
-            });
-            let Some((z, p)) = hit else { return r };
-            // Both polynomials are deflated at the better-bounded of the two
-            // roots: a simple root of one is accurate where a double root of
-            // the other, split by rounding, is not, and dividing the split
-            // pair by the accurate factor leaves the remaining root at their
-            // centroid. A real root computed with a tiny imaginary part is
-            // one real factor.
-            let x = if z.bound <= p.bound { z.z } else { p.z };
-            let c = (z.z + p.z) * 0.5;
-            let factor = if c.im.abs() <= tol * c.norm() {
-                Poly::new(vec![-x.re, 1.0])
-            } else {
-                Poly::new(vec![x.norm_sqr(), -2.0 * x.re, 1.0])
-            };
-            let (n, _) = r.num.div_rem(&factor);
-            let (d, _) = r.den.div_rem(&factor);
-            if d.is_zero() {
-                return r;
-            }
-            r = Rational::new(n, d);
-        }
+        let r = self.clone().reduce_s();
+        let zeros = roots_bounded(&r.num);
+        let poles = roots_bounded(&r.den);
+        let link = |a: &Root, b: &Root| {
+            let d = pair_distance(a.z, b.z);
+            d <= CANCEL_TOL || (d <= CANCEL_DISK_CAP && (a.z - b.z).norm() <= a.bound + b.bound)
+        };
+        let near = |p: &Root, z: &Root| {
+            link(p, z)
+                || (backward_error(&r.num, p.z) <= CANCEL_BACKWARD
+                    && backward_error(&r.den, z.z) <= CANCEL_BACKWARD)
+        };
+        cancel_pairs(&r, &poles, &zeros, &near, &link).q
     }
 
     /// The partial-fraction expansion; repeated poles are those within
@@ -301,5 +295,49 @@ mod tests {
             close(r[0], C64::new(2.0, 0.0), 1e-6) && close(r[1], C64::new(1.0, 0.0), 1e-6),
             "{r:?}"
         );
+    }
+
+    fn product(factors: &[Poly]) -> Poly {
+        factors.iter().fold(Poly::constant(1.0), |acc, f| &acc * f)
+    }
+
+    fn real_roots(p: &Poly) -> Vec<f64> {
+        let mut r: Vec<f64> = roots(p).iter().map(|z| z.re).collect();
+        r.sort_by(f64::total_cmp);
+        r
+    }
+
+    #[test]
+    fn multiple_factors_split_by_rounding_cancel() {
+        // (s + 1)³(s + 2) / ((s + 1)⁴ (s + 7)): the fourfold pole is split by
+        // rounding to ~ε^{1/4} and is still one factor; what remains is
+        // (s + 2)/((s + 1)(s + 7)) with its roots where they were.
+        let f = |a: f64| Poly::new(vec![a, 1.0]);
+        let num = product(&[f(1.0), f(1.0), f(1.0), f(2.0)]).scale(3.0);
+        let den = product(&[f(1.0), f(1.0), f(1.0), f(1.0), f(7.0)]);
+        let q = Rational::new(num, den.clone()).cancel();
+        assert_eq!((q.num.degree(), q.den.degree()), (Some(1), Some(2)));
+        assert!((real_roots(&q.num)[0] + 2.0).abs() < 1e-9);
+        let poles = real_roots(&q.den);
+        // The pole left of the cluster is as accurate as the split allows
+        // (ε^{1/4} ≈ 1.2e-4; measured 4.6e-6).
+        assert!(
+            (poles[0] + 7.0).abs() < 1e-9 && (poles[1] + 1.0).abs() < 1e-4,
+            "{poles:?}"
+        );
+        let g = Rational::new(Poly::new(vec![2.0, 1.0]).scale(3.0), &f(1.0) * &f(7.0));
+        for w in [0.1, 1.0, 10.0] {
+            assert!(close(q.eval_jw(w), g.eval_jw(w), 1e-4), "{w}");
+        }
+    }
+
+    #[test]
+    fn distinct_close_roots_stay() {
+        // A zero 1e-4 (relative) from a simple, well-conditioned pole is a
+        // distinct root: its inclusion disk does not reach the pole.
+        let num = Poly::new(vec![2.0002, 1.0]);
+        let den = &Poly::new(vec![2.0, 1.0]) * &Poly::new(vec![3.0, 1.0]);
+        let q = Rational::new(num, den).cancel();
+        assert_eq!((q.num.degree(), q.den.degree()), (Some(1), Some(2)));
     }
 }

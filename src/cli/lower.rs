@@ -141,7 +141,24 @@ fn lower_failure(model: &crate::model::Model, b: &driver::Bound<'_>, e: &LowerEr
             span,
             "the admittance has non-finite poles or coefficients",
         )),
+        LowerError::Unstable { pole } => Failure::input(unstable_lowering(span, title, *pole)),
     }
+}
+
+/// E0758 for a state space with a right-half-plane pole.
+fn unstable_lowering(
+    span: crate::source::Span,
+    title: String,
+    pole: crate::algebra::C64,
+) -> Diagnostic {
+    Diagnostic::error(
+        "E0758",
+        title,
+        span,
+        format!("its state space has a pole in the right half-plane, at {}", crate::elaborate::pole_text(pole)),
+    )
+    .with_note("a passive network has none: its admittance's coefficients, formed from the element values, lost the digits that place its poles")
+    .with_hint("simplify the network, or synthesise it by another method (`lgnc synth --method`)")
 }
 
 fn print_force_law(args: &LowerArgs, law: &crate::lower::ForceLaw) {

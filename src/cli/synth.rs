@@ -242,6 +242,7 @@ fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
         ),
     ];
     let text = real.tree.to_lgn(&net_name, &doc);
+    warn_unlowerable(face, &text, args.output.as_deref());
     if let Some(path) = &args.output {
         if let Err(e) = write_file(path, &text) {
             return face.fail_unlocated(e.to_failure());
@@ -297,6 +298,22 @@ fn execute(args: &SynthArgs, face: &mut Face) -> u8 {
         }
     }
     EXIT_OK
+}
+
+/// Checks the network written as `check` will (W0702): a realisation whose
+/// state space rounding has made unstable is exact as an admittance but
+/// cannot be simulated, which the user should hear now.
+fn warn_unlowerable(face: &mut Face, text: &str, output: Option<&std::path::Path>) {
+    let name = output.map_or("synthesised network".to_string(), |p| {
+        p.display().to_string()
+    });
+    let c = crate::driver::compile_text(&name, text.to_string(), output.map(|p| p.to_path_buf()));
+    let found: Vec<_> = c
+        .diagnostics
+        .into_iter()
+        .filter(|d| d.code == "W0702")
+        .collect();
+    face.report(&found, &c.sources);
 }
 
 fn args_method_name(m: MethodArg) -> &'static str {

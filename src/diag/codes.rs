@@ -202,7 +202,9 @@ codes! {
          network with nonlinear elements (orifice, gas spring) becomes a force law, which \
          exists only when those elements are in parallel with each other and with the linear \
          part. `oleo(...) -- spring(...)` has neither form. A `seal_friction(mu)` is a \
-         fraction of the gas force, so its force law needs a `gas_spring` in parallel.";
+         fraction of the gas force, so its force law needs a `gas_spring` in parallel. A linear \
+         network whose state space rounding has given a right-half-plane pole (W0702) cannot \
+         be simulated either.";
     "E0714", "strut cannot be preloaded",
         "A study's `static_stroke` preloads the struts of its gears so that each rests at \
          that stroke on the ground. A strut with a gas spring is preloaded by its F0 already; \
@@ -288,7 +290,8 @@ codes! {
         "`lgnc lower` turns a network into b-infinity, d0 and a state space, or a nonlinear \
          network into a force law. An admittance whose numerator degree exceeds the \
          denominator's by more than one (more than an inerter at high frequency), one with \
-         non-finite coefficients, or nonlinear elements joined in series cannot be lowered.";
+         non-finite coefficients, one whose state space would have a pole in the right \
+         half-plane (W0702), or nonlinear elements joined in series cannot be lowered.";
     "E0759", "cannot write file",
         "An output file (`-o`, `--csv`, `--svg`, `--plot`, a file `lgnc fmt` rewrites, or \
          stdout) could not be written. The message gives the operating system's reason. \
@@ -408,6 +411,15 @@ codes! {
         "A zero element is allowed: it is an absent branch. In series it opens the chain, and \
          when that disconnects the whole strut, the gear strokes to its stops without any \
          strut force. Put the zero element in parallel, or give it a value.";
+    "W0702", "network cannot be lowered",
+        "A network's admittance is formed from its element values as two polynomials; \
+         `lower` and the simulator realise it as a state space from the poles of the \
+         denominator, after cancelling the pole–zero pairs that rounding split apart. A \
+         passive network has no pole in the right half-plane, but a network of high degree or \
+         with element values spread over many decades can lose the digits that place its \
+         poles, and then its state space would grow without bound. Its admittance, Bode plot \
+         and positive-realness check stay exact. A study that simulates such a strut is an \
+         error (E0713). Simplify the network or synthesise it another way.";
     "W0750", "--set value outside its bounds",
         "`lgnc sim --set` gives a design variable a value outside its `vary` range. The \
          study is simulated at that value all the same, but an optimisation would never \

@@ -15,7 +15,9 @@
 //!   is a strut that a zero element in series disconnects (W0701);
 //! - the admittance of every network whose parameters all have values
 //!   (finite, E0701; a singular netlist, E0702; a nonlinear one needs a
-//!   force law, E0716) and the rational function of
+//!   force law, E0716; a state space with a right-half-plane pole, which
+//!   rounding can give a network of high degree, W0702) and the rational
+//!   function of
 //!   every target (a zero denominator, E0700);
 //! - for every study, the gears as the simulator builds them at the study's
 //!   start point: the landing case's mass configuration (E0710), gear
@@ -31,6 +33,7 @@ pub mod interval;
 use std::collections::HashSet;
 
 use crate::diag::{Diagnostic, Sink};
+use crate::lower::LowerError;
 use crate::model::{
     AircraftId, AirframeDef, DesignVar, EdgeKind, Expr, ExprKind, GearId, GearRole, Item, ItemDef,
     ItemId, LandingId, Model, Net, NetKind, NetworkDef, NetworkId, ParamDef, StudyDef, StudyId,
@@ -289,9 +292,14 @@ impl<'m> Elaborator<'m> {
             // `lower` takes the cancelled form to a state space (its poles
             // and residues): finite coefficients can still overflow there.
             Ok(q) if q.num.is_finite() && q.den.is_finite() => {
-                if crate::lower::state_space(&q.cancel()).is_err() {
-                    self.overflow(n.body.span, "the state space of this network overflows f64",
-                        "each element value and the admittance's coefficients are finite, but its poles or residues are not");
+                match crate::lower::state_space(&q.cancel()) {
+                    Ok(_) => {}
+                    Err(LowerError::Unstable { pole }) => {
+                        let d = unlowerable(n.body.span, pole);
+                        self.push("W0702", n.body.span, d);
+                    }
+                    Err(_) => self.overflow(n.body.span, "the state space of this network overflows f64",
+                        "each element value and the admittance's coefficients are finite, but its poles or residues are not"),
                 }
             }
             Ok(_) => self.overflow(n.body.span, "the admittance of this network overflows f64",
@@ -963,6 +971,32 @@ fn gear_diagnostic(
     d.with_secondary(study.name_span, used)
 }
 
+/// Why a passive network's state space can have an unstable pole.
+const UNSTABLE_NOTE: &str = "a passive network has no pole in the right half-plane: its admittance's coefficients, formed from the element values, lost the digits that place its poles (a network of high degree, or element values spread over many decades)";
+const UNSTABLE_HINT: &str =
+    "simplify the network, or synthesise it by another method (`lgnc synth --method`)";
+
+/// A pole as engineers read it: s = re ± im j (rad/s).
+pub fn pole_text(p: crate::algebra::C64) -> String {
+    if p.im == 0.0 {
+        format!("s = {:.4e} rad/s", p.re)
+    } else {
+        format!("s = {:.4e} ± {:.4e}j rad/s", p.re, p.im.abs())
+    }
+}
+
+/// W0702: a network whose admittance is exact but whose state space is not.
+fn unlowerable(span: Span, pole: crate::algebra::C64) -> Diagnostic {
+    Diagnostic::warning(
+        "W0702",
+        "network cannot be lowered",
+        span,
+        format!("the state space of this network has a pole in the right half-plane, at {}", pole_text(pole)),
+    )
+    .with_note(format!("{UNSTABLE_NOTE}; its admittance, Bode plot and positive-realness check are exact, but it cannot be simulated or lowered"))
+    .with_hint(UNSTABLE_HINT)
+}
+
 fn strut_diagnostic(e: &crate::gear::StrutError, span: Span) -> Diagnostic {
     use crate::gear::StrutError as S;
     let (label, hint) = match e {
@@ -982,6 +1016,12 @@ fn strut_diagnostic(e: &crate::gear::StrutError, span: Span) -> Diagnostic {
             "the admittance of this strut cannot be formed",
             "every parameter of the strut needs a value, and its netlist must be connected",
         ),
+        S::Unstable(pole) => {
+            let label = format!("this strut's state space has a pole in the right half-plane, at {}", pole_text(*pole));
+            return Diagnostic::error("E0713", "strut cannot be simulated", span, label)
+                .with_note(UNSTABLE_NOTE)
+                .with_hint(UNSTABLE_HINT);
+        }
         S::SealWithoutGas => (
             "this strut has a seal friction but no gas spring in parallel with it",
             "a seal friction is a fraction of the gas springs' force: put it in parallel with a gas_spring, or use friction(Ff) for a constant friction",

@@ -62,6 +62,8 @@ pub enum StrutError {
     TooImproper(i64),
     #[error("the strut's state space has non-finite entries")]
     NotFinite,
+    #[error("the strut's state space has a pole in the right half-plane, at {0}")]
+    Unstable(crate::algebra::C64),
     #[error("the strut has a seal friction but no gas spring in parallel with it, whose force it is a fraction of")]
     SealWithoutGas,
 }
@@ -126,6 +128,7 @@ impl Strut {
         let ss = state_space(&q).map_err(|e| match e {
             LowerError::TooImproper { difference } => StrutError::TooImproper(difference),
             LowerError::NotFinite => StrutError::NotFinite,
+            LowerError::Unstable { pole } => StrutError::Unstable(pole),
         })?;
         Ok(Strut {
             binf: ss.binf,

@@ -16,7 +16,7 @@ mod force_law;
 
 pub use force_law::{force_law, ForceLaw, ForceTerm, Loads, FRICTION_SMOOTHING_M_S};
 
-use crate::algebra::{roots, Poly, Rational, C64};
+use crate::algebra::{roots, roots_bounded, Poly, Rational, C64};
 
 /// A linear network in simulation form.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -40,7 +40,17 @@ pub enum LowerError {
     TooImproper { difference: i64 },
     /// A coefficient or root is not finite.
     NotFinite,
+    /// A pole lies in the right half-plane beyond its error bound (and
+    /// beyond [`RHP_TOL`] of its modulus): the state space would grow
+    /// without bound. A passive network has none; its admittance's
+    /// coefficients lost the digits that place its poles.
+    Unstable { pole: C64 },
 }
+
+/// How far (relative to its modulus) a pole may lie in Re s > 0 and still
+/// be taken as one on the jω axis displaced by rounding: its growth over a
+/// landing, e^{Re p · t}, stays below 1 + 1e-6 up to 1 kHz.
+pub const RHP_TOL: f64 = 1e-9;
 
 impl StateSpace {
     /// Number of states.
@@ -114,12 +124,19 @@ struct Section {
     d: f64,
 }
 
-/// Lowers a rational admittance (common factors should be cancelled first).
+/// Lowers a rational admittance (common factors should be cancelled first);
+/// refuses a function with a pole definitely in the right half-plane.
 pub fn state_space(q: &Rational) -> Result<StateSpace, LowerError> {
     if !q.num.is_finite() || !q.den.is_finite() {
         return Err(LowerError::NotFinite);
     }
     let q = q.monic();
+    if let Some(p) = roots_bounded(&q.den)
+        .into_iter()
+        .find(|r| r.z.re > r.bound.max(RHP_TOL * r.z.norm()))
+    {
+        return Err(LowerError::Unstable { pole: p.z });
+    }
     let (poly, rem) = q.num.div_rem(&q.den);
     let difference = q.degree_difference();
     if poly.degree().unwrap_or(0) > 1 {
@@ -430,5 +447,18 @@ mod tests {
             let s = C64::new(0.0, 10f64.powf(-2.0 + 4.0 * k as f64 / 49.0));
             assert!(rel(ss.response(s), q.eval_c(s)) < 1e-12, "{s}");
         }
+    }
+
+    #[test]
+    fn right_half_plane_pole_refused() {
+        // 1/(s − 1) grows as e^t: not a passive network's admittance.
+        let q = Rational::new(Poly::constant(1.0), Poly::new(vec![-1.0, 1.0]));
+        match state_space(&q) {
+            Err(LowerError::Unstable { pole }) => assert!(rel(pole, C64::new(1.0, 0.0)) < 1e-12),
+            other => panic!("{other:?}"),
+        }
+        // A pole on the jω axis (a spring, k/s) is lowered.
+        let spring = Rational::new(Poly::constant(5.0), Poly::s());
+        assert!(state_space(&spring).is_ok());
     }
 }
