@@ -208,6 +208,9 @@ fn the_full_thesis_study_reproduces_its_report() {
     let text = std::fs::read_to_string(&md).expect("report");
     let figures = md.parent().expect("dir").join("figures");
     for f in [
+        "fig-4-1-mlg-force.svg",
+        "fig-4-2-cockpit.svg",
+        "fig-4-3-frf.svg",
         "fig-5-1-op-doe.svg",
         "fig-5-5-candidates.svg",
         "fig-6-1-syn1.svg",
@@ -215,7 +218,10 @@ fn the_full_thesis_study_reproduces_its_report() {
         let svg = std::fs::read_to_string(figures.join(f)).unwrap_or_default();
         assert!(svg.contains("<svg"), "{f} missing");
     }
-    assert_eq!(text.matches("\n- ").count(), 9, "{text}");
+    // Nine claims of Chapters 5–6, then those of Chapter 4.
+    let ch4 = text.matches("\n- Chapter 4: ").count();
+    assert!(ch4 >= 9, "{text}");
+    assert_eq!(text.matches("\n- ").count(), 9 + ch4, "{text}");
     let json: Value =
         serde_json::from_str(&std::fs::read_to_string(md.with_extension("json")).expect("json"))
             .expect("valid json");
@@ -252,6 +258,93 @@ fn the_full_thesis_study_reproduces_its_report() {
     }
     let syn1 = cost(&study("syn1")).expect("Syn1 feasible");
     assert!(syn1 < op, "Syn1 {syn1} vs OP {op}");
+}
+
+/// Every number in `v` is finite, and no key naming lgnc's side is null.
+fn all_finite(path: &str, v: &Value) {
+    match v {
+        Value::Number(n) => assert!(n.as_f64().is_some_and(f64::is_finite), "{path}: {n}"),
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .for_each(|(i, x)| all_finite(&format!("{path}[{i}]"), x)),
+        Value::Object(m) => {
+            for (k, x) in m {
+                let lgnc_side =
+                    k.starts_with("lgnc") || k.starts_with("max_") || k.starts_with("peak");
+                assert!(!(lgnc_side && x.is_null()), "{path}.{k} is null");
+                all_finite(&format!("{path}.{k}"), x);
+            }
+        }
+        _ => {}
+    }
+}
+
+#[test]
+fn the_committed_report_covers_chapters_3_and_4() {
+    // `docs/thesis-reproduction.json` as `lgnc report` wrote it (the golden
+    // referee reruns it): Chapter 4's numbers are all there and finite, and
+    // Table 4.3 (a) is Eq. 4.1 at the thesis's printed inputs, which do not
+    // give its printed accelerations.
+    let json: Value = serde_json::from_str(
+        &std::fs::read_to_string("docs/thesis-reproduction.json").expect("committed report"),
+    )
+    .expect("valid json");
+    let ch = &json["chapters_3_4"];
+    for key in [
+        "table_3_11",
+        "mass_properties_mlm",
+        "table_4_1",
+        "table_4_2",
+        "table_4_3",
+        "figure_4_3",
+        "claims",
+    ] {
+        assert!(!ch[key].is_null(), "chapters_3_4.{key} missing");
+    }
+    for key in [
+        "mass_properties_mlm",
+        "table_4_1",
+        "table_4_2",
+        "table_4_3",
+        "figure_4_3",
+    ] {
+        all_finite(key, &ch[key]);
+    }
+    assert_eq!(ch["table_4_1"].as_array().map(Vec::len), Some(4));
+    let t: toml::Value = std::fs::read_to_string("tests/reference/thesis-tables.toml")
+        .expect("the thesis's tables")
+        .parse()
+        .expect("toml");
+    let num = |v: &toml::Value| {
+        v.as_float()
+            .or_else(|| v.as_integer().map(|i| i as f64))
+            .expect("a number")
+    };
+    let t43 = &t["table_4_3"];
+    let inp = &t43["inputs"];
+    let (f, m, xcg, xf, iyy) = (
+        num(&inp["F_N"]),
+        num(&inp["m_kg"]),
+        num(&inp["xCG_m"]),
+        num(&inp["xf_m"]),
+        num(&inp["Iyy_kg_m2"]),
+    );
+    let rows = t43["rows"].as_array().expect("rows");
+    let stations = ch["table_4_3"]["stations"].as_array().expect("stations");
+    assert_eq!(stations.len(), rows.len());
+    let mut off = 0.0f64;
+    for (row, st) in rows.iter().zip(stations) {
+        let x = num(&row["x"]);
+        let a = f * (1.0 / m + (xcg - xf) * (xcg - x) / iyy);
+        let got = st["thesis_inputs_m_s2"].as_f64().expect("(a)");
+        assert!((got - a).abs() < 1e-9 * a.abs(), "{st}: {got} vs {a}");
+        assert_eq!(st["printed_m_s2"].as_f64(), Some(num(&row["acceleration"])));
+        off = off.max(((a - num(&row["acceleration"])) / a).abs());
+    }
+    // The thesis's own inconsistency: several per cent at the cockpit.
+    assert!(off > 0.02, "the printed inputs reproduce the table ({off})");
+    assert_eq!(ch["table_4_3"]["printed_consistent"], Value::Bool(false));
 }
 
 #[test]

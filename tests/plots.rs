@@ -629,6 +629,9 @@ fn produce(dir: &Path) -> Vec<PathBuf> {
     // The figures of `lgnc report examples/thesis` committed under docs/.
     let figures = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/figures");
     for f in [
+        "fig-4-1-mlg-force.svg",
+        "fig-4-2-cockpit.svg",
+        "fig-4-3-frf.svg",
         "fig-5-1-op-doe.svg",
         "fig-5-5-candidates.svg",
         "fig-6-1-syn1.svg",

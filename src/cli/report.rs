@@ -1,9 +1,14 @@
 //! `lgnc report [DIR]`: runs the thesis study of `DIR` (default
-//! `examples/thesis`: `op_doe.lgn`, `candidates.lgn`, `syn1.lgn`) and writes
-//! `docs/thesis-reproduction.md` — Tables 6.1–6.4 recomputed by lgnc beside
-//! the thesis's values (read from `DIR/thesis-tables.toml`), the claims of
-//! Chapters 5–6 checked on lgnc's own results, Figures 5.1, 5.5 and 6.1 as
-//! SVG — and each study's best point with its metrics as JSON beside it.
+//! `examples/thesis`: `chapter4.lgn`, `op_doe.lgn`, `candidates.lgn`,
+//! `syn1.lgn`) and writes `docs/thesis-reproduction.md` — Table 3.11, the
+//! MLM mass properties and Tables 4.1–4.3 from `chapter4.lgn`
+//! ([`ch34`]), Tables 6.1–6.4 from the optimisation studies, each recomputed
+//! by lgnc beside the thesis's values (read from `DIR/thesis-tables.toml`),
+//! the claims of Chapters 4–6 checked on lgnc's own results, Figures 4.1–4.3,
+//! 5.1, 5.5 and 6.1 as SVG — and, as JSON beside it, each study's best point
+//! with its metrics and the typed `chapters_3_4` section.
+
+mod ch34;
 
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -56,10 +61,24 @@ fn fail(code: u8, msg: impl std::fmt::Display) -> u8 {
     super::output::fail(code, msg)
 }
 
-/// The Markdown that shows the figures: Figure 5.1, and the Bode diagrams.
+/// The Markdown that shows the figures (Figure 5.1, and the Bode
+/// diagrams), and Chapters 3–4's section and claim lines (empty without
+/// `chapter4.lgn`).
 struct FigureNotes {
     doe: String,
     bode: String,
+    chapters_3_4: String,
+    claims_3_4: String,
+}
+
+/// The report's JSON: the studies, and Chapters 3–4 when `chapter4.lgn` ran.
+#[derive(serde::Serialize)]
+struct ReportJson<'a> {
+    /// Each study's [`OptReport`] as a JSON value (its keys sorted, as the
+    /// report has always written them).
+    studies: serde_json::Value,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    chapters_3_4: Option<&'a ch34::Chapters34>,
 }
 
 /// One study's result with its definition (for bounds and units).
@@ -116,6 +135,7 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
         }
         compiled.push(c);
     }
+    let chapter4 = compile_chapter4(&args.dir, face)?;
     let mut runs = Vec::new();
     for c in &compiled {
         let mut bases = crate::optimise::BasisCache::default();
@@ -129,14 +149,23 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
         }
     }
     let bars = indicatif::MultiProgress::new();
-    let reports: Vec<OptReport> = pool.install(|| {
-        runs.par_iter()
-            .map(|(name, study, sim)| {
-                let bar = bars.add(crate::cli::study::progress(show, name));
-                run_opt_study_with(name, study, sim.as_ref(), bar)
-            })
-            .collect()
+    // Chapters 3–4's landings run beside the studies, in the same pool.
+    let (reports, chapters): (Vec<OptReport>, _) = pool.install(|| {
+        rayon::join(
+            || {
+                runs.par_iter()
+                    .map(|(name, study, sim)| {
+                        let bar = bars.add(crate::cli::study::progress(show, name));
+                        run_opt_study_with(name, study, sim.as_ref(), bar)
+                    })
+                    .collect()
+            },
+            || chapter4.as_ref().map(|c| ch34::compute(&c.model, &thesis)),
+        )
     });
+    let chapters = chapters
+        .transpose()
+        .map_err(|m| fail(EXIT_INPUT, format!("Chapters 3–4: {m}")))?;
     for ((name, study, _), report) in runs.iter().zip(reports) {
         done.insert(
             name.clone(),
@@ -146,7 +175,7 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
             },
         );
     }
-    if done.is_empty() {
+    if done.is_empty() && chapters.is_none() {
         return Err(fail(
             EXIT_USAGE,
             format!("no study found in `{}`", args.dir.display()),
@@ -180,6 +209,14 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
         }
     }
     let bode_note = bode_figures(&done, &thesis, &args.dir, &figures);
+    let (chapters_3_4, claims_3_4) = chapters.as_ref().map_or_else(Default::default, |c| {
+        let links = ch34::draw(c, &figures);
+        let file = args.dir.join(ch34::FILE);
+        (
+            ch34::section(&c.data, &file.display().to_string(), &links),
+            ch34::claim_lines(&c.data.claims),
+        )
+    });
     let text = markdown(
         &done,
         &thesis,
@@ -188,6 +225,8 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
         &FigureNotes {
             doe: fig_note,
             bode: bode_note,
+            chapters_3_4,
+            claims_3_4,
         },
         &args.dir,
         &thesis_path,
@@ -203,8 +242,11 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
             ..d.report.clone()
         })
         .collect();
-    let json = serde_json::to_string_pretty(&serde_json::json!({ "studies": reports }))
-        .unwrap_or_default();
+    let json = serde_json::to_string_pretty(&ReportJson {
+        studies: serde_json::to_value(&reports).unwrap_or_default(),
+        chapters_3_4: chapters.as_ref().map(|c| &c.data),
+    })
+    .unwrap_or_default();
     let json_path = args.output.with_extension("json");
     write_file(&json_path, &json).map_err(|e| super::output::raise(e.to_failure()))?;
     eprintln!(
@@ -217,6 +259,20 @@ fn execute(args: &ReportArgs, face: &mut Face) -> Result<u8, u8> {
         return Ok(EXIT_INTERRUPTED);
     }
     Ok(EXIT_OK)
+}
+
+/// `DIR/chapter4.lgn` compiled, if the directory has it.
+fn compile_chapter4(dir: &Path, face: &mut Face) -> Result<Option<crate::Compilation>, u8> {
+    let path = dir.join(ch34::FILE);
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let c = compile_paths(std::slice::from_ref(&path));
+    face.report(&c.diagnostics, &c.sources);
+    if c.has_errors() {
+        return Err(EXIT_INPUT);
+    }
+    Ok(Some(c))
 }
 
 /// The grid part of a `grid(...)` study's history as a sweep: the grid is
@@ -335,9 +391,14 @@ fn markdown(
     thesis_path: &Path,
 ) -> String {
     let (fig_note, bode_note) = (notes.doe.as_str(), notes.bode.as_str());
+    let chapters = if notes.chapters_3_4.is_empty() {
+        String::new()
+    } else {
+        format!(" and Chapters 3–4 from `{}`", ch34::FILE)
+    };
     let mut out = String::new();
     out.push_str(&format!(
-        "# Thesis reproduction\n\nGenerated by `lgnc report {}` ({} studies, {elapsed:.0} s on {jobs} threads). \
+        "# Thesis reproduction\n\nGenerated by `lgnc report {}` ({} studies{chapters}, {elapsed:.0} s on {jobs} threads). \
          Each cell is **lgnc / thesis**; the thesis's values come from `{}`. \
          lgnc's physics is not the thesis's MSC Adams model (see `docs/validation.md`): \
          differences are expected and are not tuned away.\n\n",
@@ -345,6 +406,7 @@ fn markdown(
         done.len(),
         thesis_path.display()
     ));
+    out.push_str(&notes.chapters_3_4);
     // Section 5.1.
     let op = done.get("op_doe");
     out.push_str("## Section 5.1: the OP strut (25 × 25 DOE, then pattern search)\n\n");
@@ -505,6 +567,7 @@ fn markdown(
         };
         out.push_str(&format!("- {claim}: {mark}\n"));
     }
+    out.push_str(&notes.claims_3_4);
     out.push('\n');
     out
 }

@@ -9,6 +9,7 @@
 pub mod axis;
 pub mod bode;
 pub mod bode_data;
+pub mod chapter4;
 pub mod chart;
 pub mod contour;
 pub mod frf;
