@@ -477,7 +477,10 @@ fn attachment_metrics(r: &SimResult) -> AttachmentMetrics {
 }
 
 /// Table 4.2's parameters: the thesis's row label and the metric.
-const PARAMETERS: [(&str, fn(&AttachmentMetrics) -> f64); 4] = [
+/// One of Table 4.2's response parameters of a landing.
+type Metric = fn(&AttachmentMetrics) -> f64;
+
+const PARAMETERS: [(&str, Metric); 4] = [
     ("Max. Force", |m| m.max_force_n),
     ("Max. Avg. Acceleration", |m| m.max_avg_accel_g),
     ("Max. LG Deflection Angle", |m| m.max_angle_deg),
