@@ -340,4 +340,36 @@ mod tests {
         let q = Rational::new(num, den).cancel();
         assert_eq!((q.num.degree(), q.den.degree()), (Some(1), Some(2)));
     }
+
+    #[test]
+    fn a_near_pair_of_distinct_roots_is_cancelled_without_moving_the_rest() {
+        // L7 at a pattern-search point: ka/s + b1 s + k1 c1/(c1 s + k1) with
+        // c1 tiny, so the zero near −k1/c1 sits 6e-9 (relative) from the
+        // pole. Deflating by the pole (the old `cancel`) left the remainder
+        // N(−k1/c1) in the quotient: a spring ka + k1 where there is ka and a
+        // 1.4 N·s/m damper. Cancelled, the function is unchanged at landing
+        // frequencies.
+        let (k1, c1, b1, ka) = (
+            161620.36891407607,
+            1.400361732589525,
+            1922.785957984599,
+            633610.0,
+        );
+        let q = Rational::new(Poly::constant(ka), Poly::s())
+            .add(&Rational::poly(Poly::new(vec![0.0, b1])))
+            .add(&Rational::new(
+                Poly::constant(k1 * c1),
+                Poly::new(vec![k1, c1]),
+            ));
+        let reduced = q.cancel();
+        assert_eq!(reduced.den.degree(), Some(1), "{reduced:?}");
+        for w in [0.1, 1.0, 10.0, 100.0, 1000.0] {
+            assert!(
+                close(reduced.eval_jw(w), q.eval_jw(w), 1e-6),
+                "{w}: {} against {}",
+                reduced.eval_jw(w),
+                q.eval_jw(w)
+            );
+        }
+    }
 }

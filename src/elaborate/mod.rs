@@ -630,6 +630,9 @@ impl<'m> Elaborator<'m> {
 
     fn study_item(&mut self, item: &Item, sd: &StudyDef) {
         let vars = &sd.vars;
+        // A gear is built only from values that passed: a negative element
+        // (E0203) would also show as an unstable strut (E0713).
+        let before = self.diags.iter().filter(|d| d.is_error()).count();
         for ov in sd.overrides() {
             self.net(&ov.strut, &Scope { params: &[], vars });
         }
@@ -640,11 +643,12 @@ impl<'m> Elaborator<'m> {
             // A rig's leg is the main gear of its assembly.
             Subject::Drop(r) => {
                 let gear = self.model.get(r.rig).gear;
-                self.gears(item, sd, &[(gear, GearRole::Main)]);
+                if self.diags.iter().filter(|d| d.is_error()).count() == before {
+                    self.gears(item, sd, &[(gear, GearRole::Main)]);
+                }
                 return;
             }
         };
-        let before = self.diags.iter().filter(|d| d.is_error()).count();
         let ac = self.aircraft(aircraft);
         for &case in cases {
             self.mass_config(item, case, ac.1);
@@ -772,6 +776,12 @@ impl<'m> Elaborator<'m> {
                 None => (&gd.strut, gd.strut_span),
             };
             match crate::gear::gears(self.model, &g.name, gd, *role, net) {
+                // A negative element reported anywhere (E0203) may be what
+                // made the strut unstable: that error says it first.
+                Err(crate::gear::GearError::Strut {
+                    source: crate::gear::StrutError::Unstable(_),
+                    ..
+                }) if self.diags.iter().any(|d| d.code == "E0203") => {}
                 Err(e) => {
                     let d = gear_diagnostic(&e, g, strut_span, item);
                     self.push(d.code, d.primary.span, d);
@@ -1028,4 +1038,45 @@ fn strut_diagnostic(e: &crate::gear::StrutError, span: Span) -> Diagnostic {
         ),
     };
     Diagnostic::error("E0713", "strut cannot be simulated", span, label).with_hint(hint)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algebra::C64;
+
+    /// No shipped or randomly built network reaches W0702 (see the
+    /// CHANGELOG), so the two diagnostics are pinned here: code, the pole
+    /// as engineers read it, why, and what to do.
+    #[test]
+    fn unstable_lowering_diagnostics_name_the_pole() {
+        let pole = C64::new(29.8, -8.5);
+        let w = unlowerable(Span::DETACHED, pole);
+        assert_eq!(
+            (w.code, w.severity),
+            ("W0702", crate::diag::Severity::Warning)
+        );
+        assert!(
+            w.primary
+                .message
+                .ends_with("s = 2.9800e1 ± 8.5000e0j rad/s"),
+            "{}",
+            w.primary.message
+        );
+        assert!(w.notes[0].contains("cannot be simulated") && w.hint.is_some());
+        let e = strut_diagnostic(
+            &crate::gear::StrutError::Unstable(C64::new(3.0, 0.0)),
+            Span::DETACHED,
+        );
+        assert_eq!(
+            (e.code, e.severity),
+            ("E0713", crate::diag::Severity::Error)
+        );
+        assert!(
+            e.primary.message.ends_with("at s = 3.0000e0 rad/s"),
+            "{}",
+            e.primary.message
+        );
+        assert_eq!(e.hint.as_deref(), Some(UNSTABLE_HINT));
+    }
 }
