@@ -216,3 +216,54 @@ fn offset_mass_against_hand_computation() {
         }
     }
 }
+
+/// The free-free uniform beam's first bending mode, mass-normalised, at a
+/// point 0.3 L from one end (where a gear would attach to a wing): its
+/// translation and rotation against the closed form (issue 22). With
+/// βL = 4.730, σ = (cosh βL − cos βL)/(sinh βL − sin βL) and
+/// W(x) = cosh βx + cos βx − σ(sinh βx + sin βx), ∫₀ᴸ W² dx = L, so
+/// φ = W/√(μL) and its slope φ' = β W'(βx)/√(μL).
+#[test]
+fn free_free_mode_shape_at_a_point_against_closed_form() {
+    let s = beam([1.0, 0.0, 0.0], false, true);
+    let d = s.dofs();
+    let (k, m) = s.assemble(&d);
+    let e = eigen::solve(&k, &m, d.count, 1.0).expect("solves");
+    let first = e
+        .omega2
+        .iter()
+        .position(|w| w.abs() >= 1e-6)
+        .expect("a flexible mode");
+    let u = s.expand(&d, &e.shapes[first]);
+    let beta = 4.730_040_74 / L;
+    let sigma = ((beta * L).cosh() - (beta * L).cos()) / ((beta * L).sinh() - (beta * L).sin());
+    let w = |x: f64| {
+        (beta * x).cosh() + (beta * x).cos() - sigma * ((beta * x).sinh() + (beta * x).sin())
+    };
+    let slope = |x: f64| {
+        beta * ((beta * x).sinh()
+            - (beta * x).sin()
+            - sigma * ((beta * x).cosh() + (beta * x).cos()))
+    };
+    let norm = (MU * L).sqrt();
+    let node = (0.3 * N as f64).round() as usize;
+    let x = L * node as f64 / N as f64;
+    // The weakest plane bends first (EI_z < EI_y): deflection v along y,
+    // rotation θ_z = dv/dx. The sign of a mode is arbitrary: fix it at the end.
+    let sign = u[0][1].signum() * w(0.0).signum();
+    let (v, theta) = (sign * u[node][1], sign * u[node][5]);
+    let (v_exact, theta_exact) = (w(x) / norm, slope(x) / norm);
+    println!(
+        "x = {x} m: v {v:.6e} (exact {v_exact:.6e}), θ_z {theta:.6e} (exact {theta_exact:.6e})"
+    );
+    assert!(
+        (v - v_exact).abs() < 5e-3 * v_exact.abs(),
+        "{v} against {v_exact}"
+    );
+    assert!(
+        (theta - theta_exact).abs() < 5e-3 * theta_exact.abs(),
+        "{theta} against {theta_exact}"
+    );
+    // Nothing out of the plane.
+    assert!(u[node][2].abs() < 1e-9 * v.abs() && u[node][4].abs() < 1e-9 * theta.abs());
+}

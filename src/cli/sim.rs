@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_OK};
+use super::{CompileArgs, Face, OutputFormat, EXIT_INPUT, EXIT_OK, EXIT_USAGE};
 use crate::airframe::AirframeError;
 use crate::diag::Diagnostic;
 use crate::driver::errors::{self, Failure};
@@ -47,6 +47,11 @@ pub struct SimArgs {
     /// output: slower, for checking the output's accuracy.
     #[arg(long)]
     pub exact_output: bool,
+    /// Which modes carry each station's acceleration (its peak, DRI and
+    /// energy) and move each gear's attachment: the modal participation of
+    /// the landing (one case; with `--format json`, the key `participation`).
+    #[arg(long)]
+    pub participation: bool,
     /// Directory for timeseries.csv, metrics.json and the SVG plots.
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
@@ -145,6 +150,16 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
         return face.fail(f, &c.sources);
     }
     let cases = runs_of(sd, &options);
+    if cases.len() > 1 && args.participation {
+        return super::output::fail(
+            EXIT_USAGE,
+            format!(
+                "--participation analyses one landing, and study `{}` has {} cases: name one with --case",
+                c.model.item(id).name,
+                cases.len()
+            ),
+        );
+    }
     if cases.len() > 1 {
         return envelope(face, &c, sd, &bound, &options, &point, args, &cases);
     }
@@ -157,6 +172,10 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
     metrics["preloads"] = preloads_json(&p.preloads);
     let study = StudyResult::new(sd, &point, &Metrics::of(&r));
     study.add_to(&mut metrics);
+    let modal = sim::participation::breakdown(&p, &r);
+    if let Some(b) = &modal {
+        metrics["participation"] = serde_json::to_value(b).unwrap_or_default();
+    }
     if let Some(dir) = &args.output {
         if let Err(f) =
             case_files("", &p.case_name, &r, &metrics).and_then(|files| write_files(dir, &files))
@@ -171,6 +190,9 @@ fn execute(args: &SimArgs, face: &mut Face) -> u8 {
             print_text(&r, &p.case_name);
             print_preloads(&p.preloads);
             study.print_outcome();
+            if let Some(b) = &modal {
+                out!("{}", crate::render::participation::text(b));
+            }
         }
     }
     EXIT_OK
@@ -445,6 +467,7 @@ fn flags(args: &SimArgs) -> SimFlags<'_> {
         flexibility: args.flexibility,
         duration_s: args.duration,
         exact_output: args.exact_output,
+        record_modes: args.participation,
     }
 }
 

@@ -22,6 +22,8 @@ pub struct SimFlags<'a> {
     pub duration_s: Option<f64>,
     /// See [`SimOptions::exact_output`].
     pub exact_output: bool,
+    /// See [`SimOptions::record_modes`].
+    pub record_modes: bool,
 }
 
 /// The options of one simulation of `study`, or the refusal of a flag.
@@ -48,6 +50,7 @@ pub fn options(model: &Model, study: StudyId, flags: &SimFlags<'_>) -> Result<Si
         flexibility: flags.flexibility,
         duration_s: flags.duration_s,
         exact_output: flags.exact_output,
+        record_modes: flags.record_modes,
         ..SimOptions::default()
     })
 }

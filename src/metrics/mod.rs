@@ -13,6 +13,7 @@ pub mod dri;
 mod error;
 pub mod iso2631;
 pub mod jerk;
+pub mod participation;
 pub mod psd;
 pub mod strut;
 

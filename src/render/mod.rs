@@ -16,6 +16,7 @@ pub mod html;
 pub mod json;
 pub mod landing;
 pub mod mode_shape;
+pub mod participation;
 pub mod sim;
 pub mod svg;
 pub mod tables;

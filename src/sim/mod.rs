@@ -14,6 +14,7 @@ pub mod integrator;
 mod iteration;
 mod mass;
 mod modal_iteration;
+pub mod participation;
 pub mod result;
 pub mod rig;
 pub mod setup;
@@ -22,7 +23,7 @@ pub mod system;
 
 pub use integrator::{IntegratorError, IntegratorInfo, IntegratorParams};
 pub use result::{
-    DropMetrics, EnergyBudget, GearMetrics, ReserveCheck, RunWarning, SimResult,
+    DropMetrics, EnergyBudget, GearMetrics, ModalRecord, ReserveCheck, RunWarning, SimResult,
     STOP_OVERRUN_FRACTION, STROKE_THRESHOLD_M,
 };
 pub use setup::{prepare, prepare_def, study_basis, Prepared};
@@ -53,6 +54,10 @@ pub struct SimOptions {
     /// integrator's order-2 continuous extension, instead of taking the
     /// accelerations from its Hermite output: slower, for checking.
     pub exact_output: bool,
+    /// Keep each mode's coordinate, rate and acceleration at the output
+    /// samples ([`SimResult::modal`]), for the participation analysis
+    /// ([`participation`], `lgnc sim --participation`).
+    pub record_modes: bool,
 }
 
 /// Why a simulation could not run.

@@ -131,6 +131,26 @@ pub struct GearSeries {
     pub angle_deg: Vec<f64>,
 }
 
+/// Each mode's coordinate, rate and acceleration at the sample times (per
+/// mode, per sample), kept with [`super::SimOptions::record_modes`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ModalRecord {
+    pub eta: Vec<Vec<f64>>,
+    pub eta_dot: Vec<Vec<f64>>,
+    pub eta_ddot: Vec<Vec<f64>>,
+}
+
+impl ModalRecord {
+    fn new(modes: usize, samples: usize) -> ModalRecord {
+        let empty = || vec![Vec::with_capacity(samples); modes];
+        ModalRecord {
+            eta: empty(),
+            eta_dot: empty(),
+            eta_ddot: empty(),
+        }
+    }
+}
+
 /// A finished simulation.
 #[derive(Debug, Clone)]
 pub struct SimResult {
@@ -167,6 +187,8 @@ pub struct SimResult {
     /// The verdict of a reserve-energy case (`reserve_energy = true`;
     /// `None` otherwise).
     pub reserve: Option<ReserveCheck>,
+    /// The modes' histories, with [`super::SimOptions::record_modes`].
+    pub modal: Option<ModalRecord>,
 }
 
 /// The reserve-energy check of CS 25.723(b): whether a main-gear strut
@@ -217,6 +239,7 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
         stations,
         peak_strain,
         carriage_z,
+        modal,
         ..
     } = rec;
     let all_finite = series.iter().all(|g| {
@@ -312,6 +335,7 @@ pub fn simulate(p: &Prepared) -> Result<SimResult, SimError> {
         carriage_z_m: carriage_z,
         drop,
         reserve,
+        modal,
     })
 }
 
@@ -366,10 +390,12 @@ struct Recorder {
     peak_strain: f64,
     /// A rig's carriage height per sample (empty for an aircraft).
     carriage_z: Vec<f64>,
+    /// The modes' histories, when asked for.
+    modal: Option<ModalRecord>,
 }
 
 impl Recorder {
-    fn new(sys: &Aircraft, y0: &[f64], samples: usize) -> Recorder {
+    fn new(sys: &Aircraft, y0: &[f64], samples: usize, record_modes: bool) -> Recorder {
         let series = GearSeries {
             stroke_m: Vec::with_capacity(samples),
             strut_force_n: Vec::with_capacity(samples),
@@ -391,6 +417,7 @@ impl Recorder {
             strain0: sys.elastic_energy(y0).0,
             peak_strain: 0.0,
             carriage_z: Vec::new(),
+            modal: record_modes.then(|| ModalRecord::new(sys.modes.len(), samples)),
         }
     }
 
@@ -417,6 +444,13 @@ impl Recorder {
         if sys.rig {
             self.carriage_z.push(y[2]);
         }
+        if let Some(m) = &mut self.modal {
+            for (k, a) in probe.modal_accel.iter().enumerate() {
+                m.eta[k].push(y[6 + k]);
+                m.eta_dot[k].push(y[sys.nq + 6 + k]);
+                m.eta_ddot[k].push(*a);
+            }
+        }
     }
 }
 
@@ -442,7 +476,7 @@ fn integrate_sampled(
 ) -> Result<(Recorder, Vec<f64>, IntegratorInfo), SimError> {
     let n_samples = times.len();
     let t_end = times[n_samples - 1];
-    let mut rec = Recorder::new(sys, &p.y0, n_samples);
+    let mut rec = Recorder::new(sys, &p.y0, n_samples, p.record_modes);
     let mut states: Vec<Vec<f64>> = Vec::new();
     let mut taken = 0;
     let mut buf = vec![0.0; p.y0.len()];

@@ -192,6 +192,8 @@ fn prepare_at(
         cutoff_hz: 0.0,
         stop_at_bottoming: o.stop_at_bottoming,
         exact_output: o.exact_output,
+        record_modes: false,
+        mode_labels: Vec::new(),
         preloads: Vec::new(),
         drop: Some(setup),
     })

@@ -36,6 +36,11 @@ pub struct Prepared {
     pub stop_at_bottoming: bool,
     /// See [`SimOptions::exact_output`].
     pub exact_output: bool,
+    /// See [`SimOptions::record_modes`].
+    pub record_modes: bool,
+    /// Each mode's frequency (Hz) and description, with
+    /// [`Prepared::record_modes`] (empty without).
+    pub mode_labels: Vec<(f64, String)>,
     /// The strut preloads of the study's `static_stroke` (empty without).
     pub preloads: Vec<GearPreload>,
     /// A drop test's rig (`None` for a landing).
@@ -250,6 +255,16 @@ pub fn prepare_def(
         cutoff_hz,
         stop_at_bottoming: o.stop_at_bottoming,
         exact_output: o.exact_output,
+        record_modes: o.record_modes,
+        mode_labels: if o.record_modes {
+            basis
+                .modes
+                .iter()
+                .map(|m| (m.frequency_hz, m.description.clone()))
+                .collect()
+        } else {
+            Vec::new()
+        },
         preloads,
         drop: None,
     })

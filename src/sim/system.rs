@@ -185,6 +185,8 @@ pub struct Probe {
     pub station_accel: Vec<[f64; 3]>,
     /// Per gear: stop force (N).
     pub stop_n: Vec<f64>,
+    /// Per mode: its acceleration η̈ₖ.
+    pub modal_accel: Vec<f64>,
 }
 
 impl Probe {
@@ -198,6 +200,7 @@ impl Probe {
         self.spin_rad_s.clear();
         self.station_accel.clear();
         self.stop_n.clear();
+        self.modal_accel.clear();
     }
 }
 
@@ -916,6 +919,8 @@ impl Aircraft {
                 let a = add(vd, mul(&r, ab));
                 p.station_accel.push(mul_t(&r, a));
             }
+            p.modal_accel
+                .extend_from_slice(&ud[6..6 + self.modes.len()]);
         }
         sc.ud = ud;
         sc.gear_sums = sums;
