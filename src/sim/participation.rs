@@ -9,8 +9,10 @@
 //! What the modes do not explain (the rigid body's heave and pitch, and the
 //! small products of rotation and deformation) is the part called "rigid
 //! body". A mode's generalised force is what its equation needs:
-//! Qₖ = η̈ₖ + 2ζₖωₖη̇ₖ + ωₖ²ηₖ (mass-normalised modes; N/√kg), the gears'
-//! forces projected on the mode.
+//! Qₖ = η̈ₖ + 2ζₖωₖη̇ₖ + ωₖ²ηₖ (mass-normalised modes; N/√kg): the gears'
+//! forces and the inertia of their masses, projected on the mode. A gear's
+//! attachment force is not a sum over modes (its tyre and strut respond to
+//! the modes nonlinearly); what is split for it is the attachment's motion.
 //!
 //! Invariant: a station's parts add up to its record at every sample; every
 //! number is finite (a record with a non-finite sample is refused by the
