@@ -93,7 +93,8 @@ fn every_shipped_study_simulates_rigid() {
             }
         }
     }
-    assert_eq!(n, 33, "the shipped landing studies");
+    // examples/thesis/chapter4.lgn (issue 22) is the 34th.
+    assert_eq!(n, 34, "the shipped landing studies");
     assert_eq!(drops, 5, "the shipped drop tests");
     assert_eq!(envelopes, 1, "the shipped envelope studies");
 }
