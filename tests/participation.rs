@@ -131,4 +131,18 @@ fn the_cli_prints_the_breakdown() {
     let (code, _, err) = lgnc(&["sim", "examples/envelope.lgn", "--participation"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--case"), "{err}");
+    // A drop-test rig has no modes to split: refused, not ignored.
+    let args = [
+        "sim",
+        "examples/drop_test.lgn",
+        "--study",
+        "mlg_drop",
+        "--participation",
+    ];
+    let (code, _, err) = lgnc(&args);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("E0767") && err.contains("--participation"),
+        "{err}"
+    );
 }

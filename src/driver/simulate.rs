@@ -61,6 +61,7 @@ fn drop_flags(model: &Model, study: StudyId, flags: &SimFlags<'_>) -> Result<(),
         ("--case", flags.case.is_some()),
         ("--flexibility", flags.flexibility.is_some()),
         ("--cutoff", flags.cutoff_hz.is_some()),
+        ("--participation", flags.record_modes),
     ];
     let Some((flag, _)) = given.iter().find(|(_, on)| *on) else {
         return Ok(());
