@@ -6,7 +6,7 @@
 //! whose invariants (legend beside the plots, engineering units,
 //! distinguishable curves) hold for each.
 
-use super::axis::{Quantity, G0};
+use super::axis::Quantity;
 use super::chart::{self, Axis, Curve, Figure, Panel};
 use crate::airframe::frf::Frf;
 
@@ -75,20 +75,7 @@ pub fn frf_log_svg(frf: &Frf, title: &str) -> String {
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
             (lo.min(v), hi.max(v))
         });
-    let mut curves = Vec::new();
-    for (i, name) in frf.stations.iter().enumerate() {
-        curves.push(Curve::new(
-            name,
-            frf.freq_hz.clone(),
-            frf.magnitude[i].clone(),
-        ));
-        let rigid = frf.rigid[i].abs();
-        curves.push(Curve::new(
-            &format!("{name} rigid, {:.3} g", rigid / G0),
-            vec![f0, f1],
-            vec![rigid, rigid],
-        ));
-    }
+    let curves = super::frf::station_curves(frf, f0, f1);
     let mut x = Axis::new("frequency", Quantity::Frequency);
     x.log = true;
     x.range = Some((f0, f1));

@@ -43,20 +43,7 @@ pub fn frf_svg(frf: &Frf, title: &str) -> String {
         frf.freq_hz.first().copied().unwrap_or(0.0).min(0.0),
         frf.freq_hz.last().copied().unwrap_or(1.0),
     );
-    let mut curves = Vec::new();
-    for (i, name) in frf.stations.iter().enumerate() {
-        curves.push(Curve::new(
-            name,
-            frf.freq_hz.clone(),
-            frf.magnitude[i].clone(),
-        ));
-        let rigid = frf.rigid[i].abs();
-        curves.push(Curve::new(
-            &format!("{name} rigid, {:.3} g", rigid / G0),
-            vec![f0, f1],
-            vec![rigid, rigid],
-        ));
-    }
+    let curves = station_curves(frf, f0, f1);
     let mut x = Axis::new("frequency", Quantity::Frequency);
     x.range = Some((f0, f1));
     let mut y = Axis::new("vertical acceleration", Quantity::Acceleration);
@@ -74,4 +61,24 @@ pub fn frf_svg(frf: &Frf, title: &str) -> String {
         notes: Vec::new(),
         plot_size: (720.0, 420.0),
     })
+}
+
+/// Each station's FRF magnitude and its rigid level (a flat line from `f0`
+/// to `f1`, labelled with its value in g).
+pub(super) fn station_curves(frf: &Frf, f0: f64, f1: f64) -> Vec<Curve> {
+    let mut curves = Vec::new();
+    for (i, name) in frf.stations.iter().enumerate() {
+        curves.push(Curve::new(
+            name,
+            frf.freq_hz.clone(),
+            frf.magnitude[i].clone(),
+        ));
+        let rigid = frf.rigid[i].abs();
+        curves.push(Curve::new(
+            &format!("{name} rigid, {:.3} g", rigid / G0),
+            vec![f0, f1],
+            vec![rigid, rigid],
+        ));
+    }
+    curves
 }
