@@ -9,7 +9,7 @@
 use std::collections::BTreeMap;
 
 use super::basis::aircraft_basis;
-use super::integrator::{IntegratorParams, OdeSystem};
+use super::integrator::{IntegratorParams, RhsError};
 use super::system::{rotation, Aircraft, GearSlot, StationSlot, G};
 use super::{SimError, SimOptions};
 use crate::airframe::ModalBasis;
@@ -316,7 +316,16 @@ fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 }
 
 /// Puts the lift at the CG and solves the modal, stroke and gear-angle
-/// coordinates for zero acceleration (Newton, finite-difference Jacobian).
+/// coordinates for zero acceleration (modified Newton).
+///
+/// The Newton matrix is M⁻¹ ∂F/∂q with the mass matrix at the current
+/// state: a mode's column from its own stiffness (−ω² M⁻¹ e), each gear
+/// coordinate's by a difference of the forces F ([`Aircraft::forces`]), so
+/// that it costs a force evaluation per gear coordinate and a mass solve per
+/// mode instead of a full evaluation per coordinate. What it leaves out
+/// (the modes moving the gears' weight) is small next to the modes'
+/// stiffness; should the iteration stall, the Jacobian is taken by
+/// differences of every column, as a fallback.
 pub(super) fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), SimError> {
     let nq = a.nq;
     let rows: Vec<usize> = (6..nq).collect();
@@ -324,9 +333,7 @@ pub(super) fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), 
     let mut dy = vec![0.0; a.n];
     let mut residual = |a: &mut Aircraft, y: &[f64], out: &mut [f64]| -> Result<(), SimError> {
         set_lift_point(a, y);
-        a.eval(y, &mut dy, None).map_err(|e| {
-            SimError::Equilibrium(format!("no static equilibrium before touchdown: {}", e.0))
-        })?;
+        a.eval(y, &mut dy, None).map_err(equilibrium_error)?;
         for (o, r) in out.iter_mut().zip(&rows) {
             *o = dy[nq + r];
         }
@@ -345,6 +352,7 @@ pub(super) fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), 
     // nearly linear, so one Jacobian usually serves the whole solve).
     let mut lu: Option<super::dense::Lu> = None;
     let mut expected = f64::INFINITY;
+    let mut stalls = 0;
     for _ in 0..60 {
         residual(a, y, &mut r0)?;
         let norm = r0.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -352,15 +360,22 @@ pub(super) fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), 
             break;
         }
         if lu.is_none() || norm > expected {
-            for j in 0..k {
-                let i = 6 + j;
-                let h = 1e-7 * y[i].abs().max(1e-3);
-                let keep = y[i];
-                y[i] += h;
-                residual(a, y, &mut r1)?;
-                y[i] = keep;
-                for r in 0..k {
-                    jac[r * k + j] = (r1[r] - r0[r]) / h;
+            if lu.is_some() {
+                stalls += 1;
+            }
+            if stalls < 2 {
+                structured_jacobian(a, y, &mut jac)?;
+            } else {
+                for j in 0..k {
+                    let i = 6 + j;
+                    let h = 1e-7 * y[i].abs().max(1e-3);
+                    let keep = y[i];
+                    y[i] += h;
+                    residual(a, y, &mut r1)?;
+                    y[i] = keep;
+                    for r in 0..k {
+                        jac[r * k + j] = (r1[r] - r0[r]) / h;
+                    }
                 }
             }
             lu = Some(super::dense::Lu::new(&jac, k).ok_or_else(|| {
@@ -379,7 +394,59 @@ pub(super) fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), 
         expected = norm * (1.0 - 0.5 * damp);
     }
     set_lift_point(a, y);
-    let _ = a.dim();
+    Ok(())
+}
+
+fn equilibrium_error(e: RhsError) -> SimError {
+    SimError::Equilibrium(format!("no static equilibrium before touchdown: {}", e.0))
+}
+
+/// The Newton matrix of [`static_equilibrium`] at `y` (rows and columns
+/// the coordinates after the rigid body's six), where the last full
+/// evaluation was at `y`, so that its mass factor is M(y).
+fn structured_jacobian(a: &mut Aircraft, y: &mut [f64], jac: &mut [f64]) -> Result<(), SimError> {
+    let (nq, nm) = (a.nq, a.modes.len());
+    let k = nq - 6;
+    let mut col = vec![0.0; nq];
+    let set = |a: &mut Aircraft, col: &mut [f64], jac: &mut [f64], j: usize| {
+        if !a.mass_solve(col) {
+            return Err(SimError::Equilibrium(
+                "the mass matrix before touchdown is not positive definite".into(),
+            ));
+        }
+        for r in 0..k {
+            jac[r * k + j] = col[6 + r];
+        }
+        Ok(())
+    };
+    for j in 0..nm {
+        col.fill(0.0);
+        let wn = a.modes[j].0;
+        col[6 + j] = -wn * wn;
+        set(a, &mut col, jac, j)?;
+    }
+    let mut dy = vec![0.0; a.n];
+    let mut forces = |a: &mut Aircraft, y: &[f64], out: &mut [f64]| -> Result<(), SimError> {
+        set_lift_point(a, y);
+        a.forces(y, &mut dy).map_err(equilibrium_error)?;
+        out.copy_from_slice(&dy[nq..2 * nq]);
+        Ok(())
+    };
+    let mut f0 = vec![0.0; nq];
+    forces(a, y, &mut f0)?;
+    for j in nm..k {
+        let i = 6 + j;
+        let h = 1e-7 * y[i].abs().max(1e-3);
+        let keep = y[i];
+        y[i] += h;
+        forces(a, y, &mut col)?;
+        y[i] = keep;
+        for (c, f) in col.iter_mut().zip(&f0) {
+            *c = (*c - f) / h;
+        }
+        set(a, &mut col, jac, j)?;
+    }
+    set_lift_point(a, y);
     Ok(())
 }
 

@@ -143,8 +143,9 @@ struct Scratch {
     gear_sums: Vec<GearSums>,
     /// Per gear: its attachment's modal motion at the evaluated state.
     attach: Vec<Attachment>,
-    /// With a probe: the external force on each gear point, gear by gear.
-    ext_forces: Vec<[f64; 3]>,
+    /// With a probe: each gear point's external force and kinematics, gear
+    /// by gear, for its share of the attachment force.
+    probe_points: Vec<ProbePoint>,
     /// The derivative [`Aircraft::probe_in_step`] computes and discards.
     probe_dy: Vec<f64>,
     /// Per gear, in an [`Accel::Forces`] evaluation: the force and moment
@@ -265,6 +266,20 @@ fn modal_sum(
         b = add(b, scale(*r, e));
     }
     (a, b)
+}
+
+/// What the attachment force needs of a gear point, kept from the force
+/// pass of a probed evaluation: its external force, and the parts of its
+/// acceleration that do not depend on u̇.
+#[derive(Debug, Clone, Copy)]
+struct ProbePoint {
+    force: [f64; 3],
+    rho: [f64; 3],
+    d: [f64; 3],
+    ds: [f64; 3],
+    db: [f64; 3],
+    /// J̇ u (inertial).
+    bias: [f64; 3],
 }
 
 /// Body-frame kinematics of a gear point (see [`Aircraft::point_body`]).
@@ -624,6 +639,26 @@ impl Aircraft {
         result
     }
 
+    /// The generalised forces F of M u̇ = F at `y` in the speeds' rows of
+    /// `dy` (no mass matrix: [`Accel::Forces`]); the factor of the last full
+    /// evaluation is left as it was.
+    pub(crate) fn forces(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        self.eval_with(y, dy, None, Accel::Forces)
+    }
+
+    /// Overwrites `x` (a force on every coordinate, `nq` long) with M⁻¹ x,
+    /// M the mass matrix of the last full evaluation; `false` if there is
+    /// none.
+    pub(crate) fn mass_solve(&mut self, x: &mut [f64]) -> bool {
+        match &mut self.scratch.mass {
+            Some(mass) if self.scratch.factored => {
+                mass.solve(x);
+                true
+            }
+            _ => false,
+        }
+    }
+
     /// The right-hand side, its accelerations found as `accel` says (see
     /// [`Accel`]). The scratch (with the mass matrix's fixed part) survives errors.
     fn eval_with(
@@ -702,8 +737,8 @@ impl Aircraft {
         sums.resize(ng, GearSums::default());
         let mut attach = std::mem::take(&mut sc.attach);
         attach.clear();
-        let mut ext_forces = std::mem::take(&mut sc.ext_forces);
-        ext_forces.clear();
+        let mut probe_points = std::mem::take(&mut sc.probe_points);
+        probe_points.clear();
         for (gi, sum) in sums.iter_mut().enumerate() {
             let si = self.s_index(gi);
             let slot = &self.gears[gi];
@@ -786,7 +821,14 @@ impl Aircraft {
                     }
                 }
                 if probe.is_some() {
-                    ext_forces.push(force);
+                    probe_points.push(ProbePoint {
+                        force,
+                        rho,
+                        d,
+                        ds,
+                        db,
+                        bias: pk.bias,
+                    });
                 }
                 // Kane: f += J_Pᵀ (F − m a_bias), M += m J_Pᵀ J_P, in body
                 // axes (R drops out of both). The columns: the rigid speeds,
@@ -888,15 +930,13 @@ impl Aircraft {
         }
         if let Some(p) = probe {
             // Attachment forces: external forces on the gear minus its inertia.
-            let mut forces = ext_forces.iter();
+            let mut points = probe_points.iter();
             for (gi, g) in self.gears.iter().enumerate() {
                 let mut fa = [0.0; 3];
                 let modal = self.modal_accel(&ud, gi);
-                for (pi, pt) in g.gear.points.iter().enumerate() {
-                    let b = self.point_body_at(y, gi, pi, &attach[gi]);
-                    let a = self.point_accel(y, &ud, &r, self.s_index(gi), &b, &modal);
-                    let ext = forces.next().copied().unwrap_or_default();
-                    fa = add(fa, add(ext, scale(a, -pt.mass_kg)));
+                for (pt, kin) in g.gear.points.iter().zip(points.by_ref()) {
+                    let a = point_accel(&ud, &r, self.s_index(gi), kin, &modal);
+                    fa = add(fa, add(kin.force, scale(a, -pt.mass_kg)));
                 }
                 p.attach_n.push(fa);
             }
@@ -925,29 +965,8 @@ impl Aircraft {
         sc.ud = ud;
         sc.gear_sums = sums;
         sc.attach = attach;
-        sc.ext_forces = ext_forces;
+        sc.probe_points = probe_points;
         Ok(())
-    }
-
-    /// Inertial acceleration of a gear point given u̇.
-    /// `b` is the point's body kinematics, `si` its gear's stroke index and
-    /// `modal` the gear's [`Aircraft::modal_accel`].
-    fn point_accel(
-        &self,
-        y: &[f64],
-        ud: &[f64],
-        r: &[[f64; 3]; 3],
-        si: usize,
-        b: &BodyPoint,
-        modal: &([f64; 3], [f64; 3]),
-    ) -> [f64; 3] {
-        // Σ (tₖ + rₖ × d) η̈ₖ = Σ tₖ η̈ₖ + (Σ rₖ η̈ₖ) × d.
-        let (t_acc, r_acc) = modal;
-        let mut jb = cross([ud[3], ud[4], ud[5]], b.rho);
-        jb = add(jb, add(*t_acc, cross(*r_acc, b.d)));
-        jb = add(jb, add(scale(b.ds, ud[si]), scale(b.db, ud[si + 1])));
-        let pk = self.point_from(y, r, b.rho, b.rho_dot, b.acc);
-        add(add([ud[0], ud[1], ud[2]], mul(r, jb)), pk.bias)
     }
 
     /// Adds gear `gi`'s points to the mass matrix, a [`MassGroup`] at a time.
@@ -1136,6 +1155,24 @@ impl Aircraft {
         }
         Ok(out)
     }
+}
+
+/// Inertial acceleration of a gear point given u̇: `p` is the point as its
+/// force pass saw it, `si` its gear's stroke index and `modal` the gear's
+/// [`Aircraft::modal_accel`].
+fn point_accel(
+    ud: &[f64],
+    r: &[[f64; 3]; 3],
+    si: usize,
+    p: &ProbePoint,
+    modal: &([f64; 3], [f64; 3]),
+) -> [f64; 3] {
+    // Σ (tₖ + rₖ × d) η̈ₖ = Σ tₖ η̈ₖ + (Σ rₖ η̈ₖ) × d.
+    let (t_acc, r_acc) = modal;
+    let mut jb = cross([ud[3], ud[4], ud[5]], p.rho);
+    jb = add(jb, add(*t_acc, cross(*r_acc, p.d)));
+    jb = add(jb, add(scale(p.ds, ud[si]), scale(p.db, ud[si + 1])));
+    add(add([ud[0], ud[1], ud[2]], mul(r, jb)), p.bias)
 }
 
 /// Σ aᵢ bᵢ.
