@@ -1121,7 +1121,8 @@ impl Aircraft {
             .collect();
         let mut out = ForceColumns::default();
         let (mut yp, mut fp) = (y.to_vec(), vec![0.0; n]);
-        for j in cols {
+        // The position on the road (x, y) moves no force: no column.
+        for j in cols.filter(|&j| j > 1) {
             let dj = 1.5e-8 * y[j].abs().max(self.scale(j)).max(1e-6);
             yp[j] = y[j] + dj;
             self.eval_with(&yp, &mut fp, None, Accel::Forces)?;
