@@ -521,3 +521,52 @@ fn a_preload_that_overwhelms_the_extension_stop_warns_w0782() {
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("W0782"), "{err}");
 }
+
+/// The touchdown state is the static equilibrium in the air: every
+/// coordinate after the rigid body's six (modes, strokes, gear angles) has a
+/// zero acceleration, to the solver's residual bound (1e-10 in norm), for
+/// the flexible and the rigid A220 and a drop-test rig (whose carriage
+/// falls, so that the gears' accelerations are relative to it).
+#[test]
+fn the_touchdown_state_is_a_static_equilibrium() {
+    use lgnc::model::Flexibility;
+    for (file, study, flexibility) in [
+        ("examples/tail_down_op.lgn", "tail_down_op", None),
+        (
+            "examples/tail_down_op.lgn",
+            "tail_down_op",
+            Some(Flexibility::Rigid),
+        ),
+        ("examples/drop_test.lgn", "mlg_drop", None),
+    ] {
+        let c = lgnc::compile_paths(&[file.into()]);
+        assert!(!c.has_errors(), "{file} does not compile");
+        let id = c.model.find_def(study).expect("study");
+        let o = SimOptions {
+            flexibility,
+            ..Default::default()
+        };
+        let mut p = prepare(&c.model, id, &o).expect("prepares");
+        let (nq, n) = (p.aircraft.nq, p.aircraft.n);
+        // A millimetre up, so that the tyres that just touch push nothing
+        // at all (at zero gap, rounding leaves a force of ~1e-10 N).
+        let mut y = p.y0.clone();
+        y[2] += 1e-3;
+        let mut dy = vec![0.0; n];
+        p.aircraft.eval(&y, &mut dy, None).expect("evaluates");
+        let rest: Vec<f64> = dy[nq + 6..2 * nq].to_vec();
+        let norm = rest.iter().map(|v| v * v).sum::<f64>().sqrt();
+        assert!(
+            norm < 1e-10,
+            "{study} {flexibility:?}: residual {norm:.3e} over {} coordinates",
+            rest.len()
+        );
+        if flexibility.is_none() && file.contains("tail_down") {
+            assert!(
+                rest.len() > 60,
+                "the flexible A220 has its modes: {}",
+                rest.len()
+            );
+        }
+    }
+}
