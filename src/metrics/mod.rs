@@ -90,7 +90,14 @@ fn validate(s: &StationSeries) -> Result<(), MetricsError> {
             lengths,
         });
     }
-    for (channel, c) in AXES.iter().zip(s.accel_m_s2) {
+    all_finite(AXES.into_iter().zip(s.accel_m_s2))
+}
+
+/// The first non-finite sample of any named channel, as an error.
+pub(crate) fn all_finite<'a>(
+    channels: impl IntoIterator<Item = (&'static str, &'a [f64])>,
+) -> Result<(), MetricsError> {
+    for (channel, c) in channels {
         if let Some((index, &value)) = c.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(MetricsError::NonFinite {
                 channel,

@@ -97,17 +97,9 @@ fn check(total: &[f64], parts: &[Vec<f64>], fs_hz: f64) -> Result<(), MetricsErr
                 .collect(),
         });
     }
-    let channels = std::iter::once(("total", total)).chain(parts.iter().map(|p| ("part", &p[..])));
-    for (channel, c) in channels {
-        if let Some((index, &value)) = c.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(MetricsError::NonFinite {
-                channel,
-                index,
-                value,
-            });
-        }
-    }
-    Ok(())
+    super::all_finite(
+        std::iter::once(("total", total)).chain(parts.iter().map(|p| ("part", &p[..]))),
+    )
 }
 
 /// The first index of the largest value.

@@ -7,27 +7,11 @@
 //! distinguishable curves) hold for each.
 
 use super::axis::Quantity;
-use super::chart::{self, Axis, Curve, Figure, Panel};
+use super::chart::{self, Axis, Curve};
 use crate::airframe::frf::Frf;
 
 /// One named time history: (name, time in s, values in SI).
 pub type Series = (String, Vec<f64>, Vec<f64>);
-
-fn one_panel(title: &str, x: Axis, y: Axis, curves: Vec<Curve>) -> String {
-    chart::render(&Figure {
-        title: title.to_string(),
-        panels: vec![Panel {
-            title: String::new(),
-            x,
-            y,
-            curves,
-            legend: true,
-        }],
-        keys: Vec::new(),
-        notes: Vec::new(),
-        plot_size: (720.0, 420.0),
-    })
-}
 
 /// Time histories of one quantity (`y_title`, in `quantity`'s units), one
 /// curve per series, in the order given.
@@ -41,7 +25,7 @@ pub fn time_histories_svg(
         .iter()
         .map(|(n, t, v)| Curve::new(n, t.clone(), v.clone()))
         .collect();
-    one_panel(
+    chart::one_panel(
         title,
         Axis::new("time", Quantity::Time),
         Axis::new(y_title, quantity),
@@ -86,5 +70,5 @@ pub fn frf_log_svg(frf: &Frf, title: &str) -> String {
     if amin.is_finite() && amax > 0.0 {
         y.range = Some((amin.max(amax * 1e-3), amax * 1.2));
     }
-    one_panel(title, x, y, curves)
+    chart::one_panel(title, x, y, curves)
 }

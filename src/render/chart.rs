@@ -206,6 +206,23 @@ fn legend_width(fig: &Figure) -> f64 {
     (longest + 80.0).max(170.0)
 }
 
+/// A figure of one panel, with a legend, at the standard plot size.
+pub fn one_panel(title: &str, x: Axis, y: Axis, curves: Vec<Curve>) -> String {
+    render(&Figure {
+        title: title.to_string(),
+        panels: vec![Panel {
+            title: String::new(),
+            x,
+            y,
+            curves,
+            legend: true,
+        }],
+        keys: Vec::new(),
+        notes: Vec::new(),
+        plot_size: (720.0, 420.0),
+    })
+}
+
 /// The figure as an SVG document.
 pub fn render(fig: &Figure) -> String {
     let (pw, ph) = fig.plot_size;

@@ -6,7 +6,7 @@
 use std::fmt::Write;
 
 use super::axis::{Quantity, G0};
-use super::chart::{self, Axis, Curve, Figure, Panel};
+use super::chart::{self, Axis, Curve};
 use crate::airframe::frf::Frf;
 
 /// CSV: frequency, then each station's magnitude and rigid level.
@@ -48,19 +48,7 @@ pub fn frf_svg(frf: &Frf, title: &str) -> String {
     x.range = Some((f0, f1));
     let mut y = Axis::new("vertical acceleration", Quantity::Acceleration);
     y.range = Some((0.0, amax));
-    chart::render(&Figure {
-        title: title.to_string(),
-        panels: vec![Panel {
-            title: String::new(),
-            x,
-            y,
-            curves,
-            legend: true,
-        }],
-        keys: Vec::new(),
-        notes: Vec::new(),
-        plot_size: (720.0, 420.0),
-    })
+    chart::one_panel(title, x, y, curves)
 }
 
 /// Each station's FRF magnitude and its rigid level (a flat line from `f0`
