@@ -570,3 +570,105 @@ fn the_touchdown_state_is_a_static_equilibrium() {
         }
     }
 }
+
+/// `lgnc sim ARGS -o DIR` into `DIR` under the test's temporary directory:
+/// the time series by column name, and the metrics.
+fn sim_outputs(dir: &str, args: &[&str]) -> (Vec<(String, Vec<f64>)>, serde_json::Value) {
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(dir);
+    let _ = std::fs::remove_dir_all(&out);
+    let mut a = vec!["sim"];
+    a.extend(args);
+    a.extend(["-o", out.to_str().expect("a UTF-8 path")]);
+    let (code, _, err) = common::lgnc(&a);
+    assert_eq!(code, 0, "lgnc {a:?}: {err}");
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).expect("a time series");
+    let mut lines = csv.lines();
+    let head: Vec<String> = lines
+        .next()
+        .expect("a header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    let mut cols: Vec<(String, Vec<f64>)> = head.into_iter().map(|h| (h, Vec::new())).collect();
+    for line in lines {
+        for (c, v) in cols.iter_mut().zip(line.split(',')) {
+            c.1.push(v.parse().expect("a number"));
+        }
+    }
+    let metrics = std::fs::read_to_string(out.join("metrics.json")).expect("metrics");
+    (cols, serde_json::from_str(&metrics).expect("metrics JSON"))
+}
+
+/// The default output (samples interpolated in the longer steps, issue 18)
+/// against `--exact-output` (every sample evaluated in full) on the same
+/// integration: the flexible A220 in a tail-down landing, a bottoming
+/// Table 6.2 layout, and an envelope landing whose nose strut lets go of
+/// its stop. Every sampled force and acceleration stays within 1 % of its
+/// family's peak magnitude, and the summed peak force, the mean DRI and the
+/// mean peak seat acceleration within 1e-3 relative (measured on
+/// 2026-12-25: 0.24 % at most, the envelope cockpit's vertical acceleration,
+/// and 1.9e-4, its mean seat peak).
+#[test]
+fn the_sampled_output_matches_the_exact_output() {
+    let cases: [(&str, &[&str]); 3] = [
+        ("a220", &["examples/tail_down_op.lgn"]),
+        (
+            "l1",
+            &["examples/a220_layouts.lgn", "--study", "tail_down_L1"],
+        ),
+        (
+            "envelope",
+            &[
+                "examples/envelope.lgn",
+                "--case",
+                "level_dlw",
+                "--set",
+                "F0=10805,C0=72169",
+            ],
+        ),
+    ];
+    for (name, args) in cases {
+        let (fast, fm) = sim_outputs(&format!("output-{name}"), args);
+        let mut exact_args = args.to_vec();
+        exact_args.push("--exact-output");
+        let (exact, em) = sim_outputs(&format!("output-{name}-exact"), &exact_args);
+        assert_eq!(
+            fm["integrator"], em["integrator"],
+            "{name}: the same integration"
+        );
+        // A series' scale: the largest magnitude of its family (a station's
+        // three accelerations, a gear's forces), so that a lateral
+        // acceleration near zero is not held to 1 % of its own noise.
+        let family = |col: &str| {
+            let (owner, quantity) = col.rsplit_once('.').unwrap_or(("", col));
+            let unit = quantity.rsplit_once('_').map_or("", |u| u.1);
+            (owner.to_string(), unit.to_string())
+        };
+        let peak_of = |col: &str| {
+            exact
+                .iter()
+                .filter(|(c, _)| family(c) == family(col))
+                .flat_map(|(_, v)| v)
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+        };
+        for ((col, a), (_, b)) in fast.iter().zip(&exact) {
+            let peak = peak_of(col);
+            let worst = a
+                .iter()
+                .zip(b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(
+                worst <= 1e-2 * peak,
+                "{name} {col}: {worst:.3e} off, its family's peak {peak:.3e}"
+            );
+        }
+        for key in ["peak_force", "dri", "peak_seat_accel_g"] {
+            let (x, y) = (fm[key].as_f64().expect(key), em[key].as_f64().expect(key));
+            let rel = (x - y).abs() / y.abs();
+            assert!(
+                rel <= 1e-3,
+                "{name} {key}: {x} against {y} exact ({rel:.3e})"
+            );
+        }
+    }
+}

@@ -34,6 +34,12 @@ pub trait OdeSystem {
     fn rhs_for_jacobian(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
         self.rhs(y, dy)
     }
+    /// f(y) at the start and at each candidate end of a step, where a system
+    /// may also record its output quantities (the last call before an
+    /// observed step is at that step's end). The same f as [`OdeSystem::rhs`].
+    fn rhs_at_end(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        self.rhs(y, dy)
+    }
     /// Event functions; a sign change of any is located and stepped onto.
     fn events(&self, _y: &[f64], _g: &mut Vec<f64>) {}
     /// A Jacobian cheaper than finite differences of every column, if the
@@ -207,7 +213,7 @@ pub fn integrate_while<S: OdeSystem>(
     let mut y = y0.to_vec();
     let fail = |t: f64, cause: String| IntegratorError { t, cause };
     let mut f0 = vec![0.0; n];
-    sys.rhs(&y, &mut f0)
+    sys.rhs_at_end(&y, &mut f0)
         .map_err(|e| fail(t, format!("initial state: {}", e.0)))?;
     info.rhs_evals += 1;
     let scale: Vec<f64> = (0..n).map(|i| sys.scale(i)).collect();
@@ -287,7 +293,7 @@ pub fn integrate_while<S: OdeSystem>(
                 k2[i] += k1[i];
                 ynew[i] = y[i] + h * k2[i];
             }
-            sys.rhs(&ynew, &mut f2)
+            sys.rhs_at_end(&ynew, &mut f2)
         });
         info.rhs_evals += 2;
         if let Err(e) = stage {

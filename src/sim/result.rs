@@ -454,6 +454,13 @@ impl Recorder {
     }
 }
 
+/// The fewest samples in a step for which they are interpolated (see
+/// [`integrate_sampled`]): the middle's evaluation then saves at least two.
+/// Steps of two samples or fewer are short because something happens in
+/// them (a stop lets go, a tyre touches), which a quadratic over the step
+/// can round off: with two, an A220 envelope point's cockpit peak fell 1 %.
+const INTERPOLATED_STEP: usize = 3;
+
 /// A failed output evaluation, as an integration failure at time `t`.
 fn output_failure(t: f64, e: RhsError) -> SimError {
     SimError::Integration(super::IntegratorError { t, cause: e.0 })
@@ -463,12 +470,17 @@ fn output_failure(t: f64, e: RhsError) -> SimError {
 /// [`SimError::Bottomed`] when the run asks to stop there.
 ///
 /// A sample's state is the step's order-2 continuous extension. Its output
-/// quantities are evaluated in the step, as it ends: the forces at the
-/// sample's state, the accelerations with the mass-matrix factor of the
-/// step's end ([`Aircraft::probe_in_step`]), so that a sample costs no
-/// factorisation. With [`Prepared::exact_output`] every sample is
-/// evaluated in full after the integration instead (`docs/simulator.md`,
-/// "Output").
+/// quantities come from the step, as it ends. In a step with three samples
+/// or more, they are the quadratic through the quantities at the step's
+/// start and end (recorded by the integrator's own evaluations there,
+/// [`Aircraft::end_probe`]) and at its middle ([`Aircraft::probe_in_step`]
+/// on the extension): the extension is itself quadratic, so the modes'
+/// stiffness and damping terms are as exact as the state, and only the
+/// gears' smooth forcing is interpolated. In a shorter step, where events
+/// and kinks crowd the steps, each sample is evaluated: the forces at its
+/// state, the accelerations with the mass-matrix factor of the step's end.
+/// With [`Prepared::exact_output`] every sample is evaluated in full after
+/// the integration instead (`docs/simulator.md`, "Output").
 fn integrate_sampled(
     p: &Prepared,
     sys: &mut Aircraft,
@@ -483,11 +495,38 @@ fn integrate_sampled(
     let mut bottomed: Option<(usize, f64)> = None;
     let mut failed: Option<SimError> = None;
     let exact = p.exact_output;
+    // The quantities at the start of the step being observed (its
+    // predecessor's end), and at its middle.
+    let mut start = Probe::default();
+    let mut middle = Probe::default();
+    if !exact {
+        let mut dy = vec![0.0; p.y0.len()];
+        sys.eval(&p.y0, &mut dy, Some(&mut start))
+            .map_err(|e| output_failure(0.0, e))?;
+        sys.end_probe = Some(Probe::default());
+    }
     let (y_end, info) = integrate_while(sys, 0.0, &p.y0, t_end, &p.params, |d, sys| {
-        while taken < n_samples && times[taken] <= d.t0 + d.h * (1.0 + 1e-12) {
+        let in_step = times[taken..]
+            .iter()
+            .take_while(|t| **t <= d.t0 + d.h * (1.0 + 1e-12))
+            .count();
+        let interpolate = !exact && in_step >= INTERPOLATED_STEP;
+        if interpolate {
+            d.at(d.t0 + 0.5 * d.h, &mut buf);
+            if let Err(e) = sys.probe_in_step(&buf, &mut middle) {
+                failed = Some(output_failure(d.t0 + 0.5 * d.h, e));
+                return false;
+            }
+        }
+        for _ in 0..in_step {
             d.at(times[taken], &mut buf);
             if exact {
                 states.push(buf.clone());
+            } else if interpolate {
+                let end = sys.end_probe.as_ref().expect("recorded at the step's end");
+                let theta = ((times[taken] - d.t0) / d.h).clamp(0.0, 1.0);
+                rec.probe.quadratic([&start, &middle, end], theta);
+                rec.push(sys, &buf);
             } else if let Err(e) = sys.probe_in_step(&buf, &mut rec.probe) {
                 failed = Some(output_failure(times[taken], e));
                 return false;
@@ -495,6 +534,9 @@ fn integrate_sampled(
                 rec.push(sys, &buf);
             }
             taken += 1;
+        }
+        if let Some(end) = &sys.end_probe {
+            start.clone_from(end);
         }
         if p.stop_at_bottoming {
             bottomed = p
@@ -508,6 +550,7 @@ fn integrate_sampled(
         bottomed.is_none()
     })
     .map_err(SimError::Integration)?;
+    sys.end_probe = None;
     if let Some(e) = failed {
         return Err(e);
     }

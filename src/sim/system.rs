@@ -76,6 +76,12 @@ pub struct Aircraft {
     /// than the vertical one are held, and one more quadrature integrates
     /// the work of that constraint.
     pub rig: bool,
+    /// When set, every evaluation at a step's start or candidate end
+    /// ([`OdeSystem::rhs_at_end`]) records its output quantities here, so
+    /// that after an accepted step it holds those at the step's end, with
+    /// the mass factor assembled there (what [`Aircraft::probe_in_step`]
+    /// would give at that state, for free).
+    pub(crate) end_probe: Option<Probe>,
 }
 
 /// The body speeds a drop-test rig holds: V_x, V_y and ω.
@@ -191,6 +197,37 @@ pub struct Probe {
 }
 
 impl Probe {
+    /// Overwrites `self` with the quadratic through `nodes` (the quantities
+    /// at θ = 0, ½ and 1 of a step) at θ: a sample between them.
+    pub(crate) fn quadratic(&mut self, nodes: [&Probe; 3], theta: f64) {
+        let w = [
+            2.0 * (theta - 0.5) * (theta - 1.0),
+            -4.0 * theta * (theta - 1.0),
+            2.0 * theta * (theta - 0.5),
+        ];
+        let at = |a: f64, m: f64, b: f64| w[0] * a + w[1] * m + w[2] * b;
+        let list = |out: &mut Vec<f64>, pick: fn(&Probe) -> &Vec<f64>| {
+            out.clear();
+            let [a, m, b] = nodes.map(pick);
+            out.extend(a.iter().zip(m).zip(b).map(|((a, m), b)| at(*a, *m, *b)));
+        };
+        list(&mut self.strut_n, |p| &p.strut_n);
+        list(&mut self.tyre_fz_n, |p| &p.tyre_fz_n);
+        list(&mut self.tyre_fx_n, |p| &p.tyre_fx_n);
+        list(&mut self.tyre_each_fz_n, |p| &p.tyre_each_fz_n);
+        list(&mut self.spin_rad_s, |p| &p.spin_rad_s);
+        list(&mut self.stop_n, |p| &p.stop_n);
+        list(&mut self.modal_accel, |p| &p.modal_accel);
+        let triple = |out: &mut Vec<[f64; 3]>, pick: fn(&Probe) -> &Vec<[f64; 3]>| {
+            out.clear();
+            let [a, m, b] = nodes.map(pick);
+            let v = a.iter().zip(m).zip(b);
+            out.extend(v.map(|((a, m), b)| std::array::from_fn(|i| at(a[i], m[i], b[i]))));
+        };
+        triple(&mut self.attach_n, |p| &p.attach_n);
+        triple(&mut self.station_accel, |p| &p.station_accel);
+    }
+
     /// Empties every list, keeping the allocations for the next state.
     fn clear(&mut self) {
         self.strut_n.clear();
@@ -380,6 +417,7 @@ impl Aircraft {
             scratch,
             modal_w: None,
             rig: false,
+            end_probe: None,
         }
     }
 
@@ -1207,6 +1245,14 @@ impl OdeSystem for Aircraft {
     }
     fn rhs_for_jacobian(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
         self.eval_with(y, dy, None, Accel::Frozen)
+    }
+    fn rhs_at_end(&mut self, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        let Some(mut probe) = self.end_probe.take() else {
+            return self.eval(y, dy, None);
+        };
+        let result = self.eval(y, dy, Some(&mut probe));
+        self.end_probe = Some(probe);
+        result
     }
     fn integrators(&self) -> Vec<(usize, usize)> {
         // Position (ẋ = V) and the modal and gear coordinates (q̇ = u); the
