@@ -510,7 +510,9 @@ fn integrate_sampled(
             .iter()
             .take_while(|t| **t <= d.t0 + d.h * (1.0 + 1e-12))
             .count();
-        let interpolate = !exact && in_step >= INTERPOLATED_STEP;
+        // The step's end, as the integrator's evaluation there recorded it.
+        let end = sys.end_probe.take();
+        let interpolate = !exact && in_step >= INTERPOLATED_STEP && end.is_some();
         if interpolate {
             d.at(d.t0 + 0.5 * d.h, &mut buf);
             if let Err(e) = sys.probe_in_step(&buf, &mut middle) {
@@ -522,8 +524,7 @@ fn integrate_sampled(
             d.at(times[taken], &mut buf);
             if exact {
                 states.push(buf.clone());
-            } else if interpolate {
-                let end = sys.end_probe.as_ref().expect("recorded at the step's end");
+            } else if let (true, Some(end)) = (interpolate, &end) {
                 let theta = ((times[taken] - d.t0) / d.h).clamp(0.0, 1.0);
                 rec.probe.quadratic([&start, &middle, end], theta);
                 rec.push(sys, &buf);
@@ -535,9 +536,10 @@ fn integrate_sampled(
             }
             taken += 1;
         }
-        if let Some(end) = &sys.end_probe {
+        if let Some(end) = &end {
             start.clone_from(end);
         }
+        sys.end_probe = end;
         if p.stop_at_bottoming {
             bottomed = p
                 .aircraft
