@@ -367,12 +367,7 @@ pub(super) fn static_equilibrium(a: &mut Aircraft, y: &mut [f64]) -> Result<(), 
                 structured_jacobian(a, y, &mut jac)?;
             } else {
                 for j in 0..k {
-                    let i = 6 + j;
-                    let h = 1e-7 * y[i].abs().max(1e-3);
-                    let keep = y[i];
-                    y[i] += h;
-                    residual(a, y, &mut r1)?;
-                    y[i] = keep;
+                    let h = perturbed(y, 6 + j, |y| residual(a, y, &mut r1))?;
                     for r in 0..k {
                         jac[r * k + j] = (r1[r] - r0[r]) / h;
                     }
@@ -435,12 +430,7 @@ fn structured_jacobian(a: &mut Aircraft, y: &mut [f64], jac: &mut [f64]) -> Resu
     let mut f0 = vec![0.0; nq];
     forces(a, y, &mut f0)?;
     for j in nm..k {
-        let i = 6 + j;
-        let h = 1e-7 * y[i].abs().max(1e-3);
-        let keep = y[i];
-        y[i] += h;
-        forces(a, y, &mut col)?;
-        y[i] = keep;
+        let h = perturbed(y, 6 + j, |y| forces(a, y, &mut col))?;
         for (c, f) in col.iter_mut().zip(&f0) {
             *c = (*c - f) / h;
         }
@@ -448,6 +438,22 @@ fn structured_jacobian(a: &mut Aircraft, y: &mut [f64], jac: &mut [f64]) -> Resu
     }
     set_lift_point(a, y);
     Ok(())
+}
+
+/// Evaluates `eval` with coordinate `i` of `y` moved by the equilibrium's
+/// difference step, 1e-7 of its size (at least 1e-3), and puts it back:
+/// the step taken.
+fn perturbed(
+    y: &mut [f64],
+    i: usize,
+    eval: impl FnOnce(&[f64]) -> Result<(), SimError>,
+) -> Result<f64, SimError> {
+    let h = 1e-7 * y[i].abs().max(1e-3);
+    let keep = y[i];
+    y[i] += h;
+    let result = eval(y);
+    y[i] = keep;
+    result.map(|()| h)
 }
 
 /// The lift acts at the CG of airframe and gears (body frame, from the airframe CG).
